@@ -1,0 +1,58 @@
+# ACA front door. CMake is the build; these targets are what users and CI type.
+#   make            release build -> build/aca
+#   make test       every test: release build, then the ASan+UBSan build (build-debug)
+#   make run        the paper's experiment in the simulated cell, both strategies, report + plots
+#   make debug      ASan + UBSan build in build-debug
+#   make bench      Google Benchmark suite -> build/bench.json
+#   make cycletime  cycle-time report of the real loop on the simulated platform
+#   make format     clang-format every source file
+JOBS ?= $(shell nproc)
+BUILD ?= build
+DEBUG_BUILD ?= build-debug
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure test test-release test-debug run debug bench cycletime format clean
+
+all: $(BUILD)/aca
+
+deps:
+	@tools/install_deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+$(DEBUG_BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(DEBUG_BUILD) -DCMAKE_BUILD_TYPE=Debug -DACA_SANITIZE=ON $(CMAKE_FLAGS)
+
+$(BUILD)/aca: deps $(BUILD)/CMakeCache.txt FORCE
+	cmake --build $(BUILD) -j $(JOBS)
+
+FORCE:
+
+test: test-release test-debug
+
+test-release: $(BUILD)/aca
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The sanitizer build runs every suite too; see docs/ARCHITECTURE.md for what it skips.
+test-debug: debug
+	cd $(DEBUG_BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow
+
+debug: deps $(DEBUG_BUILD)/CMakeCache.txt
+	cmake --build $(DEBUG_BUILD) -j $(JOBS)
+
+run: $(BUILD)/aca
+	$(BUILD)/aca sim --scenario scenarios/paper.toml --report $(BUILD)/paper-report.json \
+	  --telemetry $(BUILD)/paper-telemetry.csv --canlog $(BUILD)/paper-can.log
+
+bench: $(BUILD)/aca
+	$(BUILD)/aca_bench --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json
+
+cycletime: $(BUILD)/aca
+	$(BUILD)/aca cycletime --json $(BUILD)/cycletime.json
+
+format:
+	find firmware hal platform tests tools -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+
+clean:
+	rm -rf $(BUILD) $(DEBUG_BUILD)

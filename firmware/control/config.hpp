@@ -1,0 +1,51 @@
+#pragma once
+// The controller's configuration: parsed and validated once at boot (platform/config), then
+// immutable. Every field has a documented default, so a config file states only what differs.
+#include <array>
+#include <cstdint>
+
+#include "firmware/common/camera_pose.hpp"
+#include "firmware/common/safety_params.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/drives/drive_config.hpp"
+#include "firmware/robot/robot_config.hpp"
+#include "firmware/tracking/tracking_config.hpp"
+
+namespace aca {
+
+struct LoopConfig {
+  TimeNs period_ns = 4 * kNsPerMs;  // 250 Hz: what six CSP drives fit on 1 Mbit/s CAN
+};
+
+// Real-time settings of the control thread on the box (platform/box).
+struct RtConfig {
+  bool enabled = true;             // try SCHED_FIFO + mlockall; best-effort when refused
+  int priority = 80;               // SCHED_FIFO priority 1..99
+  int cpu = -1;                    // pin to this CPU, -1 = no pinning
+  std::uint32_t stack_bytes = 1u << 20;  // preallocated, prefaulted control-thread stack
+};
+
+enum class CameraBackend : std::uint8_t {
+  kSimDepth,     // simulated Kinect depth renderer -> perception
+  kSimSkeleton,  // simulated skeleton sensor (true joints + Kinect-like noise)
+  kFreenect,     // libfreenect (a real Kinect, or a fakenect recording)
+};
+
+struct CameraConfig {
+  CameraBackend backend = CameraBackend::kSimSkeleton;
+  int device_index = 0;
+  CameraMount mount;
+  double stall_timeout_s = 0.5;  // no new frame for this long -> camera stalled
+};
+
+struct Config {
+  LoopConfig loop;
+  RtConfig rt;
+  CameraConfig camera;
+  SafetyParams safety;
+  RobotConfig robot;
+  DriveConfig drives;
+  TrackingConfig tracking;
+};
+
+}  // namespace aca

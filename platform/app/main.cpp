@@ -1,0 +1,37 @@
+// aca: the controller binary. One executable, one subcommand per user task.
+#include <cstdio>
+#include <cstring>
+
+#include "platform/app/commands.hpp"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(int argc, char** argv);  // argv[0] is the subcommand
+  const char* help;
+};
+
+constexpr Command kCommands[] = {
+    {"check-config", aca::app::cmd_check_config, "FILE  validate a controller config"},
+};
+
+void usage() {
+  std::fprintf(stderr, "usage: aca COMMAND [OPTIONS]\n\ncommands:\n");
+  for (const Command& c : kCommands) std::fprintf(stderr, "  %-13s %s\n", c.name, c.help);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    usage();
+    return argc < 2 ? 2 : 0;
+  }
+  for (const Command& c : kCommands) {
+    if (std::strcmp(argv[1], c.name) == 0) return c.run(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "aca: unknown command '%s'\n", argv[1]);
+  usage();
+  return 2;
+}

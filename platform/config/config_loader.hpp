@@ -1,0 +1,20 @@
+#pragma once
+// Loads and validates the controller config (TOML). One error, one line:
+// "FILE:LINE: KEY: what is wrong"; the caller exits with status 2.
+#include <optional>
+#include <string>
+
+#include "firmware/control/config.hpp"
+
+namespace aca::config {
+
+inline constexpr double kMaxBusLoad = 0.70;
+
+struct LoadResult {
+  std::optional<Config> config;  // set when the file is valid
+  std::string error;             // otherwise the one-line message
+};
+
+LoadResult load_config(const std::string& path);
+
+}  // namespace aca::config
