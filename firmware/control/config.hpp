@@ -15,6 +15,9 @@ namespace aca {
 
 struct LoopConfig {
   TimeNs period_ns = 4 * kNsPerMs;  // 250 Hz: what six CSP drives fit on 1 Mbit/s CAN
+  // Consecutive overruns that stop the arm (SAFE_STOP); 0 = count only. The simulation sets 0:
+  // its timing is the host's, not the box's, and must not change what a replay decides.
+  int overrun_stop_cycles = 3;
 };
 
 // Real-time settings of the control thread on the box (platform/box).

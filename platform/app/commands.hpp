@@ -5,5 +5,6 @@
 namespace aca::app {
 
 int cmd_check_config(int argc, char** argv);
+int cmd_sim(int argc, char** argv);
 
 }  // namespace aca::app

@@ -14,6 +14,7 @@ struct Command {
 
 constexpr Command kCommands[] = {
     {"check-config", aca::app::cmd_check_config, "FILE  validate a controller config"},
+    {"sim", aca::app::cmd_sim, "--scenario FILE ...  run a scenario in the simulated cell"},
 };
 
 void usage() {

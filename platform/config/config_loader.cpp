@@ -16,6 +16,7 @@ void read_loop(Section& s, LoopConfig& out) {
   double period_ms = to_seconds(out.period_ns) * 1e3;
   s.real("period_ms", period_ms, 0.25, 100.0);
   out.period_ns = from_seconds(period_ms * 1e-3);
+  s.integer_as("overrun_stop_cycles", out.overrun_stop_cycles, 0, 1000);
   s.finish();
 }
 

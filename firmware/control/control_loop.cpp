@@ -1,0 +1,147 @@
+#include "firmware/control/control_loop.hpp"
+
+namespace aca {
+
+void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage& storage) {
+  config_ = &config;
+  io_ = io;
+  storage_ = &storage;
+  storage_->timing.reset();
+  storage_->telemetry.clear();
+  supervisor_ = Supervisor{};
+  state_ = CycleState{};
+  cycle_ = 0;
+  last_skeleton_seq_ = 0;
+  last_frame_seq_ = 0;
+  consecutive_overruns_ = 0;
+  has_pending_command_ = false;
+  last_input_time_ = io_.clock->now();
+  supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
+}
+
+void ControlLoop::run_cycle(TimeNs intended_wakeup) {
+  const TimeNs wake = io_.clock->now();
+  storage_->timing.wake_latency.add(wake - intended_wakeup);
+  state_.now = wake;
+  if (has_pending_command_) {
+    supervisor_.handle(pending_command_, wake, cycle_);
+    has_pending_command_ = false;
+  }
+
+  std::array<TimeNs, kStageCount> stage_ns{};
+  const TimeNs start = io_.stopwatch->ticks_ns();
+  TimeNs mark = start;
+  auto timed = [&](Stage stage, auto&& body) {
+    body();
+    const TimeNs t = io_.stopwatch->ticks_ns();
+    stage_ns[static_cast<std::size_t>(index(stage))] = t - mark;
+    storage_->timing.stage[static_cast<std::size_t>(index(stage))].add(t - mark);
+    mark = t;
+  };
+  timed(Stage::kReadInputs, [&] { read_inputs(); });
+  timed(Stage::kPerception, [&] { perception_passthrough(); });
+  timed(Stage::kEstimate, [&] { estimate_passthrough(); });
+  timed(Stage::kDecide, [&] { decide_passthrough(); });
+  timed(Stage::kPlan, [&] { plan_hold_passthrough(); });
+  timed(Stage::kWriteOutputs, [&] { write_outputs_ideal_drives_passthrough(); });
+  // Telemetry records the compute time up to here; its own time shows in the next histograms.
+  const TimeNs compute = mark - start;
+  timed(Stage::kTelemetry, [&] { record_telemetry(compute, stage_ns); });
+
+  const TimeNs total = io_.stopwatch->ticks_ns() - start;
+  storage_->timing.compute.add(total);
+  if (total > config_->loop.period_ns) {
+    ++storage_->timing.overruns;
+    ++consecutive_overruns_;
+    const int limit = config_->loop.overrun_stop_cycles;
+    if (limit > 0 && consecutive_overruns_ >= limit) {
+      supervisor_.handle(SupervisorEvent::kDeadlineMissed, wake, cycle_);
+    }
+  } else {
+    consecutive_overruns_ = 0;
+  }
+  ++cycle_;
+}
+
+void ControlLoop::read_inputs() {
+  state_.new_measurement = false;
+  if (io_.skeleton != nullptr) {
+    state_.camera_status = hal::CameraStatus::kStreaming;
+    if (io_.skeleton->latest(state_.measurement) &&
+        state_.measurement.sequence != last_skeleton_seq_) {
+      last_skeleton_seq_ = state_.measurement.sequence;
+      last_input_time_ = state_.now;
+      state_.new_measurement = true;
+    }
+  } else if (io_.camera != nullptr) {
+    state_.camera_status = io_.camera->status();
+    const hal::DepthFrame* frame = io_.camera->latest();
+    if (frame != nullptr && frame->sequence != last_frame_seq_) {
+      last_frame_seq_ = frame->sequence;
+      last_input_time_ = state_.now;
+    }
+  } else {
+    state_.camera_status = hal::CameraStatus::kNoDevice;
+  }
+  supervise_camera();
+}
+
+// A camera that is gone or silent for longer than the stall timeout stops the arm: without it
+// the controller cannot see the person.
+void ControlLoop::supervise_camera() {
+  if (state_.camera_status == hal::CameraStatus::kStreaming &&
+      state_.now - last_input_time_ > from_seconds(config_->camera.stall_timeout_s)) {
+    state_.camera_status = hal::CameraStatus::kStalled;
+  }
+  if (state_.camera_status == hal::CameraStatus::kNoDevice) {
+    supervisor_.handle(SupervisorEvent::kCameraLost, state_.now, cycle_);
+  } else if (state_.camera_status == hal::CameraStatus::kStalled) {
+    supervisor_.handle(SupervisorEvent::kCameraStalled, state_.now, cycle_);
+  }
+}
+
+// Pass-through until perception lands: depth frames are watched for liveness only.
+void ControlLoop::perception_passthrough() {}
+
+// Pass-through until the UKF lands: no human is tracked.
+void ControlLoop::estimate_passthrough() { state_.human = HumanSummary{}; }
+
+// Pass-through until the rule table lands: always carry on (action 0, rule 0).
+void ControlLoop::decide_passthrough() {
+  state_.action = 0;
+  state_.rule = 0;
+}
+
+// Pass-through until the planner lands: hold the commanded position.
+void ControlLoop::plan_hold_passthrough() {}
+
+// Pass-through until the CANopen master lands: ideal drives that reach the set-point at once.
+void ControlLoop::write_outputs_ideal_drives_passthrough() {
+  if (supervisor_.motion_allowed()) state_.q_meas_rad = state_.q_cmd_rad;
+}
+
+void ControlLoop::record_telemetry(TimeNs compute_ns,
+                                   const std::array<TimeNs, kStageCount>& stage_ns) {
+  TelemetryRecord r;
+  r.cycle = cycle_;
+  r.time_ns = state_.now;
+  r.state = static_cast<std::uint8_t>(supervisor_.state());
+  r.action = state_.action;
+  r.rule = state_.rule;
+  r.skeleton_seq = last_skeleton_seq_;
+  r.human_tracked = state_.human.tracked ? 1 : 0;
+  for (int j = 0; j < kArmJoints; ++j) {
+    r.q_cmd_rad[static_cast<std::size_t>(j)] = state_.q_cmd_rad[j];
+    r.q_meas_rad[static_cast<std::size_t>(j)] = state_.q_meas_rad[j];
+  }
+  for (int k = 0; k < 3; ++k) r.human_nearest_base_m[static_cast<std::size_t>(k)] = state_.human.nearest_base_m[k];
+  r.min_separation_m = state_.human.min_separation_m;
+  r.approach_speed_mps = state_.human.approach_speed_mps;
+  for (int s = 0; s < kStageCount; ++s) {
+    r.stage_ns[static_cast<std::size_t>(s)] = static_cast<std::uint32_t>(stage_ns[static_cast<std::size_t>(s)]);
+  }
+  r.compute_ns = static_cast<std::uint32_t>(compute_ns);
+  storage_->telemetry.push(r);
+}
+
+}  // namespace aca

@@ -1,0 +1,100 @@
+#pragma once
+// The control cycle: read inputs -> perception -> estimate -> decide -> plan -> write outputs ->
+// telemetry, once per period, on whatever platform calls run_cycle(). The loop owns no OS
+// resource: time, CAN and the camera come through hal interfaces, and its big state lives in a
+// ControlStorage the platform allocates statically (ACA_RT_STATE).
+//
+// Stages that later work fills start as explicit pass-throughs (see the *_passthrough methods):
+// the cycle's structure, timing and supervision are real from the start.
+#include <cstdint>
+
+#include "firmware/common/arm.hpp"
+#include "firmware/common/skeleton.hpp"
+#include "firmware/control/config.hpp"
+#include "firmware/control/cycle_timing.hpp"
+#include "firmware/control/supervisor.hpp"
+#include "firmware/control/telemetry.hpp"
+#include "hal/can_port.hpp"
+#include "hal/clock.hpp"
+#include "hal/depth_camera.hpp"
+#include "hal/skeleton_sensor.hpp"
+
+namespace aca {
+
+// The devices the loop talks to. Exactly one of camera / skeleton is used, per the config.
+struct ControlIo {
+  hal::Clock* clock = nullptr;
+  hal::StopwatchSource* stopwatch = nullptr;
+  hal::CanPort* can = nullptr;
+  hal::DepthCamera* camera = nullptr;
+  hal::SkeletonSensor* skeleton = nullptr;
+};
+
+// Big, long-lived state of the loop; the platform declares one static instance.
+struct ControlStorage {
+  CycleTiming timing;
+  TelemetryRing telemetry;
+};
+
+// What the estimator tells the rest of the cycle about the human.
+struct HumanSummary {
+  bool tracked = false;
+  Eigen::Vector3d nearest_base_m = Eigen::Vector3d::Zero();
+  double min_separation_m = -1.0;
+  double approach_speed_mps = 0.0;
+};
+
+// Everything one cycle computes, stage by stage.
+struct CycleState {
+  TimeNs now = 0;
+  hal::CameraStatus camera_status = hal::CameraStatus::kNoDevice;
+  bool new_measurement = false;
+  SkeletonMeasurement measurement;
+  JointVector q_meas_rad = JointVector::Zero();
+  HumanSummary human;
+  std::uint8_t action = 0;
+  std::uint16_t rule = 0;
+  JointVector q_cmd_rad = JointVector::Zero();
+};
+
+class ControlLoop {
+ public:
+  // BOOT -> READY once the configuration is taken and the devices answer.
+  void boot(const Config& config, const ControlIo& io, ControlStorage& storage);
+  // Operator commands (start, stop, resume, fault reset); applied at the start of the next cycle.
+  void command(SupervisorEvent event) { pending_command_ = event, has_pending_command_ = true; }
+  // One cycle; intended_wakeup is when the platform meant to start it (for wake-up latency).
+  void run_cycle(TimeNs intended_wakeup);
+
+  const Supervisor& supervisor() const { return supervisor_; }
+  const CycleTiming& timing() const { return storage_->timing; }
+  TelemetryRing& telemetry() { return storage_->telemetry; }
+  const TelemetryRing& telemetry() const { return storage_->telemetry; }
+  std::uint64_t cycles() const { return cycle_; }
+  const CycleState& last_cycle() const { return state_; }
+
+ private:
+  void read_inputs();
+  void supervise_camera();
+  void perception_passthrough();
+  void estimate_passthrough();
+  void decide_passthrough();
+  void plan_hold_passthrough();
+  void write_outputs_ideal_drives_passthrough();
+  void record_telemetry(TimeNs compute_ns, const std::array<TimeNs, kStageCount>& stage_ns);
+
+  const Config* config_ = nullptr;
+  ControlIo io_;
+  ControlStorage* storage_ = nullptr;
+  Supervisor supervisor_;
+  CycleState state_;
+  std::uint64_t cycle_ = 0;
+  std::uint32_t last_skeleton_seq_ = 0;
+  std::uint32_t last_frame_seq_ = 0;
+  TimeNs last_input_time_ = 0;   // newest camera frame or skeleton measurement
+  int consecutive_overruns_ = 0;
+  bool has_pending_command_ = false;
+  SupervisorEvent pending_command_ = SupervisorEvent::kStart;
+};
+
+}  // namespace aca

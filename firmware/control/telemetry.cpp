@@ -1,0 +1,39 @@
+#include "firmware/control/telemetry.hpp"
+
+#include <cstring>
+
+namespace aca {
+namespace {
+
+template <typename T>
+std::uint64_t fold(std::uint64_t hash, const T& value) {
+  unsigned char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  for (unsigned char b : bytes) {
+    hash ^= b;
+    hash *= 1099511628211ull;
+  }
+  return hash;
+}
+
+}  // namespace
+
+std::uint64_t hash_decided(const TelemetryRecord& r, std::uint64_t hash) {
+  // Field by field: struct padding must not enter the hash.
+  hash = fold(hash, r.cycle);
+  hash = fold(hash, r.time_ns);
+  hash = fold(hash, r.state);
+  hash = fold(hash, r.action);
+  hash = fold(hash, r.rule);
+  hash = fold(hash, r.skeleton_seq);
+  hash = fold(hash, r.human_tracked);
+  hash = fold(hash, r.q_cmd_rad);
+  hash = fold(hash, r.q_meas_rad);
+  hash = fold(hash, r.ee_base_m);
+  hash = fold(hash, r.human_nearest_base_m);
+  hash = fold(hash, r.min_separation_m);
+  hash = fold(hash, r.approach_speed_mps);
+  return hash;
+}
+
+}  // namespace aca

@@ -1,0 +1,73 @@
+// aca sim: run a scenario in the simulated cell and report.
+#include <cstdio>
+#include <fstream>
+
+#include "platform/app/args.hpp"
+#include "platform/app/commands.hpp"
+#include "platform/config/config_loader.hpp"
+#include "platform/sim/sim_runner.hpp"
+
+namespace aca::app {
+namespace {
+
+constexpr const char* kUsage =
+    "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
+    "               [--telemetry FILE.csv]\n";
+
+bool write_report(const std::string& path, const sim::Scenario& scenario,
+                  const report::RunReport& r) {
+  report::JsonWriter json;
+  json.begin_object();
+  json.text("scenario", scenario.file).integer("seed", static_cast<std::int64_t>(scenario.seed));
+  report::write_fields(json, r);
+  json.end_object();
+  std::ofstream out(path);
+  out << json.str() << "\n";
+  return static_cast<bool>(out);
+}
+
+}  // namespace
+
+int cmd_sim(int argc, char** argv) {
+  Args args(argc, argv, {"scenario", "config", "seed", "report", "telemetry"});
+  if (args.ok() && !args.has("scenario")) {
+    std::fprintf(stderr, "aca sim: --scenario is required\n%s", kUsage);
+    return 2;
+  }
+  if (!args.ok()) {
+    std::fprintf(stderr, "aca sim: %s\n%s", args.error().c_str(), kUsage);
+    return 2;
+  }
+  sim::ScenarioLoad scenario = sim::load_scenario(args.get("scenario"));
+  if (!scenario.ok) {
+    std::fprintf(stderr, "%s\n", scenario.error.c_str());
+    return 2;
+  }
+  if (args.has("seed") && !args.get_u64("seed", scenario.scenario.seed)) {
+    std::fprintf(stderr, "aca sim: %s\n", args.error().c_str());
+    return 2;
+  }
+  const config::LoadResult config =
+      config::load_config(args.get("config", scenario.scenario.config_path));
+  if (!config.config) {
+    std::fprintf(stderr, "%s\n", config.error.c_str());
+    return 2;
+  }
+  sim::SimOutputs outputs;
+  outputs.telemetry_csv = args.get("telemetry");
+  const sim::SimRun run = sim::run_scenario(*config.config, scenario.scenario, outputs);
+  if (!run.ok) {
+    std::fprintf(stderr, "aca sim: %s\n", run.error.c_str());
+    return 1;
+  }
+  std::printf("scenario %s (seed %llu)\n", scenario.scenario.file.c_str(),
+              static_cast<unsigned long long>(scenario.scenario.seed));
+  report::print_summary(stdout, run.report);
+  if (args.has("report") && !write_report(args.get("report"), scenario.scenario, run.report)) {
+    std::fprintf(stderr, "aca sim: %s: cannot write the report\n", args.get("report").c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace aca::app

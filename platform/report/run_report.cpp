@@ -1,0 +1,113 @@
+#include "platform/report/run_report.hpp"
+
+#include "firmware/common/rt_state.hpp"
+
+namespace aca::report {
+
+LatencySummary summarize(const CycleHistogram& h) {
+  LatencySummary s;
+  s.count = h.count();
+  s.overflow = h.overflow();
+  s.min_us = to_microseconds(h.min_ns());
+  s.mean_us = h.mean_ns() * 1e-3;
+  s.p50_us = to_microseconds(h.percentile_ns(0.50));
+  s.p99_us = to_microseconds(h.percentile_ns(0.99));
+  s.p999_us = to_microseconds(h.percentile_ns(0.999));
+  s.max_us = to_microseconds(h.max_ns());
+  return s;
+}
+
+RunReport collect_report(const ControlLoop& loop, const Config& config) {
+  RunReport r;
+  const CycleTiming& t = loop.timing();
+  r.cycles = loop.cycles();
+  r.period_us = to_microseconds(config.loop.period_ns);
+  r.overruns = t.overruns;
+  r.compute = summarize(t.compute);
+  r.wake_latency = summarize(t.wake_latency);
+  for (int s = 0; s < kStageCount; ++s) {
+    r.stages[static_cast<std::size_t>(s)] = summarize(t.stage[static_cast<std::size_t>(s)]);
+  }
+  const Supervisor& sup = loop.supervisor();
+  r.final_state = to_string(sup.state());
+  if (sup.has_stop_reason()) r.stop_reason = to_string(sup.stop_reason());
+  for (int i = 0; i < sup.transition_count() && i < Supervisor::kLogCapacity; ++i) {
+    r.transitions.push_back(sup.transition(i));
+  }
+  r.telemetry_dropped = loop.telemetry().dropped();
+  r.rt_state_bytes = rt_state_bytes();
+  return r;
+}
+
+void write_latency(JsonWriter& json, const char* key, const LatencySummary& s) {
+  json.begin_object(key)
+      .number("min", s.min_us)
+      .number("mean", s.mean_us)
+      .number("p50", s.p50_us)
+      .number("p99", s.p99_us)
+      .number("p999", s.p999_us)
+      .number("max", s.max_us)
+      .integer("overflow", static_cast<std::int64_t>(s.overflow))
+      .end_object();
+}
+
+void write_fields(JsonWriter& json, const RunReport& r) {
+  json.integer("cycles", static_cast<std::int64_t>(r.cycles))
+      .number("period_us", r.period_us)
+      .integer("overruns", static_cast<std::int64_t>(r.overruns))
+      .integer("deadline_misses", static_cast<std::int64_t>(r.overruns))
+      .integer("heap_allocations_in_loop", static_cast<std::int64_t>(r.heap_allocations_in_loop))
+      .integer("stack_size_bytes", static_cast<std::int64_t>(r.stack_size_bytes))
+      .integer("stack_high_water_bytes", static_cast<std::int64_t>(r.stack_high_water_bytes))
+      .integer("rt_state_bytes", static_cast<std::int64_t>(r.rt_state_bytes));
+  write_latency(json, "cycle_compute_us", r.compute);
+  write_latency(json, "wake_latency_us", r.wake_latency);
+  json.begin_object("stages_us");
+  for (int s = 0; s < kStageCount; ++s) {
+    write_latency(json, kStageName[static_cast<std::size_t>(s)],
+                  r.stages[static_cast<std::size_t>(s)]);
+  }
+  json.end_object();
+  json.text("final_state", r.final_state);
+  if (r.stop_reason.empty()) {
+    json.null("stop_reason");
+  } else {
+    json.text("stop_reason", r.stop_reason);
+  }
+  json.begin_array("transitions");
+  for (const SupervisorTransition& t : r.transitions) {
+    json.begin_object()
+        .number("t_s", to_seconds(t.time))
+        .integer("cycle", static_cast<std::int64_t>(t.cycle))
+        .text("from", to_string(t.from))
+        .text("to", to_string(t.to))
+        .text("reason", to_string(t.reason))
+        .end_object();
+  }
+  json.end_array();
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.telemetry_hash));
+  json.text("telemetry_hash", hash)
+      .integer("telemetry_dropped", static_cast<std::int64_t>(r.telemetry_dropped))
+      .number("sim_time_s", r.sim_time_s)
+      .number("wall_time_s", r.wall_time_s)
+      .number("realtime_factor", r.realtime_factor);
+}
+
+void print_summary(std::FILE* out, const RunReport& r) {
+  std::fprintf(out, "cycles %llu (%.1f s simulated in %.2f s wall, %.0fx real time)\n",
+               static_cast<unsigned long long>(r.cycles), r.sim_time_s, r.wall_time_s,
+               r.realtime_factor);
+  std::fprintf(out, "final state %s, stop reason %s\n", r.final_state.c_str(),
+               r.stop_reason.empty() ? "none" : r.stop_reason.c_str());
+  std::fprintf(out,
+               "cycle compute us: p50 %.0f  p99 %.0f  p99.9 %.0f  max %.0f  (period %.0f, "
+               "overruns %llu)\n",
+               r.compute.p50_us, r.compute.p99_us, r.compute.p999_us, r.compute.max_us,
+               r.period_us, static_cast<unsigned long long>(r.overruns));
+  std::fprintf(out, "heap allocations in loop %llu, stack high water %zu of %zu bytes\n",
+               static_cast<unsigned long long>(r.heap_allocations_in_loop),
+               r.stack_high_water_bytes, r.stack_size_bytes);
+}
+
+}  // namespace aca::report

@@ -1,0 +1,53 @@
+#pragma once
+// The report of one run of the control loop (sim or box): what the issue trackers and the
+// Table 2 comparison read. Built once after the run from the loop's own statistics.
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "firmware/control/control_loop.hpp"
+#include "platform/report/json_writer.hpp"
+
+namespace aca::report {
+
+struct LatencySummary {
+  std::uint64_t count = 0;
+  std::uint64_t overflow = 0;
+  double min_us = 0, mean_us = 0, p50_us = 0, p99_us = 0, p999_us = 0, max_us = 0;
+};
+
+LatencySummary summarize(const CycleHistogram& h);
+
+struct RunReport {
+  std::uint64_t cycles = 0;
+  double period_us = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t heap_allocations_in_loop = 0;
+  std::size_t stack_size_bytes = 0;
+  std::size_t stack_high_water_bytes = 0;
+  std::size_t rt_state_bytes = 0;
+  LatencySummary compute;
+  LatencySummary wake_latency;
+  std::array<LatencySummary, kStageCount> stages{};
+  std::string final_state;
+  std::string stop_reason;  // empty: never stopped
+  std::vector<SupervisorTransition> transitions;
+  std::uint64_t telemetry_hash = 0;
+  std::uint64_t telemetry_dropped = 0;
+  double sim_time_s = 0;
+  double wall_time_s = 0;
+  double realtime_factor = 0;  // simulated seconds per wall-clock second
+};
+
+// Fills everything the loop itself knows; the caller adds memory, hash and timing figures.
+RunReport collect_report(const ControlLoop& loop, const Config& config);
+
+// Writes the report's fields into an open JSON object (callers add their own fields around).
+void write_fields(JsonWriter& json, const RunReport& r);
+void write_latency(JsonWriter& json, const char* key, const LatencySummary& s);
+// A short human-readable summary.
+void print_summary(std::FILE* out, const RunReport& r);
+
+}  // namespace aca::report

@@ -1,0 +1,53 @@
+#include "platform/report/telemetry_csv.hpp"
+
+#include "firmware/control/supervisor.hpp"
+
+namespace aca::report {
+
+bool TelemetryCsvWriter::open(const std::string& path) {
+  close();
+  file_ = std::fopen(path.c_str(), "w");
+  if (file_ == nullptr) return false;
+  std::setvbuf(file_, file_buffer_, _IOFBF, sizeof file_buffer_);
+  std::fputs("cycle,t_s,state,action,rule,skeleton_seq,human_tracked", file_);
+  for (int j = 1; j <= kArmJoints; ++j) std::fprintf(file_, ",q%d_cmd_rad", j);
+  for (int j = 1; j <= kArmJoints; ++j) std::fprintf(file_, ",q%d_meas_rad", j);
+  std::fputs(",ee_x_m,ee_y_m,ee_z_m,human_x_m,human_y_m,human_z_m,min_separation_m,"
+             "approach_speed_mps",
+             file_);
+  for (const char* stage : kStageName) std::fprintf(file_, ",%s_us", stage);
+  std::fputs(",compute_us\n", file_);
+  return true;
+}
+
+void TelemetryCsvWriter::write(const TelemetryRecord& r) {
+  if (file_ == nullptr) return;
+  int n = std::snprintf(line_, sizeof line_, "%llu,%.6f,%s,%u,%u,%u,%u",
+                        static_cast<unsigned long long>(r.cycle), to_seconds(r.time_ns),
+                        to_string(static_cast<SupervisorState>(r.state)), r.action, r.rule,
+                        r.skeleton_seq, r.human_tracked);
+  auto append = [&](const char* format, double v) {
+    if (n > 0 && n < static_cast<int>(sizeof line_)) {
+      n += std::snprintf(line_ + n, sizeof line_ - static_cast<std::size_t>(n), format, v);
+    }
+  };
+  for (double q : r.q_cmd_rad) append(",%.6f", q);
+  for (double q : r.q_meas_rad) append(",%.6f", q);
+  for (double p : r.ee_base_m) append(",%.5f", p);
+  for (double p : r.human_nearest_base_m) append(",%.5f", p);
+  append(",%.5f", r.min_separation_m);
+  append(",%.4f", r.approach_speed_mps);
+  for (std::uint32_t ns : r.stage_ns) append(",%.3f", ns * 1e-3);
+  append(",%.3f", r.compute_ns * 1e-3);
+  if (n > 0 && n < static_cast<int>(sizeof line_) - 1) {
+    line_[n++] = '\n';
+    std::fwrite(line_, 1, static_cast<std::size_t>(n), file_);
+  }
+}
+
+void TelemetryCsvWriter::close() {
+  if (file_ != nullptr) std::fclose(file_);
+  file_ = nullptr;
+}
+
+}  // namespace aca::report

@@ -1,0 +1,99 @@
+#include "platform/sim/sim_runner.hpp"
+
+#include "firmware/common/rt_state.hpp"
+#include "hal/posix/monotonic_clock.hpp"
+#include "platform/memory/alloc_counter.hpp"
+#include "platform/memory/painted_stack.hpp"
+#include "platform/report/telemetry_csv.hpp"
+#include "platform/sim/sim_world.hpp"
+#include "platform/sim/virtual_clock.hpp"
+
+namespace aca::sim {
+namespace {
+
+// The firmware's big state and the simulated cell: static, one per process, like on the box.
+ACA_RT_STATE ControlStorage g_storage;
+
+struct SimContext {
+  const Config* config = nullptr;
+  const Scenario* scenario = nullptr;
+  report::TelemetryCsvWriter* csv = nullptr;
+  VirtualClock clock;
+  hal::MonotonicClock stopwatch;
+  SimWorld world;
+  ControlLoop loop;
+  std::uint64_t hash = kHashSeed;
+  std::uint64_t allocations = 0;
+  TimeNs wall_ns = 0;
+};
+
+void drain_telemetry(SimContext& c) {
+  TelemetryRecord r;
+  while (c.loop.telemetry().pop(r)) {
+    c.hash = hash_decided(r, c.hash);
+    if (c.csv != nullptr) c.csv->write(r);
+  }
+}
+
+// The control thread: boot, then one cycle per period of virtual time.
+void control_thread(void* arg) {
+  auto& c = *static_cast<SimContext*>(arg);
+  c.world.boot(*c.config, *c.scenario);
+  ControlIo io;
+  io.clock = &c.clock;
+  io.stopwatch = &c.stopwatch;
+  io.can = &c.world.can_port();
+  io.skeleton = &c.world.skeleton_sensor();
+  c.loop.boot(*c.config, io, g_storage);
+  c.loop.command(SupervisorEvent::kStart);
+
+  const TimeNs period = c.config->loop.period_ns;
+  const auto cycles = static_cast<std::uint64_t>(from_seconds(c.scenario->duration_s) / period);
+  const std::uint64_t before = memory::counted_allocations();
+  const TimeNs wall_start = c.stopwatch.ticks_ns();
+  memory::arm_allocation_counter();
+  for (std::uint64_t k = 0; k < cycles; ++k) {
+    const TimeNs intended = static_cast<TimeNs>(k) * period;
+    c.clock.sleep_until(intended);
+    c.world.step_to(intended);
+    if (k + 1 == cycles) c.loop.command(SupervisorEvent::kStop);
+    c.loop.run_cycle(intended);
+    drain_telemetry(c);
+  }
+  memory::disarm_allocation_counter();
+  c.wall_ns = c.stopwatch.ticks_ns() - wall_start;
+  c.allocations = memory::counted_allocations() - before;
+}
+
+}  // namespace
+
+SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOutputs& outputs) {
+  SimRun run;
+  report::TelemetryCsvWriter csv;
+  if (!outputs.telemetry_csv.empty() && !csv.open(outputs.telemetry_csv)) {
+    run.error = outputs.telemetry_csv + ": cannot write the telemetry file";
+    return run;
+  }
+  static SimContext context;  // big (the cell); static like the rest of the real-time state
+  context = SimContext{};
+  context.config = &config;
+  context.scenario = &scenario;
+  context.csv = csv.is_open() ? &csv : nullptr;
+  memory::PaintedStack stack(config.rt.stack_bytes);
+  if (!stack.run(control_thread, &context, run.error)) return run;
+
+  run.report = report::collect_report(context.loop, config);
+  run.report.heap_allocations_in_loop = context.allocations;
+  const memory::StackReport s = stack.report();
+  run.report.stack_size_bytes = s.size_bytes;
+  run.report.stack_high_water_bytes = s.high_water_bytes;
+  run.report.telemetry_hash = context.hash;
+  run.report.sim_time_s = to_seconds(static_cast<TimeNs>(run.report.cycles) * config.loop.period_ns);
+  run.report.wall_time_s = to_seconds(context.wall_ns);
+  run.report.realtime_factor =
+      context.wall_ns > 0 ? run.report.sim_time_s / run.report.wall_time_s : 0.0;
+  run.ok = true;
+  return run;
+}
+
+}  // namespace aca::sim

@@ -1,0 +1,25 @@
+#pragma once
+// Runs a scenario in the simulated cell: the firmware's control loop on virtual time, in lockstep
+// with the cell, on a painted control-thread stack, with the allocation counter armed for the
+// whole loop. Returns the run's report.
+#include <string>
+
+#include "firmware/control/config.hpp"
+#include "platform/report/run_report.hpp"
+#include "platform/sim/scenario.hpp"
+
+namespace aca::sim {
+
+struct SimOutputs {
+  std::string telemetry_csv;  // empty: none
+};
+
+struct SimRun {
+  bool ok = false;
+  std::string error;
+  report::RunReport report;
+};
+
+SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOutputs& outputs);
+
+}  // namespace aca::sim

@@ -1,0 +1,30 @@
+#pragma once
+// The simulated cell: everything outside the controller (humans, drives, cameras), advanced in
+// lockstep with the loop and driven by the scenario (including its faults). Ground truth stays
+// here; the controller sees the world only through its hal devices.
+#include "firmware/control/config.hpp"
+#include "platform/sim/null_can_port.hpp"
+#include "platform/sim/scenario.hpp"
+#include "platform/sim/sim_skeleton_sensor.hpp"
+
+namespace aca::sim {
+
+class SimWorld {
+ public:
+  void boot(const Config& config, const Scenario& scenario);
+  // Advances the cell to time t (before the control cycle of time t reads its inputs).
+  void step_to(TimeNs t);
+
+  hal::SkeletonSensor& skeleton_sensor() { return skeleton_; }
+  hal::CanPort& can_port() { return can_; }
+
+ private:
+  void apply_faults(TimeNs t);
+
+  const Config* config_ = nullptr;
+  const Scenario* scenario_ = nullptr;
+  SimSkeletonSensor skeleton_;
+  NullCanPort can_;
+};
+
+}  // namespace aca::sim
