@@ -1,0 +1,48 @@
+#pragma once
+// Euler angles -> quaternion -> direction cosine matrix, the paper's eq. 17-19 (Diebel 2006).
+// theta = [phi, Gamma, psi] = roll about x0, pitch about y0, yaw about z0; eq. 17 is the
+// quaternion of R = Rz(psi) Ry(Gamma) Rx(phi). Eq. 19 as printed has a typo in its (3,3) entry
+// (q0^2 - q1^2 - q2^2 - q3^2); the unit-quaternion matrix has q0^2 - q1^2 - q2^2 + q3^2, used here
+// (a test checks the result against Eigen's AngleAxis composition).
+#include <Eigen/Core>
+#include <cmath>
+
+namespace aca::tracking {
+
+// Sines and cosines of the half angles phi/2, Gamma/2, psi/2.
+struct HalfAngles {
+  double s[3];
+  double c[3];
+};
+
+inline HalfAngles half_angles(const Eigen::Vector3d& theta) {
+  HalfAngles h;
+  for (int k = 0; k < 3; ++k) {
+    h.s[k] = std::sin(0.5 * theta(k));
+    h.c[k] = std::cos(0.5 * theta(k));
+  }
+  return h;
+}
+
+// Eq. 17.
+inline Eigen::Vector4d quaternion_from_half_angles(const HalfAngles& h) {
+  const double sf = h.s[0], cf = h.c[0], sg = h.s[1], cg = h.c[1], sp = h.s[2], cp = h.c[2];
+  return {cf * cg * cp + sf * sg * sp, sf * cg * cp - cf * sg * sp, cf * sg * cp + sf * cg * sp,
+          cf * cg * sp - sf * sg * cp};
+}
+
+// Eq. 19 (with the corrected (3,3) entry). q = [q0 (scalar), q1, q2, q3], unit norm (eq. 18).
+inline Eigen::Matrix3d dcm_from_quaternion(const Eigen::Vector4d& q) {
+  const double q0 = q(0), q1 = q(1), q2 = q(2), q3 = q(3);
+  Eigen::Matrix3d r;
+  r << q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3, 2 * (q1 * q2 - q0 * q3), 2 * (q0 * q2 + q1 * q3),
+      2 * (q1 * q2 + q0 * q3), q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3, 2 * (q2 * q3 - q0 * q1),
+      2 * (q1 * q3 - q0 * q2), 2 * (q0 * q1 + q2 * q3), q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3;
+  return r;
+}
+
+inline Eigen::Matrix3d rotation_from_euler(const Eigen::Vector3d& theta) {
+  return dcm_from_quaternion(quaternion_from_half_angles(half_angles(theta)));
+}
+
+}  // namespace aca::tracking

@@ -1,0 +1,57 @@
+#pragma once
+// The control loop's view of the human: the paper's 15-joint UKF tracker with outputs in the robot
+// base frame.
+//
+//   static HumanTracker tracker ;  // ACA_RT_STATE, ~0.5 MB: never on the stack
+//   tracker.configure(config.tracking, base_from_kinect(config.camera.mount));   // boot
+//   every cycle:  if (new measurement) tracker.update(measurement);
+//                 const HumanEstimate& h = tracker.predict_to(now);
+#include <Eigen/Geometry>
+#include <array>
+
+#include "firmware/common/skeleton.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/tracking/body_model.hpp"
+#include "firmware/tracking/joint_tracker.hpp"
+#include "firmware/tracking/tracking_config.hpp"
+
+namespace aca {
+
+struct HumanEstimate {
+  bool tracked = false;            // false: no person, or lost; the other fields are stale
+  TimeNs time_ns = 0;              // time the estimate refers to
+  TimeNs measurement_time_ns = 0;  // capture time of the last fused measurement
+  std::array<Eigen::Vector3d, kJointCount> joint_base_m{};
+  std::array<Eigen::Vector3d, kJointCount> velocity_base_mps{};
+  std::array<Eigen::Matrix3d, kJointCount> joint_cov_base_m2{};
+  std::array<Eigen::Matrix3d, kJointCount> velocity_cov_base_m2ps2{};
+  std::array<BodyCylinder, kBoneCount> cylinders{};
+};
+
+using SkeletonTracker15 = tracking::JointTracker<tracking::Skeleton15Tree>;
+
+class HumanTracker {
+ public:
+  void configure(const TrackingConfig& config, const Eigen::Isometry3d& base_from_kinect);
+  // Fuses a new measurement (joints with visible == false or confidence < min_confidence are
+  // left out). Runs one UKF predict + update.
+  void update(const SkeletonMeasurement& m);
+  // Estimate at time t (at most max_predict_ahead_s past the last measurement); cheap: no
+  // filter step, one mean extrapolation.
+  const HumanEstimate& predict_to(TimeNs t);
+  const HumanEstimate& estimate() const { return estimate_; }
+  const SkeletonTracker15& tracker() const { return tracker_; }
+
+  // Same selection of usable joints as update(), exposed for tools.
+  static tracking::JointObservation<kJointCount> observation(const SkeletonMeasurement& m,
+                                                             double min_confidence);
+
+ private:
+  SkeletonTracker15 tracker_;
+  tracking::JointPrediction<kJointCount> prediction_;
+  HumanEstimate estimate_;
+  Eigen::Isometry3d base_from_kinect_;
+  double min_confidence_;
+};
+
+}  // namespace aca

@@ -1,0 +1,350 @@
+#pragma once
+// Robust skeleton tracking around the UKF, in the Kinect frame, for any joint tree:
+// initialisation, NaN/Inf rejection, per-joint Mahalanobis gating, joint re-acquisition,
+// lost/found, divergence detection, and predictions between frames.
+//
+// Timing (docs/tracking.md): the filter's posterior lives at the capture time of the last
+// measurement; update() predicts it to the new capture time (dt = difference of capture times, so
+// late and dropped frames need nothing special; gaps are bridged in steps <= max_step_s), and
+// predict_to() only extrapolates the posterior's mean, never changing the filter, so a
+// measurement that arrives after a few control cycles is still fused at its own time.
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+#include "firmware/common/time.hpp"
+#include "firmware/tracking/skeleton_model.hpp"
+#include "firmware/tracking/tracking_config.hpp"
+#include "firmware/tracking/ukf.hpp"
+
+namespace aca::tracking {
+
+template <int J>
+struct JointObservation {
+  TimeNs time_ns = 0;
+  bool person_detected = false;
+  std::array<Eigen::Vector3d, J> position_m{};  // Kinect frame
+  std::array<bool, J> usable{};                 // visible and confident enough
+};
+
+template <int J>
+struct JointPrediction {
+  bool tracked = false;
+  TimeNs time_ns = 0;
+  std::array<Eigen::Vector3d, J> position_m{};
+  std::array<Eigen::Vector3d, J> velocity_mps{};
+  std::array<Eigen::Matrix3d, J> position_cov_m2{};
+  std::array<Eigen::Matrix3d, J> velocity_cov_m2ps2{};
+};
+
+struct TrackerCounters {
+  std::uint32_t updates = 0;
+  std::uint32_t nonfinite_inputs = 0;  // joints rejected for NaN/Inf coordinates
+  std::uint32_t stale_inputs = 0;      // measurements older than the posterior
+  std::uint32_t gated_joints = 0;      // joints rejected by the Mahalanobis gate
+  std::uint32_t joint_reinits = 0;     // joints re-acquired after repeated rejection
+  std::uint32_t inits = 0;             // (re)initialisations from a measurement
+  std::uint32_t lost = 0;              // person declared lost
+  std::uint32_t divergences = 0;       // divergence detector fired
+  std::uint32_t nonfinite_states = 0;  // filter produced NaN/Inf (state reset)
+  std::uint32_t update_failures = 0;   // innovation covariance not SPD (update skipped)
+};
+
+template <typename Tree>
+class JointTracker {
+ public:
+  using Model = SkeletonModel<Tree>;
+  using Filter = Ukf<Model>;
+  static constexpr int J = Tree::kJoints;
+  static constexpr int N = Model::kStateSize;
+  static constexpr int M = Model::kMeasSize;
+  using State = typename Filter::State;
+  using Cov = typename Filter::Cov;
+
+  void configure(const TrackingConfig& config) {
+    cfg_ = config;
+    ukf_.set_params(cfg_.ukf, cfg_.spd_jitter);
+    initialized_ = false;
+    counters_ = TrackerCounters{};
+  }
+
+  bool tracked() const { return initialized_; }
+  TimeNs posterior_time() const { return t_post_; }
+  const Filter& filter() const { return ukf_; }
+  Filter& filter() { return ukf_; }
+  const TrackerCounters& counters() const { return counters_; }
+  const UkfCounters& ukf_counters() const { return ukf_.counters(); }
+
+  void update(const JointObservation<J>& obs_in) {
+    obs_ = obs_in;
+    reject_nonfinite(obs_);
+    const int usable = count_usable(obs_);
+    if (initialized_ && obs_.time_ns < t_post_) {
+      ++counters_.stale_inputs;
+      return;
+    }
+    if (!obs_.person_detected || usable == 0) {
+      if (initialized_ && to_seconds(obs_.time_ns - last_seen_) > cfg_.lost_timeout_s) lose();
+      return;
+    }
+    if (!initialized_ || to_seconds(obs_.time_ns - last_seen_) > cfg_.lost_timeout_s) {
+      initialize(obs_);
+      return;
+    }
+    predict_posterior(to_seconds(obs_.time_ns - t_post_));
+    t_post_ = obs_.time_ns;
+    fill_measurement(obs_);
+    gate(obs_);
+    const double nis = ukf_.update_linear(z_, r_, mask_);
+    ++counters_.updates;
+    last_seen_ = obs_.time_ns;
+    if (nis < 0.0) ++counters_.update_failures;
+    check_health(nis);
+  }
+
+  // Extrapolates the posterior to time t (clamped to [posterior, posterior + max ahead]).
+  void predict_to(TimeNs t, JointPrediction<J>& out) const {
+    out.time_ns = t;
+    out.tracked = initialized_ && to_seconds(t - last_seen_) <= cfg_.lost_timeout_s;
+    if (!initialized_) return;
+    const double tau = std::clamp(to_seconds(t - t_post_), 0.0, cfg_.max_predict_ahead_s);
+    const State& x = ukf_.x();
+    const Cov& p = ukf_.p();
+    propagate_steps(x, tau, pred_);
+    constexpr double kH = 1e-3;  // velocity by central difference of the model itself
+    propagate_steps(x, tau + kH, pred_hi_);
+    propagate_steps(x, std::max(tau - kH, 0.0), pred_lo_);
+    const double span = tau + kH - std::max(tau - kH, 0.0);
+    for (int i = 0; i < J; ++i) {
+      const int row = Model::pos_row(i);
+      out.position_m[static_cast<std::size_t>(i)] = pred_.template segment<3>(row);
+      out.velocity_mps[static_cast<std::size_t>(i)] =
+          (pred_hi_.template segment<3>(row) - pred_lo_.template segment<3>(row)) / span;
+    }
+    // Linearised covariances: v_i = v1 + sum over the bones b_a on the path root -> i of
+    // theta_a x b_a; cross-correlations between the terms are neglected.
+    for (int i = 0; i < J; ++i) {
+      Eigen::Matrix3d vel_cov = p.template block<3, 3>(3, 3);
+      for (int a = i; a > 0; a = Model::parent(a)) {
+        const Eigen::Vector3d bone = x.template segment<3>(Model::pos_row(a)) -
+                                     x.template segment<3>(Model::pos_row(Model::parent(a)));
+        const Eigen::Matrix3d skew = cross_matrix(bone);
+        vel_cov += skew * p.template block<3, 3>(Model::rate_row(a), Model::rate_row(a)) *
+                   skew.transpose();
+      }
+      const int row = Model::pos_row(i);
+      const double q = i == 0 ? cfg_.q_root_pos_m2ps : cfg_.q_joint_pos_m2ps;
+      out.velocity_cov_m2ps2[static_cast<std::size_t>(i)] = vel_cov;
+      out.position_cov_m2[static_cast<std::size_t>(i)] = p.template block<3, 3>(row, row) +
+                                                         tau * tau * vel_cov +
+                                                         tau * q * Eigen::Matrix3d::Identity();
+    }
+  }
+
+  // The mean motion of eq. 15/20 over tau, in steps of at most max_step_s (shared by the filter's
+  // gap bridging and the predictions, so both extrapolate identically).
+  void propagate_steps(const State& x, double tau, State& y) const {
+    const int steps = std::max(1, static_cast<int>(std::ceil(tau / cfg_.max_step_s - 1e-9)));
+    const double dt = tau / steps;
+    y = x;
+    for (int s = 0; s < steps; ++s) {
+      step_tmp_ = y;
+      Model::propagate(step_tmp_, dt, y);
+    }
+  }
+
+ private:
+  static Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
+    Eigen::Matrix3d m;
+    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    return m;
+  }
+
+  void reject_nonfinite(JointObservation<J>& obs) {
+    for (int i = 0; i < J; ++i) {
+      auto& use = obs.usable[static_cast<std::size_t>(i)];
+      if (use && !obs.position_m[static_cast<std::size_t>(i)].allFinite()) {
+        use = false;
+        ++counters_.nonfinite_inputs;
+      }
+    }
+  }
+
+  static int count_usable(const JointObservation<J>& obs) {
+    return static_cast<int>(std::count(obs.usable.begin(), obs.usable.end(), true));
+  }
+
+  void lose() {
+    initialized_ = false;
+    ++counters_.lost;
+  }
+
+  void initialize(const JointObservation<J>& obs) {
+    State x = State::Zero();
+    State var;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (int i = 0; i < J; ++i) {
+      if (!obs.usable[static_cast<std::size_t>(i)]) continue;
+      centroid += obs.position_m[static_cast<std::size_t>(i)];
+      ++n;
+    }
+    centroid /= n;
+    for (int i = 0; i < J; ++i) {
+      const bool seen = obs.usable[static_cast<std::size_t>(i)];
+      const Eigen::Vector3d fallback =
+          i == 0 ? centroid
+                 : Eigen::Vector3d(x.template segment<3>(Model::pos_row(Model::parent(i))));
+      x.template segment<3>(Model::pos_row(i)) =
+          seen ? obs.position_m[static_cast<std::size_t>(i)] : fallback;
+      const double sd = seen ? cfg_.init_pos_sd_m : cfg_.init_unseen_pos_sd_m;
+      var.template segment<3>(Model::pos_row(i)).setConstant(sd * sd);
+      const double rate_sd = i == 0 ? cfg_.init_vel_sd_mps : cfg_.init_rate_sd_radps;
+      var.template segment<3>(Model::rate_row(i)).setConstant(rate_sd * rate_sd);
+    }
+    cov_tmp_ = var.asDiagonal();
+    ukf_.reset(x, cov_tmp_);
+    t_post_ = obs.time_ns;
+    last_seen_ = obs.time_ns;
+    initialized_ = true;
+    divergence_run_ = 0;
+    gate_run_.fill(0);
+    ++counters_.inits;
+  }
+
+  // Saturating process noise: Q_k = spectral density * dt, but no diagonal grows past the
+  // initial uncertainty (an occluded joint's rate cannot become arbitrarily wild).
+  void build_q(double dt) {
+    cov_tmp_.setZero();
+    const Cov& p = ukf_.p();
+    for (int i = 0; i < J; ++i) {
+      const double pos_q = i == 0 ? cfg_.q_root_pos_m2ps : cfg_.q_joint_pos_m2ps;
+      const double pos_sd = cfg_.init_unseen_pos_sd_m;
+      const double rate_q = i == 0 ? cfg_.q_root_vel_m2ps3 : cfg_.q_joint_rate_rad2ps3;
+      const double rate_sd = i == 0 ? cfg_.init_vel_sd_mps : cfg_.init_rate_sd_radps;
+      for (int c = 0; c < 3; ++c) {
+        const int pr = Model::pos_row(i) + c, rr = Model::rate_row(i) + c;
+        cov_tmp_(pr, pr) = std::clamp(pos_sd * pos_sd - p(pr, pr), 0.0, pos_q * dt);
+        cov_tmp_(rr, rr) = std::clamp(rate_sd * rate_sd - p(rr, rr), 0.0, rate_q * dt);
+      }
+    }
+  }
+
+  void predict_posterior(double gap_s) {
+    if (gap_s <= 0.0) return;
+    const int steps = std::max(1, static_cast<int>(std::ceil(gap_s / cfg_.max_step_s - 1e-9)));
+    const double dt = gap_s / steps;
+    for (int s = 0; s < steps; ++s) {
+      ukf_.model().set_dt(dt);
+      build_q(dt);
+      ukf_.predict(cov_tmp_);
+    }
+  }
+
+  void fill_measurement(const JointObservation<J>& obs) {
+    r_.setZero();
+    for (int i = 0; i < J; ++i) {
+      const Eigen::Vector3d& p = obs.position_m[static_cast<std::size_t>(i)];
+      const bool use = obs.usable[static_cast<std::size_t>(i)];
+      const double base = cfg_.meas_sd_m * cfg_.meas_sd_m;
+      double depth_var = 0.0;
+      if (cfg_.depth_noise_model && use) {
+        const double zr = p.z() - 0.4;
+        const double sd = 1.2e-3 + 1.9e-3 * zr * zr;
+        depth_var = sd * sd;
+      }
+      for (int c = 0; c < 3; ++c) {
+        const int k = 3 * i + c;
+        z_(k) = use ? p(c) : 0.0;
+        r_(k, k) = base + (c == 2 ? depth_var : 0.0);
+        mask_[static_cast<std::size_t>(k)] = use;
+      }
+    }
+  }
+
+  // Per-joint Mahalanobis test of the innovation against its 3x3 covariance.
+  void gate(const JointObservation<J>& obs) {
+    const State& x = ukf_.x();
+    const Cov& p = ukf_.p();
+    for (int i = 0; i < J; ++i) {
+      if (!obs.usable[static_cast<std::size_t>(i)]) continue;
+      const int row = Model::pos_row(i);
+      const Eigen::Vector3d innov = z_.template segment<3>(3 * i) - x.template segment<3>(row);
+      const Eigen::Matrix3d s =
+          p.template block<3, 3>(row, row) + r_.template block<3, 3>(3 * i, 3 * i);
+      const Eigen::LLT<Eigen::Matrix3d> llt(s);
+      const double d2 = llt.info() == Eigen::Success ? innov.dot(llt.solve(innov)) : 0.0;
+      auto& run = gate_run_[static_cast<std::size_t>(i)];
+      if (d2 <= cfg_.gate_chi2) {
+        run = 0;
+        continue;
+      }
+      ++counters_.gated_joints;
+      for (int c = 0; c < 3; ++c) mask_[static_cast<std::size_t>(3 * i + c)] = false;
+      if (++run >= cfg_.gate_reacquire_frames) {
+        reinit_joint(i, obs.position_m[static_cast<std::size_t>(i)]);
+        run = 0;
+      }
+    }
+  }
+
+  // The joint really moved (or was mis-associated for long): restart its block from the
+  // measurement, uncorrelated with the rest, which keeps P SPD.
+  void reinit_joint(int i, const Eigen::Vector3d& position) {
+    State& x = ukf_.x();
+    Cov& p = ukf_.p();
+    const int row = Model::pos_row(i);
+    x.template segment<3>(row) = position;
+    x.template segment<3>(Model::rate_row(i)).setZero();
+    p.template middleRows<6>(row).setZero();
+    p.template middleCols<6>(row).setZero();
+    const double rate_sd = i == 0 ? cfg_.init_vel_sd_mps : cfg_.init_rate_sd_radps;
+    for (int c = 0; c < 3; ++c) {
+      p(row + c, row + c) = cfg_.init_pos_sd_m * cfg_.init_pos_sd_m;
+      p(row + 3 + c, row + 3 + c) = rate_sd * rate_sd;
+    }
+    ++counters_.joint_reinits;
+  }
+
+  void check_health(double nis) {
+    const State& x = ukf_.x();
+    const Cov& p = ukf_.p();
+    if (!x.allFinite() || !p.allFinite()) {
+      ++counters_.nonfinite_states;
+      initialize(obs_);
+      return;
+    }
+    int used = 0;
+    for (bool m : mask_) used += m ? 1 : 0;
+    const double mean_nis = used > 0 ? nis / used : 0.0;
+    divergence_run_ = mean_nis > cfg_.divergence_nis ? divergence_run_ + 1 : 0;
+    double max_pos_var = 0.0;
+    for (int i = 0; i < J; ++i)
+      max_pos_var = std::max(
+          max_pos_var, p.template block<3, 3>(Model::pos_row(i), Model::pos_row(i)).trace() / 3);
+    if (divergence_run_ >= cfg_.divergence_frames ||
+        max_pos_var > cfg_.max_pos_sd_m * cfg_.max_pos_sd_m) {
+      ++counters_.divergences;
+      initialize(obs_);
+    }
+  }
+
+  Filter ukf_;
+  TrackingConfig cfg_;
+  JointObservation<J> obs_;
+  typename Filter::Meas z_;
+  typename Filter::MeasCov r_;
+  typename Filter::MeasMask mask_;
+  Cov cov_tmp_;
+  mutable State pred_, pred_hi_, pred_lo_, step_tmp_;
+  std::array<int, J> gate_run_;
+  TrackerCounters counters_;
+  TimeNs t_post_;
+  TimeNs last_seen_;
+  int divergence_run_;
+  bool initialized_;
+};
+
+}  // namespace aca::tracking

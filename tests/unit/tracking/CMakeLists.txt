@@ -1,0 +1,1 @@
+aca_test_suite(tracking LIBS firmware_tracking aca_reference)
