@@ -1,0 +1,210 @@
+#include "platform/sim/kinect/kinect_renderer.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+
+#include "firmware/perception/kinect_disparity.hpp"
+#include "platform/sim/kinect/ray_cast.hpp"
+
+namespace aca::sim {
+
+namespace {
+
+constexpr double kNearClipM = 0.05;  // nearer parts of a primitive are not drawn at all
+static_assert(kMiss == KinectRenderer::kNoSurfaceM);
+
+// Nearest positive hit of a ray (origin, dir) with a plane or an axis-aligned box, or kMiss.
+double hit_plane(const Plane& plane, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
+  const double denom = plane.normal_base.dot(dir);
+  if (std::fabs(denom) < 1e-12) return kMiss;
+  const double t = plane.normal_base.dot(plane.point_base_m - origin) / denom;
+  return t > 0.0 ? t : kMiss;
+}
+
+double hit_box(const Box& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
+  double t_in = -1e30;
+  double t_out = 1e30;
+  for (int i = 0; i < 3; ++i) {
+    if (std::fabs(dir[i]) < 1e-12) {
+      if (origin[i] < box.min_base_m[i] || origin[i] > box.max_base_m[i]) return kMiss;
+      continue;
+    }
+    double t0 = (box.min_base_m[i] - origin[i]) / dir[i];
+    double t1 = (box.max_base_m[i] - origin[i]) / dir[i];
+    if (t0 > t1) std::swap(t0, t1);
+    t_in = std::max(t_in, t0);
+    t_out = std::min(t_out, t1);
+  }
+  return (t_in <= t_out && t_in > 0.0) ? t_in : kMiss;
+}
+
+bool is_jump(float za, float zb) {
+  return std::fabs(za - zb) >
+         KinectRenderer::kEdgeJumpM + KinectRenderer::kEdgeJumpRel * std::min(za, zb);
+}
+
+}  // namespace
+
+KinectRenderer::KinectRenderer(KinectResolution resolution, const KinectBackground& background,
+                               const Eigen::Isometry3d& base_from_kinect, std::uint64_t seed)
+    : k_(kinect_intrinsics(resolution)), background_(background), rng_(seed) {
+  for (int raw = 0; raw < static_cast<int>(raw_to_mm_lut_.size()); ++raw) {
+    const double mm = perception::raw_to_mm(static_cast<std::uint16_t>(raw));
+    raw_to_mm_lut_[raw] = static_cast<std::uint16_t>(std::min(std::lround(mm), 65535L));
+  }
+  for (int col = 0; col < k_.width; ++col) ray_x_[col] = static_cast<float>((col - k_.cx) / k_.fx);
+  for (int row = 0; row < k_.height; ++row) ray_y_[row] = static_cast<float>((row - k_.cy) / k_.fy);
+  set_pose(base_from_kinect);
+}
+
+void KinectRenderer::set_pose(const Eigen::Isometry3d& base_from_kinect) {
+  base_from_kinect_ = base_from_kinect;
+  kinect_from_base_ = base_from_kinect.inverse();
+  precompute_background();
+}
+
+void KinectRenderer::set_background(const KinectBackground& background) {
+  background_ = background;
+  precompute_background();
+}
+
+void KinectRenderer::precompute_background() {
+  const Eigen::Vector3d origin = base_from_kinect_.translation();
+  const Eigen::Matrix3d rotation = base_from_kinect_.linear();
+  for (int row = 0; row < k_.height; ++row) {
+    for (int col = 0; col < k_.width; ++col) {
+      const Eigen::Vector3d dir = rotation * Eigen::Vector3d(ray_x_[col], ray_y_[row], 1.0);
+      double t = kMiss;
+      for (int i = 0; i < background_.plane_count; ++i)
+        t = std::min(t, hit_plane(background_.planes[i], origin, dir));
+      for (int i = 0; i < background_.box_count; ++i)
+        t = std::min(t, hit_box(background_.boxes[i], origin, dir));
+      z_[row * k_.width + col] = static_cast<float>(t);  // dir has z = 1: t is the depth
+    }
+  }
+  std::fill(drop_.begin(), drop_.end(), std::uint8_t{0});
+  mark_edges(Rect{0, 0, k_.width, k_.height});
+  std::copy_n(z_.begin(), pixel_count(), background_z_.begin());
+  std::copy_n(drop_.begin(), pixel_count(), background_drop_.begin());
+}
+
+KinectRenderer::Rect KinectRenderer::screen_rect(const Eigen::Vector3d& a_kinect,
+                                                 const Eigen::Vector3d& b_kinect,
+                                                 double radius_m) const {
+  // The primitive lies in the box around its segment grown by the radius; the box's image lies
+  // in the hull of its projected corners, whose extremes are at the near or far z.
+  const Eigen::Vector3d lo = a_kinect.cwiseMin(b_kinect).array() - radius_m;
+  const Eigen::Vector3d hi = a_kinect.cwiseMax(b_kinect).array() + radius_m;
+  if (hi.z() < kNearClipM) return Rect{};
+  const double z_near = std::max(lo.z(), kNearClipM);
+  const double z_far = hi.z();
+  const double u_min = k_.fx * std::min(lo.x() / z_near, lo.x() / z_far) + k_.cx;
+  const double u_max = k_.fx * std::max(hi.x() / z_near, hi.x() / z_far) + k_.cx;
+  const double v_min = k_.fy * std::min(lo.y() / z_near, lo.y() / z_far) + k_.cy;
+  const double v_max = k_.fy * std::max(hi.y() / z_near, hi.y() / z_far) + k_.cy;
+  auto clamp_index = [](double v, int limit) {
+    return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(limit)));
+  };
+  return Rect{clamp_index(std::ceil(u_min), k_.width), clamp_index(std::ceil(v_min), k_.height),
+              clamp_index(std::floor(u_max) + 1.0, k_.width),
+              clamp_index(std::floor(v_max) + 1.0, k_.height)};
+}
+
+template <class Hit>
+KinectRenderer::Rect KinectRenderer::raster(const Eigen::Vector3d& a_base,
+                                            const Eigen::Vector3d& b_base, double radius_m,
+                                            const Hit& make_hit) {
+  const Eigen::Vector3d a_kinect = kinect_from_base_ * a_base;
+  const Eigen::Vector3d b_kinect = kinect_from_base_ * b_base;
+  const Rect rect = screen_rect(a_kinect, b_kinect, radius_m);
+  if (rect.empty()) return rect;
+  const auto hit = make_hit(a_kinect, b_kinect, radius_m);
+  for (int row = rect.row0; row < rect.row1; ++row) {
+    const float y = ray_y_[row];
+    float* z_row = &z_[row * k_.width];
+    std::uint8_t* drop_row = &drop_[row * k_.width];
+    for (int col = rect.col0; col < rect.col1; ++col) {
+      const float t = hit(ray_x_[col], y);
+      if (t < z_row[col]) {  // nearer surface: the background's edge mark no longer applies
+        z_row[col] = t;
+        drop_row[col] = 0;
+      }
+    }
+  }
+  return rect;
+}
+
+void KinectRenderer::draw(const Capsule& capsule) {
+  raster(capsule.a_base_m, capsule.b_base_m, capsule.radius_m,
+         [](const auto& a, const auto& b, double r) { return CapsuleRay(a, b, r); });
+}
+
+void KinectRenderer::draw(const Cylinder& cylinder) {
+  raster(cylinder.a_base_m, cylinder.b_base_m, cylinder.radius_m,
+         [](const auto& a, const auto& b, double r) { return CylinderRay(a, b, r); });
+}
+
+template <class Primitive>
+void KinectRenderer::mark_edges_around(const Primitive& p) {
+  const Rect rect =
+      screen_rect(kinect_from_base_ * p.a_base_m, kinect_from_base_ * p.b_base_m, p.radius_m);
+  if (!rect.empty()) mark_edges(rect);
+}
+
+void KinectRenderer::mark_edges(Rect rect) {
+  // A changed pixel can make an edge with its left or upper neighbour too: grow by one.
+  rect.col0 = std::max(rect.col0 - 1, 0);
+  rect.row0 = std::max(rect.row0 - 1, 0);
+  const int w = k_.width;
+  for (int row = rect.row0; row < rect.row1; ++row) {
+    const float* z = &z_[row * w];
+    std::uint8_t* drop = &drop_[row * w];
+    const bool has_below = row + 1 < k_.height;
+    for (int col = rect.col0; col < rect.col1; ++col) {
+      if (col + 1 < w && is_jump(z[col], z[col + 1])) drop[col] = drop[col + 1] = 1;
+      if (has_below && is_jump(z[col], z[col + w])) drop[col] = drop[col + w] = 1;
+    }
+  }
+}
+
+void KinectRenderer::apply_sensor_model(std::span<std::uint16_t> out_mm) {
+  // Per pixel: ideal disparity d0 = (C0 - 1/z) / 0.00307 and its noise sigma_z * |dd/dz|.
+  constexpr float kInvStep = static_cast<float>(-1.0 / perception::kDisparityC1);
+  constexpr float kC0 = static_cast<float>(perception::kDisparityC0);
+  constexpr float kMaxRaw = static_cast<float>(perception::kRawMaxValid);
+  const int n = pixel_count();
+  const float* z = z_.data();
+  const std::uint8_t* drop = drop_.data();
+  std::uint16_t* out = out_mm.data();
+  for (int i = 0; i < n; i += 4) {  // width is a multiple of 4: one 64-bit draw per 4 pixels
+    const std::uint64_t bits = rng_.next();
+    for (int j = 0; j < 4; ++j) {
+      const float zi = z[i + j];
+      const float inv_z = 1.0f / zi;
+      const float dz = zi - 0.4f;
+      const float sigma_z = 1.2e-3f + 1.9e-3f * dz * dz;
+      const float d0 = (kC0 - inv_z) * kInvStep;
+      const float d = d0 + sigma_z * inv_z * inv_z * kInvStep *
+                               normal_[static_cast<std::uint32_t>(bits >> (16 * j))];
+      const int raw = static_cast<int>(std::clamp(d + 0.5f, 0.0f, kMaxRaw));
+      const bool valid = zi >= kMinRangeM && zi <= kMaxRangeM && drop[i + j] == 0;
+      out[i + j] = valid ? raw_to_mm_lut_[raw] : std::uint16_t{0};
+    }
+  }
+}
+
+void KinectRenderer::render(const KinectScene& scene, std::span<std::uint16_t> out_mm) {
+  assert(static_cast<int>(out_mm.size()) >= pixel_count());
+  std::memcpy(z_.data(), background_z_.data(), sizeof(float) * pixel_count());
+  std::memcpy(drop_.data(), background_drop_.data(), pixel_count());
+  for (const Capsule& capsule : scene.capsules) draw(capsule);
+  for (const Cylinder& cylinder : scene.cylinders) draw(cylinder);
+  // Edges only once every primitive is in: a later one may cover an earlier one's silhouette.
+  for (const Capsule& capsule : scene.capsules) mark_edges_around(capsule);
+  for (const Cylinder& cylinder : scene.cylinders) mark_edges_around(cylinder);
+  apply_sensor_model(out_mm);
+}
+
+}  // namespace aca::sim

@@ -1,0 +1,1 @@
+aca_test_suite(kinect_sim LIBS aca_platform)
