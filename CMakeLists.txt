@@ -69,11 +69,13 @@ aca_firmware_module(tracking DEPS firmware_common)
 aca_firmware_module(perception DEPS firmware_common firmware_robot)
 aca_firmware_module(safety DEPS firmware_common firmware_robot firmware_tracking)
 aca_firmware_module(planning DEPS firmware_common firmware_robot firmware_safety)
-aca_firmware_module(control DEPS firmware_common firmware_robot firmware_drives firmware_tracking
-                    firmware_perception firmware_safety firmware_planning)
+aca_firmware_module(control DEPS firmware_common)
 
 # --- hal: real drivers (interfaces are header-only) --------------------------------------------
 file(GLOB_RECURSE HAL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/hal/*.cpp)
+if(ACA_DEV_EXCLUDE)
+  list(FILTER HAL_SOURCES EXCLUDE REGEX "${ACA_DEV_EXCLUDE}")
+endif()
 add_library(aca_hal STATIC ${HAL_SOURCES})
 target_compile_options(aca_hal PRIVATE ${ACA_WARNINGS})
 target_link_libraries(aca_hal PUBLIC firmware_common PkgConfig::FREENECT Threads::Threads)
@@ -81,9 +83,15 @@ target_link_libraries(aca_hal PUBLIC firmware_common PkgConfig::FREENECT Threads
 # --- platform: box, sim, config loading, memory guards ----------------------------------------
 file(GLOB_RECURSE PLATFORM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/platform/*.cpp)
 list(FILTER PLATFORM_SOURCES EXCLUDE REGEX "/platform/(app|memory)/")
+# Developer aid while several people edit the tree at once: leave matching sources out.
+set(ACA_DEV_EXCLUDE "" CACHE STRING "regex of platform/hal sources to leave out (development only)")
+if(ACA_DEV_EXCLUDE)
+  list(FILTER PLATFORM_SOURCES EXCLUDE REGEX "${ACA_DEV_EXCLUDE}")
+endif()
 add_library(aca_platform STATIC ${PLATFORM_SOURCES})
 target_compile_options(aca_platform PRIVATE ${ACA_WARNINGS})
-target_link_libraries(aca_platform PUBLIC firmware_control aca_hal Threads::Threads)
+target_link_libraries(aca_platform PUBLIC firmware_control firmware_robot firmware_drives
+                      firmware_tracking aca_hal Threads::Threads)
 
 # The allocation counter interposes malloc/new: an OBJECT library so that its definitions are
 # linked into every executable, never dropped by the archiver.

@@ -1,0 +1,1 @@
+aca_test_suite(config LIBS aca_platform)

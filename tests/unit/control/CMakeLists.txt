@@ -1,0 +1,1 @@
+aca_test_suite(control LIBS firmware_control aca_platform)

@@ -1,0 +1,1 @@
+aca_test_suite(memory LIBS aca_platform)

@@ -1,0 +1,62 @@
+#include "platform/sim/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "tests/support/bad_input_cases.hpp"
+#include "tests/support/paths.hpp"
+
+namespace aca {
+namespace {
+
+TEST(Scenario, PaperScenarioLoads) {
+  const auto s = sim::load_scenario(test::source_dir() + "/scenarios/paper.toml");
+  ASSERT_TRUE(s.ok) << s.error;
+  EXPECT_GT(s.scenario.duration_s, 0.0);
+}
+
+TEST(Scenario, RejectsEachMalformedExampleAtTheRightLine) {
+  const auto cases = test::bad_input_cases("bad_scenarios");
+  ASSERT_GE(cases.size(), 6u);
+  for (const auto& c : cases) {
+    const auto s = sim::load_scenario(c.path);
+    EXPECT_FALSE(s.ok) << c.path;
+    EXPECT_EQ(s.error.rfind(c.expected_prefix, 0), 0u)
+        << "got: " << s.error << "\nwant prefix: " << c.expected_prefix;
+    EXPECT_NE(s.error.find(c.expected_text), std::string::npos) << s.error;
+  }
+}
+
+TEST(SimCommand, BadScenarioExitsTwoWithOneLine) {
+  for (const auto& c : test::bad_input_cases("bad_scenarios")) {
+    std::string err;
+    EXPECT_EQ(test::run_command(test::aca_binary() + " sim --scenario " + c.path, &err), 2);
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
+}
+
+TEST(SimCommand, UnknownOptionExitsTwo) {
+  EXPECT_EQ(test::run_command(test::aca_binary() + " sim --scenario x.toml --frobnicate", nullptr),
+            2);
+}
+
+TEST(SimCommand, WritesTheReportFields) {
+  const std::string report = test::binary_dir() + "/sim_command_report.json";
+  ASSERT_EQ(test::run_command(test::aca_binary() + " sim --scenario " + test::source_dir() +
+                                  "/scenarios/paper.toml --report " + report,
+                              nullptr),
+            0);
+  std::ifstream in(report);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* field :
+       {"\"cycles\"", "\"overruns\"", "\"heap_allocations_in_loop\": 0", "\"stack_high_water_bytes\"",
+        "\"cycle_compute_us\"", "\"p50\"", "\"p99\"", "\"p999\"", "\"max\"", "\"final_state\"",
+        "\"stop_reason\"", "\"realtime_factor\""}) {
+    EXPECT_NE(json.find(field), std::string::npos) << field;
+  }
+}
+
+}  // namespace
+}  // namespace aca

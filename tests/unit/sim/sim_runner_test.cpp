@@ -1,0 +1,116 @@
+#include "platform/sim/sim_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "platform/config/config_loader.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/temp_file.hpp"
+
+namespace aca {
+namespace {
+
+Config sim_config() {
+  const auto loaded = config::load_config(test::source_dir() + "/config/sim.toml");
+  EXPECT_TRUE(loaded.config.has_value()) << loaded.error;
+  return *loaded.config;
+}
+
+sim::Scenario scenario_from(const std::string& name, const std::string& toml) {
+  const sim::ScenarioLoad s = sim::load_scenario(test::write_temp_file(name, toml));
+  EXPECT_TRUE(s.ok) << s.error;
+  return s.scenario;
+}
+
+TEST(SimRunner, SameSeedGivesIdenticalTelemetry) {
+  const Config config = sim_config();
+  const sim::Scenario scenario = test::source_dir().empty()
+                                     ? sim::Scenario{}
+                                     : sim::load_scenario(test::source_dir() + "/scenarios/paper.toml").scenario;
+  const sim::SimRun a = sim::run_scenario(config, scenario, {});
+  const sim::SimRun b = sim::run_scenario(config, scenario, {});
+  ASSERT_TRUE(a.ok && b.ok) << a.error << b.error;
+  EXPECT_EQ(a.report.telemetry_hash, b.report.telemetry_hash);
+  EXPECT_NE(a.report.telemetry_hash, kHashSeed);
+  EXPECT_EQ(a.report.cycles, static_cast<std::uint64_t>(scenario.duration_s / 0.004));
+}
+
+TEST(SimRunner, DifferentScenarioGivesDifferentTelemetry) {
+  const Config config = sim_config();
+  const auto quiet = scenario_from("quiet.toml", "duration_s = 4.0\n");
+  const auto dropout = scenario_from("dropout.toml",
+                                     "duration_s = 4.0\n[[fault]]\nkind = \"sensor_dropout\"\n"
+                                     "start_s = 1.0\n");
+  EXPECT_NE(sim::run_scenario(config, quiet, {}).report.telemetry_hash,
+            sim::run_scenario(config, dropout, {}).report.telemetry_hash);
+}
+
+TEST(SimRunner, RunsFarFasterThanRealTime) {
+  const Config config = sim_config();
+  const sim::SimRun run = sim::run_scenario(config, scenario_from("fast.toml", "duration_s = 60.0\n"), {});
+  ASSERT_TRUE(run.ok) << run.error;
+  EXPECT_EQ(run.report.cycles, 15000u);
+  EXPECT_LT(run.report.wall_time_s, 30.0);  // sanity bound only; the figure is in the report
+  EXPECT_GT(run.report.realtime_factor, 2.0);
+}
+
+TEST(SimRunner, NoHeapAllocationOverHundredThousandCycles) {
+  const Config config = sim_config();
+  const sim::SimRun run =
+      sim::run_scenario(config, scenario_from("long.toml", "duration_s = 400.0\n"), {});
+  ASSERT_TRUE(run.ok) << run.error;
+  EXPECT_GE(run.report.cycles, 100000u);
+  EXPECT_EQ(run.report.heap_allocations_in_loop, 0u);
+}
+
+TEST(SimRunner, MeasuresTheControlStackHighWaterMark) {
+  const Config config = sim_config();
+  const sim::SimRun run = sim::run_scenario(config, scenario_from("s.toml", "duration_s = 1.0\n"), {});
+  ASSERT_TRUE(run.ok);
+  EXPECT_EQ(run.report.stack_size_bytes, config.rt.stack_bytes);
+  EXPECT_GT(run.report.stack_high_water_bytes, 1000u);
+  EXPECT_LT(run.report.stack_high_water_bytes, run.report.stack_size_bytes);
+}
+
+TEST(SimRunner, SensorDropoutStopsTheArmAfterTheStallTimeout) {
+  Config config = sim_config();
+  const auto scenario = scenario_from(
+      "dropout.toml", "duration_s = 5.0\n[[fault]]\nkind = \"sensor_dropout\"\nstart_s = 2.0\n");
+  const sim::SimRun run = sim::run_scenario(config, scenario, {});
+  ASSERT_TRUE(run.ok);
+  EXPECT_EQ(run.report.final_state, "SAFE_STOP");
+  EXPECT_EQ(run.report.stop_reason, "camera_stalled");
+  ASSERT_GE(run.report.transitions.size(), 3u);
+  const SupervisorTransition& stop = run.report.transitions[2];
+  EXPECT_EQ(stop.reason, SupervisorEvent::kCameraStalled);
+  // Last frame before the dropout at ~1.967 s; stalled once more than 0.5 s passed without one.
+  EXPECT_NEAR(to_seconds(stop.time), 2.0 + config.camera.stall_timeout_s, 0.05);
+}
+
+TEST(SimRunner, NormalEndIsACommandedStop) {
+  const sim::SimRun run =
+      sim::run_scenario(sim_config(), scenario_from("end.toml", "duration_s = 2.0\n"), {});
+  EXPECT_EQ(run.report.final_state, "SAFE_STOP");
+  EXPECT_EQ(run.report.stop_reason, "stop_commanded");
+}
+
+TEST(SimRunner, WritesTelemetryCsvWithOneRowPerCycle) {
+  const std::string csv = test::write_temp_file("t.csv", "");
+  sim::SimOutputs out;
+  out.telemetry_csv = csv;
+  const sim::SimRun run =
+      sim::run_scenario(sim_config(), scenario_from("csv.toml", "duration_s = 1.0\n"), out);
+  ASSERT_TRUE(run.ok);
+  std::ifstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("cycle,t_s,state", 0), 0u);
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 250);
+}
+
+}  // namespace
+}  // namespace aca
