@@ -4,9 +4,9 @@ namespace aca {
 
 double cyclic_bus_load(const CanBusConfig& bus, TimeNs period_ns) {
   const double drives = static_cast<double>(bus.node_ids.size());
-  const double bits_per_cycle = can_frame_bits_worst_case(0) +
-                                drives * (can_frame_bits_worst_case(kRpdoBytes) +
-                                          can_frame_bits_worst_case(kTpdoBytes));
+  const double bits_per_cycle =
+      can_frame_bits_worst_case(0) +
+      drives * (can_frame_bits_worst_case(kRpdoBytes) + can_frame_bits_worst_case(kTpdoBytes));
   const double period_s = to_seconds(period_ns);
   const double heartbeat_bits_per_s =
       drives * can_frame_bits_worst_case(1) / bus.heartbeat_period_s;

@@ -1,6 +1,7 @@
 #pragma once
 // Configuration of the CAN bus and the six CiA 402 drives.
 // Owned by the drives module; filled in by platform/config/drive_config_reader.cpp.
+// The GRB3016's drive data are not public: the defaults below are assumptions (docs/drives.md).
 #include <array>
 #include <cstdint>
 
@@ -12,14 +13,30 @@ enum class CanBackend : std::uint8_t { kSim, kSocketCan };
 
 struct CanBusConfig {
   CanBackend backend = CanBackend::kSim;
-  std::array<char, 16> interface{'c', 'a', 'n', '0'};  // SocketCAN interface name
+  std::array<char, 16> interface { 'c', 'a', 'n', '0' };  // SocketCAN interface name
   std::uint32_t bitrate_bps = 1'000'000;
   std::array<std::uint8_t, kArmJoints> node_ids{1, 2, 3, 4, 5, 6};
-  double heartbeat_period_s = 0.1;  // drives' heartbeat producer time
+  double heartbeat_period_s = 0.1;  // drives' heartbeat producer time (written to 0x1017)
+};
+
+// Position units of one joint: q_rad = offset_rad + direction * 2 pi * counts /
+// (encoder_counts_per_rev * gear_ratio). The encoder sits on the motor, before the gear.
+struct JointDriveConfig {
+  double gear_ratio = 100.0;                     // motor revolutions per joint revolution
+  std::int32_t encoder_counts_per_rev = 131072;  // 17-bit absolute encoder
+  std::int8_t direction = 1;                     // +1 or -1: motor sense vs the D-H joint sense
+  double offset_rad = 0.0;                       // joint angle at encoder count 0
 };
 
 struct DriveConfig {
   CanBusConfig bus;
+  std::array<JointDriveConfig, kArmJoints> joints{};
+  double sdo_timeout_s = 0.05;               // one expedited SDO round trip
+  std::int32_t sdo_retries = 2;              // retries after an SDO timeout (lost frames)
+  double transition_timeout_s = 0.2;         // each CiA 402 state transition
+  double heartbeat_timeout_s = 0.25;         // heartbeat consumer time (> producer period)
+  double boot_timeout_s = 2.0;               // reset communication -> every drive operational (NMT)
+  double following_error_window_rad = 0.05;  // joint side, written to 0x6065 in counts
 };
 
 }  // namespace aca

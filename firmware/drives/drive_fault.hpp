@@ -1,0 +1,31 @@
+#pragma once
+// What the drive master reports as a fault, and when it saw it.
+#include <cstdint>
+
+#include "firmware/common/time.hpp"
+
+namespace aca {
+
+enum class DriveFaultKind : std::uint8_t {
+  kNone,
+  kDriveFault,         // statusword fault bit, or an EMCY that is not a warning
+  kFollowingError,     // EMCY 0x8611 or statusword bit 13 in CSP
+  kHeartbeatLost,      // heartbeat consumer timeout
+  kNodeRestarted,      // boot-up message from a drive that was configured
+  kBusOff,             // the CAN controller is bus-off, or the port refused a frame (-1)
+  kTxQueueFull,        // the port's tx queue overflowed (ENOBUFS): a cycle's frames were lost
+  kBootTimeout,        // no boot-up, or an SDO unanswered after every retry, or boot too slow
+  kBootFailed,         // SDO abort, or the drive is not a CiA 402 CSP drive
+  kTransitionTimeout,  // a CiA 402 transition did not happen within its timeout
+};
+
+const char* drive_fault_name(DriveFaultKind kind);
+
+struct DriveFault {
+  DriveFaultKind kind = DriveFaultKind::kNone;
+  int joint = -1;          // 0..5, or -1 for the bus
+  TimeNs detected_at = 0;  // the cycle time (now) of the cycle that saw the evidence
+  std::uint32_t code = 0;  // EMCY error code, SDO abort code or statusword, by kind
+};
+
+}  // namespace aca

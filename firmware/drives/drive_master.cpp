@@ -1,0 +1,373 @@
+#include "firmware/drives/drive_master.hpp"
+
+#include <cmath>
+
+#include "firmware/drives/canopen.hpp"
+
+namespace aca {
+
+namespace {
+
+using cia402::Goal;
+using cia402::State;
+
+// Bound on frames handled per receive(): a babbling node must not stall the cycle.
+constexpr int kMaxFramesPerCycle = 256;
+
+bool is_fault_state(State s) {
+  return s == State::kFault || s == State::kFaultReactionActive;
+}
+
+// EMCY codes that are communication warnings, not drive faults (CiA 301 table 21).
+bool is_warning(std::uint16_t code) {
+  return code == 0x8110 || code == 0x8120 || code == 0x8140;
+}
+
+}  // namespace
+
+DriveMaster::DriveMaster(const DriveConfig& config, hal::CanPort& port)
+    : config_(config),
+      port_(port),
+      sdo_timeout_(from_seconds(config.sdo_timeout_s)),
+      transition_timeout_(from_seconds(config.transition_timeout_s)),
+      heartbeat_timeout_(from_seconds(config.heartbeat_timeout_s)),
+      boot_timeout_(from_seconds(config.boot_timeout_s)) {
+  joint_of_node_.fill(-1);
+  const auto heartbeat_ms = static_cast<std::uint16_t>(config.bus.heartbeat_period_s * 1e3 + 0.5);
+  for (int j = 0; j < kArmJoints; ++j) {
+    Channel& c = channels_[static_cast<std::size_t>(j)];
+    c.node = config.bus.node_ids[static_cast<std::size_t>(j)];
+    c.units = JointUnits(config.joints[static_cast<std::size_t>(j)]);
+    const double window_counts =
+        config.following_error_window_rad * std::abs(c.units.counts_per_rad());
+    c.plan = canopen::make_boot_plan(c.node, heartbeat_ms,
+                                     static_cast<std::uint32_t>(window_counts + 0.5));
+    joint_of_node_[c.node & 0x7F] = static_cast<std::int8_t>(j);
+  }
+  tx_full_seen_ = port.status().tx_queue_full_count;
+}
+
+// --- receive -----------------------------------------------------------------------------------
+
+void DriveMaster::receive(TimeNs now) {
+  last_now_ = now;
+  for (JointFeedback& f : feedback_.joints) f.fresh = false;
+  hal::CanRxFrame rx;
+  for (int n = 0; n < kMaxFramesPerCycle && port_.receive(rx) == 1; ++n) dispatch(rx, now);
+  check_bus(now);
+  for (int j = 0; j < kArmJoints; ++j) {
+    advance_boot(j, now);
+    check_timeouts(j, now);
+  }
+  update_summary(now);
+}
+
+void DriveMaster::dispatch(const hal::CanRxFrame& rx, TimeNs now) {
+  ++feedback_.counters.rx_frames;
+  const canopen::CobId id = canopen::classify(rx.frame);
+  const int joint = id.node < joint_of_node_.size() ? joint_of_node_[id.node] : -1;
+  if (joint < 0 && id.function != canopen::Function::kUnknown) {
+    ++feedback_.counters.rx_unknown;
+    return;
+  }
+  switch (id.function) {
+    case canopen::Function::kTpdo1:
+      on_tpdo(joint, rx.frame, now);
+      return;
+    case canopen::Function::kHeartbeat:
+      on_heartbeat(joint, rx.frame, now);
+      return;
+    case canopen::Function::kEmcy:
+      on_emcy(joint, rx.frame, now);
+      return;
+    case canopen::Function::kSdoTx: {
+      canopen::SdoClient& sdo = channels_[static_cast<std::size_t>(joint)].sdo;
+      const std::uint32_t before = sdo.mismatched();
+      if (rx.frame.dlc != 8) {
+        ++feedback_.counters.rx_malformed;
+      } else {
+        sdo.on_response(rx.frame);
+        if (sdo.mismatched() != before) ++feedback_.counters.rx_malformed;
+      }
+      return;
+    }
+    default:
+      ++feedback_.counters.rx_unknown;
+      return;
+  }
+}
+
+void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
+  Channel& c = channels_[static_cast<std::size_t>(joint)];
+  JointFeedback& f = feedback_.joints[static_cast<std::size_t>(joint)];
+  canopen::Tpdo1 pdo;
+  if (!canopen::decode_tpdo1(frame, pdo) || f.phase != DrivePhase::kOperational) {
+    ++feedback_.counters.rx_malformed;
+    return;
+  }
+  // The TPDO answers the last SYNC we sent: that is its sampling instant.
+  const TimeNs t = last_sync_;
+  if (c.have_position && t > f.sample_time) {
+    const double delta = static_cast<double>(pdo.position_counts - c.actual_counts);
+    f.velocity_rad_s = delta * c.units.rad_per_count() / to_seconds(t - f.sample_time);
+  }
+  c.actual_counts = pdo.position_counts;
+  c.have_position = true;
+  f.sample_time = t;
+  f.fresh = true;
+  f.q_rad = c.units.rad_from_counts(pdo.position_counts);
+  f.statusword = pdo.statusword;
+  f.state = cia402::decode_statusword(pdo.statusword);
+  // A statusword sampled before a fault reset took effect is no new evidence.
+  if (t <= fault_reset_sync_) return;
+  const bool following_error = (pdo.statusword & cia402::kSwCspFollowingError) != 0;
+  if (following_error && (f.state == State::kOperationEnabled || is_fault_state(f.state)))
+    latch(joint, DriveFaultKind::kFollowingError, now, pdo.statusword);
+  if (is_fault_state(f.state)) latch(joint, DriveFaultKind::kDriveFault, now, f.last_emcy_code);
+}
+
+void DriveMaster::on_heartbeat(int joint, const hal::CanFrame& frame, TimeNs now) {
+  Channel& c = channels_[static_cast<std::size_t>(joint)];
+  JointFeedback& f = feedback_.joints[static_cast<std::size_t>(joint)];
+  if (frame.dlc != 1 || frame.rtr) {
+    ++feedback_.counters.rx_malformed;
+    return;
+  }
+  c.last_heartbeat = now;
+  const auto state = static_cast<canopen::NmtState>(frame.data[0] & 0x7F);
+  if (state != canopen::NmtState::kBootUp) return;
+  if (f.phase == DrivePhase::kWaitBootUp) {
+    f.phase = DrivePhase::kConfiguring;
+    c.step = 0;
+    c.retries = 0;
+    c.sdo.reset();
+  } else if (f.phase == DrivePhase::kConfiguring || f.phase == DrivePhase::kOperational ||
+             f.phase == DrivePhase::kStarting) {
+    latch(joint, DriveFaultKind::kNodeRestarted, now, 0);
+  }
+}
+
+void DriveMaster::on_emcy(int joint, const hal::CanFrame& frame, TimeNs now) {
+  canopen::Emcy emcy;
+  if (!canopen::decode_emcy(frame, emcy)) {
+    ++feedback_.counters.rx_malformed;
+    return;
+  }
+  if (emcy.error_code == canopen::kEmcyNoError) return;
+  feedback_.joints[static_cast<std::size_t>(joint)].last_emcy_code = emcy.error_code;
+  if (is_warning(emcy.error_code)) return;
+  latch(joint,
+        emcy.error_code == canopen::kEmcyFollowingError ? DriveFaultKind::kFollowingError
+                                                        : DriveFaultKind::kDriveFault,
+        now, emcy.error_code);
+}
+
+void DriveMaster::advance_boot(int joint, TimeNs now) {
+  Channel& c = channels_[static_cast<std::size_t>(joint)];
+  JointFeedback& f = feedback_.joints[static_cast<std::size_t>(joint)];
+  if (f.phase != DrivePhase::kConfiguring) return;
+  c.sdo.poll(now, sdo_timeout_);
+  const canopen::BootStep& step = c.plan[static_cast<std::size_t>(c.step)];
+  switch (c.sdo.status()) {
+    case canopen::SdoClient::Status::kDone:
+      if (step.request.upload && (c.sdo.value() & step.expect_mask) != step.expect) {
+        latch(joint, DriveFaultKind::kBootFailed, now, c.sdo.value());
+        f.phase = DrivePhase::kFailed;
+        return;
+      }
+      // The heartbeat producer is the last step: the consumer starts watching from here.
+      if (step.request.index == 0x1017) {
+        c.heartbeat_armed = true;
+        c.last_heartbeat = now;
+      }
+      c.sdo.reset();
+      c.retries = 0;
+      if (++c.step == canopen::kBootSteps) f.phase = DrivePhase::kStarting;
+      return;
+    case canopen::SdoClient::Status::kAborted:
+      latch(joint, DriveFaultKind::kBootFailed, now, c.sdo.value());
+      f.phase = DrivePhase::kFailed;
+      return;
+    case canopen::SdoClient::Status::kTimedOut:
+      c.send_timeout_abort = true;
+      if (c.retries >= config_.sdo_retries) {
+        latch(joint, DriveFaultKind::kBootTimeout, now, canopen::kSdoAbortTimeout);
+        f.phase = DrivePhase::kFailed;
+        return;
+      }
+      ++c.retries;
+      ++feedback_.counters.sdo_retries;
+      c.sdo.reset();
+      return;
+    case canopen::SdoClient::Status::kIdle:
+    case canopen::SdoClient::Status::kPending:
+      return;
+  }
+}
+
+void DriveMaster::check_timeouts(int joint, TimeNs now) {
+  Channel& c = channels_[static_cast<std::size_t>(joint)];
+  JointFeedback& f = feedback_.joints[static_cast<std::size_t>(joint)];
+  if (c.heartbeat_armed && now - c.last_heartbeat > heartbeat_timeout_)
+    latch(joint, DriveFaultKind::kHeartbeatLost, now, 0);
+  const bool booting = f.phase == DrivePhase::kWaitBootUp || f.phase == DrivePhase::kConfiguring;
+  if (booting && now - boot_started_at_ > boot_timeout_) {
+    latch(joint, DriveFaultKind::kBootTimeout, now, 0);
+    f.phase = DrivePhase::kFailed;
+  }
+  if (f.phase != DrivePhase::kOperational) return;
+  if (!f.fresh && last_sync_ >= 0 && c.have_position) ++feedback_.counters.tpdo_missed;
+  // A transition is due while the goal is not reached; the clock restarts on every state change.
+  const cia402::Step step = cia402::step_towards(f.state, c.goal);
+  if (step.reached || is_fault_state(f.state)) {
+    c.waiting_since = -1;
+  } else if (c.waiting_since < 0 || f.state != c.waiting_state) {
+    c.waiting_since = now;
+    c.waiting_state = f.state;
+  } else if (now - c.waiting_since > transition_timeout_) {
+    latch(joint, DriveFaultKind::kTransitionTimeout, now, f.statusword);
+  }
+}
+
+void DriveMaster::check_bus(TimeNs now) {
+  const hal::CanBusStatus status = port_.status();
+  feedback_.bus_state = status.state;
+  if (status.state == hal::BusState::kBusOff || send_failed_) {
+    latch(-1, DriveFaultKind::kBusOff, now, static_cast<std::uint32_t>(status.state));
+  }
+  if (status.tx_queue_full_count != tx_full_seen_) {
+    latch(-1, DriveFaultKind::kTxQueueFull, now, status.tx_queue_full_count);
+    tx_full_seen_ = status.tx_queue_full_count;
+  }
+  send_failed_ = false;
+}
+
+void DriveMaster::update_summary(TimeNs now) {
+  bool booted = true;
+  bool enabled = true;
+  for (int j = 0; j < kArmJoints; ++j) {
+    const JointFeedback& f = feedback_.joints[static_cast<std::size_t>(j)];
+    feedback_.q_actual_rad[j] = f.q_rad;
+    feedback_.velocity_rad_s[j] = f.velocity_rad_s;
+    booted = booted && f.phase == DrivePhase::kOperational;
+    enabled = enabled && f.phase == DrivePhase::kOperational &&
+              f.state == State::kOperationEnabled && f.fault.kind == DriveFaultKind::kNone;
+  }
+  feedback_.booted = booted;
+  feedback_.all_enabled = enabled;
+  if (enabled && feedback_.all_enabled_at < 0) feedback_.all_enabled_at = now;
+}
+
+void DriveMaster::latch(int joint, DriveFaultKind kind, TimeNs now, std::uint32_t code) {
+  const DriveFault fault{kind, joint, now, code};
+  if (joint >= 0) {
+    DriveFault& own = feedback_.joints[static_cast<std::size_t>(joint)].fault;
+    if (own.kind == DriveFaultKind::kNone) own = fault;
+  }
+  if (feedback_.fault.kind == DriveFaultKind::kNone) feedback_.fault = fault;
+}
+
+// --- transmit ----------------------------------------------------------------------------------
+
+void DriveMaster::start_boot(TimeNs now) {
+  boot_started_at_ = now;
+  for (int j = 0; j < kArmJoints; ++j) {
+    Channel& c = channels_[static_cast<std::size_t>(j)];
+    c.heartbeat_armed = false;
+    c.have_position = false;
+    c.sdo.reset();
+    JointFeedback& f = feedback_.joints[static_cast<std::size_t>(j)];
+    f.phase = DrivePhase::kWaitBootUp;
+    f.state = State::kUnknown;
+    f.sample_time = -1;
+  }
+  send(canopen::nmt_frame(canopen::NmtCommand::kResetCommunication, 0));
+}
+
+void DriveMaster::transmit(TimeNs now, const JointVector& q_target_rad, bool enable) {
+  if (boot_started_at_ < 0) start_boot(now);
+  for (int j = 0; j < kArmJoints; ++j) {
+    const DrivePhase phase = feedback_.joints[static_cast<std::size_t>(j)].phase;
+    if (phase == DrivePhase::kConfiguring) transmit_boot(j, now);
+    if (phase == DrivePhase::kStarting) {
+      if (send(canopen::nmt_frame(canopen::NmtCommand::kStart,
+                                  channels_[static_cast<std::size_t>(j)].node)))
+        feedback_.joints[static_cast<std::size_t>(j)].phase = DrivePhase::kOperational;
+    } else if (phase == DrivePhase::kOperational) {
+      transmit_cyclic(j, q_target_rad, enable);
+    }
+  }
+  // RPDOs first: a synchronous RPDO takes effect at the next SYNC, i.e. this one.
+  if (send(canopen::sync_frame())) last_sync_ = now;
+}
+
+void DriveMaster::transmit_boot(int joint, TimeNs now) {
+  Channel& c = channels_[static_cast<std::size_t>(joint)];
+  const canopen::SdoRequest& request = c.plan[static_cast<std::size_t>(c.step)].request;
+  if (c.send_timeout_abort) {
+    // CiA 301: the client aborts a transfer it gave up on before it retries.
+    send(canopen::sdo_abort_frame(canopen::kSdoRxBase + c.node, request.index, request.sub,
+                                  canopen::kSdoAbortTimeout));
+    c.send_timeout_abort = false;
+  }
+  if (c.sdo.status() != canopen::SdoClient::Status::kIdle) return;
+  // Start before sending: a refused send then ends as an SDO timeout and is retried.
+  c.sdo.start(request, now);
+  send(canopen::sdo_request_frame(c.node, request));
+}
+
+void DriveMaster::transmit_cyclic(int joint, const JointVector& q_target_rad, bool enable) {
+  Channel& c = channels_[static_cast<std::size_t>(joint)];
+  JointFeedback& f = feedback_.joints[static_cast<std::size_t>(joint)];
+  const bool faulted = f.fault.kind != DriveFaultKind::kNone;
+  c.goal = feedback_.quick_stop ? Goal::kQuickStop
+           : faulted            ? Goal::kQuickStop
+           : enable             ? Goal::kEnabled
+                                : Goal::kSwitchedOn;
+  canopen::Rpdo1 pdo;
+  pdo.controlword = cia402::step_towards(f.state, c.goal).controlword;
+  if (c.fault_reset_pending && is_fault_state(f.state)) pdo.controlword = cia402::kCwFaultReset;
+  c.fault_reset_pending = false;
+  pdo.target_counts = c.actual_counts;
+  const double q = q_target_rad[joint];
+  if (c.goal == Goal::kEnabled && f.state == State::kOperationEnabled && std::isfinite(q))
+    pdo.target_counts = c.units.counts_from_rad(q);
+  send(canopen::encode_rpdo1(c.node, pdo));
+}
+
+bool DriveMaster::send(const hal::CanFrame& frame) {
+  const int r = port_.send(frame);
+  if (r == 1) {
+    ++feedback_.counters.tx_frames;
+    return true;
+  }
+  ++feedback_.counters.tx_refused;
+  if (r < 0) send_failed_ = true;
+  return false;
+}
+
+// --- commands ----------------------------------------------------------------------------------
+
+void DriveMaster::quick_stop_all() {
+  feedback_.quick_stop = true;
+}
+
+void DriveMaster::fault_reset() {
+  feedback_.quick_stop = false;
+  feedback_.fault = DriveFault{};
+  fault_reset_sync_ = last_sync_;
+  bool restart = false;
+  for (int j = 0; j < kArmJoints; ++j) {
+    Channel& c = channels_[static_cast<std::size_t>(j)];
+    JointFeedback& f = feedback_.joints[static_cast<std::size_t>(j)];
+    f.fault = DriveFault{};
+    c.fault_reset_pending = true;
+    c.waiting_since = -1;
+    if (c.heartbeat_armed) c.last_heartbeat = last_now_;
+    restart = restart || f.phase == DrivePhase::kFailed;
+  }
+  tx_full_seen_ = port_.status().tx_queue_full_count;
+  if (restart) boot_started_at_ = -1;  // the next transmit() resets and reconfigures every drive
+}
+
+}  // namespace aca

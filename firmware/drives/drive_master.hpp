@@ -1,0 +1,149 @@
+#pragma once
+// CANopen master of the six CiA 402 drives, run by the control loop once per cycle, never
+// blocking: boot (NMT reset communication, SDO configuration of every drive, NMT start) is a
+// state machine spread over cycles; then every cycle sends the RPDOs and a SYNC and reads the
+// TPDOs, heartbeats and EMCYs that arrived since the last cycle.
+//
+// Per cycle the loop calls receive(now) (evidence in: frames, timeouts, bus state), reads
+// feedback(), decides, then calls transmit(now, q_target, enable); cycle() is both in one call.
+// A fault is latched in the receive() of the cycle whose frames (or elapsed timeout) carry the
+// evidence, so a quick_stop_all() issued before that cycle's transmit() reaches the drives on
+// the same cycle's SYNC. Faults are never cleared automatically: fault_reset() is the one,
+// explicit recovery step. See docs/drives.md.
+#include <array>
+#include <cstdint>
+
+#include "firmware/common/arm.hpp"
+#include "firmware/common/time.hpp"
+#include "firmware/drives/boot_plan.hpp"
+#include "firmware/drives/cia402.hpp"
+#include "firmware/drives/drive_config.hpp"
+#include "firmware/drives/drive_fault.hpp"
+#include "firmware/drives/joint_units.hpp"
+#include "firmware/drives/pdo.hpp"
+#include "firmware/drives/sdo.hpp"
+#include "hal/can_port.hpp"
+
+namespace aca {
+
+// Where one drive is in the master's boot sequence.
+enum class DrivePhase : std::uint8_t {
+  kIdle,         // before the first cycle
+  kWaitBootUp,   // NMT reset communication sent, waiting for the boot-up message
+  kConfiguring,  // running the SDO boot plan
+  kStarting,     // configured; NMT start goes out with the next transmit()
+  kOperational,  // NMT operational: cyclic PDOs, CiA 402 state machine
+  kFailed,       // boot failed; only fault_reset() restarts the boot
+};
+
+struct JointFeedback {
+  double q_rad = 0.0;           // position actual of the last TPDO
+  double velocity_rad_s = 0.0;  // position difference over the SYNC period
+  TimeNs sample_time = -1;      // the SYNC the last TPDO answered (-1: none yet)
+  bool fresh = false;           // a TPDO arrived in this cycle's receive()
+  std::uint16_t statusword = 0;
+  cia402::State state = cia402::State::kUnknown;
+  DrivePhase phase = DrivePhase::kIdle;
+  std::uint16_t last_emcy_code = 0;
+  DriveFault fault;  // first fault of this drive since the last fault_reset()
+};
+
+struct DriveCounters {
+  std::uint32_t rx_frames = 0;
+  std::uint32_t tx_frames = 0;
+  std::uint32_t tx_refused = 0;    // send() returned 0 or -1
+  std::uint32_t rx_unknown = 0;    // ids we do not use, extended or from unknown nodes
+  std::uint32_t rx_malformed = 0;  // a known id with the wrong dlc, RTR, or an unexpected SDO
+  std::uint32_t sdo_retries = 0;
+  std::uint32_t tpdo_missed = 0;  // operational drive without a TPDO in a cycle
+};
+
+struct DriveFeedback {
+  std::array<JointFeedback, kArmJoints> joints{};
+  JointVector q_actual_rad = JointVector::Zero();
+  JointVector velocity_rad_s = JointVector::Zero();
+  bool booted = false;         // every drive NMT operational
+  bool all_enabled = false;    // every drive in operation enabled
+  TimeNs all_enabled_at = -1;  // first time all_enabled became true (-1: never)
+  bool quick_stop = false;     // quick_stop_all() latched, until fault_reset()
+  DriveFault fault;            // first fault of any drive or of the bus since fault_reset()
+  hal::BusState bus_state = hal::BusState::kErrorActive;
+  DriveCounters counters;
+};
+
+class DriveMaster {
+ public:
+  DriveMaster(const DriveConfig& config, hal::CanPort& port);
+
+  // Drains the port (bounded), updates feedback and latches faults. Call first in a cycle.
+  void receive(TimeNs now);
+  // Boot steps, or the RPDOs (controlword + target) and the SYNC. q_target_rad is used only by
+  // drives in operation enabled with enable set: every other drive is sent its own actual
+  // position, so a drive never jumps when it is enabled. The caller must start the path from
+  // feedback().q_actual_rad.
+  void transmit(TimeNs now, const JointVector& q_target_rad, bool enable);
+  void cycle(TimeNs now, const JointVector& q_target_rad, bool enable) {
+    receive(now);
+    transmit(now, q_target_rad, enable);
+  }
+  const DriveFeedback& feedback() const { return feedback_; }
+
+  // Every drive to quick stop active from the next transmit() on, until fault_reset(). A drive
+  // with a latched fault of its own is sent quick stop as well, whatever the caller does.
+  void quick_stop_all();
+  // The explicit recovery: clears the latched faults and the quick stop, sends a fault reset
+  // (rising edge of controlword bit 7) to drives in fault, re-arms the heartbeat consumers and
+  // restarts the boot of failed drives. Drives re-enable only when transmit() is given enable.
+  void fault_reset();
+
+ private:
+  struct Channel {
+    std::uint8_t node = 0;
+    JointUnits units;
+    canopen::BootPlan plan{};
+    int step = 0;
+    int retries = 0;
+    bool send_timeout_abort = false;
+    canopen::SdoClient sdo;
+    bool heartbeat_armed = false;
+    TimeNs last_heartbeat = 0;
+    std::int32_t actual_counts = 0;
+    bool have_position = false;
+    cia402::Goal goal = cia402::Goal::kDisabled;  // of the last transmit()
+    cia402::State waiting_state = cia402::State::kUnknown;
+    TimeNs waiting_since = -1;  // -1: not waiting for a transition
+    bool fault_reset_pending = false;
+  };
+
+  void start_boot(TimeNs now);
+  void dispatch(const hal::CanRxFrame& rx, TimeNs now);
+  void on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now);
+  void on_heartbeat(int joint, const hal::CanFrame& frame, TimeNs now);
+  void on_emcy(int joint, const hal::CanFrame& frame, TimeNs now);
+  void advance_boot(int joint, TimeNs now);
+  void check_timeouts(int joint, TimeNs now);
+  void check_bus(TimeNs now);
+  void update_summary(TimeNs now);
+  void transmit_boot(int joint, TimeNs now);
+  void transmit_cyclic(int joint, const JointVector& q_target_rad, bool enable);
+  void latch(int joint, DriveFaultKind kind, TimeNs now, std::uint32_t code);
+  bool send(const hal::CanFrame& frame);
+
+  DriveConfig config_;
+  hal::CanPort& port_;
+  std::array<Channel, kArmJoints> channels_{};
+  std::array<std::int8_t, 128> joint_of_node_{};
+  TimeNs boot_started_at_ = -1;
+  TimeNs last_sync_ = -1;
+  TimeNs last_now_ = 0;
+  TimeNs fault_reset_sync_ = -1;  // the last SYNC before fault_reset()
+  TimeNs sdo_timeout_ = 0;
+  TimeNs transition_timeout_ = 0;
+  TimeNs heartbeat_timeout_ = 0;
+  TimeNs boot_timeout_ = 0;
+  std::uint32_t tx_full_seen_ = 0;
+  bool send_failed_ = false;
+  DriveFeedback feedback_;
+};
+
+}  // namespace aca

@@ -1,0 +1,1 @@
+aca_test_suite(sim_drives LIBS aca_platform firmware_drives)
