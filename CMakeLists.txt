@@ -161,7 +161,9 @@ target_link_options(rt_budget_exceeded PRIVATE -Wl,-T,${PROJECT_SOURCE_DIR}/link
                     -Wl,--defsym=__aca_rt_state_budget=65536)
 add_test(NAME link_budget_exceeded
   COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target rt_budget_exceeded)
-set_tests_properties(link_budget_exceeded PROPERTIES WILL_FAIL TRUE)
+# The build must fail, and for the right reason: the linker's ASSERT message.
+set_tests_properties(link_budget_exceeded PROPERTIES
+  PASS_REGULAR_EXPRESSION "exceeds its RAM budget")
 add_executable(rt_budget_within EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/tests/link/rt_budget_within.cpp)
 target_include_directories(rt_budget_within PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_options(rt_budget_within PRIVATE -Wl,-T,${PROJECT_SOURCE_DIR}/linker/rt_state.ld

@@ -5,6 +5,8 @@
 namespace aca::app {
 
 int cmd_check_config(int argc, char** argv);
+int cmd_track_eval(int argc, char** argv);
 int cmd_sim(int argc, char** argv);
+int cmd_run(int argc, char** argv);
 
 }  // namespace aca::app

@@ -29,7 +29,9 @@ std::uint64_t total_allocations() { return g_total.load(std::memory_order_relaxe
 
 #if defined(ACA_SANITIZE)
 // ASan owns malloc; its allocator calls these hooks on every allocation (operator new included).
-#include <sanitizer/allocator_interface.h>
+// Declared here: GCC's runtime exports it, but Debian ships its header only with clang.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(
+    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
 namespace aca::memory {
 namespace {
 void on_malloc(const volatile void*, std::size_t) { note_allocation(); }

@@ -4,8 +4,9 @@
 
 namespace aca::sim {
 
-void SimSkeletonSensor::reset(std::uint64_t seed) {
+void SimSkeletonSensor::reset(std::uint64_t seed, TimeNs first_frame) {
   *this = SimSkeletonSensor{};
+  next_frame_ = first_frame;
   rng_ = seed == 0 ? 0x9E3779B97F4A7C15ull : seed;
 }
 

@@ -13,7 +13,8 @@ class SimSkeletonSensor final : public hal::SkeletonSensor {
  public:
   static constexpr TimeNs kFramePeriod = kNsPerS / 30;
 
-  void reset(std::uint64_t seed);
+  // first_frame: the time of the first capture.
+  void reset(std::uint64_t seed, TimeNs first_frame = 0);
   // Produces a measurement when one is due at time t. truth == nullptr: nobody in view.
   void step_to(TimeNs t, const SkeletonMeasurement* truth);
   bool latest(SkeletonMeasurement& out) override;

@@ -2,19 +2,21 @@
 
 namespace aca::sim {
 
-void SimWorld::boot(const Config& config, const Scenario& scenario) {
+void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch) {
   config_ = &config;
   scenario_ = &scenario;
-  skeleton_.reset(scenario.seed);
+  epoch_ = epoch;
+  skeleton_.reset(scenario.seed, epoch);
   can_ = NullCanPort{};
 }
 
 void SimWorld::step_to(TimeNs t) {
-  apply_faults(t);
+  apply_faults(t - epoch_);
   skeleton_.step_to(t, nullptr);
 }
 
-// Faults are active on [start, start + duration), duration 0 meaning until the end.
+// Faults are active on [start, start + duration) of scenario time, duration 0 meaning until the
+// end.
 void SimWorld::apply_faults(TimeNs t) {
   bool dropout = false;
   int nan_joint = -1;

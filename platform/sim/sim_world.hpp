@@ -11,8 +11,10 @@ namespace aca::sim {
 
 class SimWorld {
  public:
-  void boot(const Config& config, const Scenario& scenario);
-  // Advances the cell to time t (before the control cycle of time t reads its inputs).
+  // epoch: the controller-clock time at which the scenario starts (0 in the lockstep sim; the
+  // boot time of the monotonic clock when simulated devices run in real time).
+  void boot(const Config& config, const Scenario& scenario, TimeNs epoch = 0);
+  // Advances the cell to controller-clock time t (before the cycle of time t reads its inputs).
   void step_to(TimeNs t);
 
   hal::SkeletonSensor& skeleton_sensor() { return skeleton_; }
@@ -23,6 +25,7 @@ class SimWorld {
 
   const Config* config_ = nullptr;
   const Scenario* scenario_ = nullptr;
+  TimeNs epoch_ = 0;
   SimSkeletonSensor skeleton_;
   NullCanPort can_;
 };

@@ -1,0 +1,32 @@
+#pragma once
+// Runs the control loop in real time: the box's way (and `aca run` on a host). The control thread
+// gets the painted stack and the RT settings; it wakes with clock_nanosleep(TIMER_ABSTIME) at
+// each period boundary and counts overruns; a logger thread drains the telemetry ring.
+#include <cstdint>
+#include <string>
+
+#include "firmware/control/config.hpp"
+#include "platform/box/rt_settings.hpp"
+#include "platform/report/run_report.hpp"
+
+namespace aca::box {
+
+struct BoxOptions {
+  double duration_s = 0.0;        // 0: until SIGINT/SIGTERM
+  std::uint64_t max_cycles = 0;   // 0: no limit
+  bool dry_run = false;           // boot and run, but never start (drives stay disabled)
+  bool use_rt = true;             // apply config.rt (SCHED_FIFO, affinity, mlockall)
+  std::string telemetry_csv;
+};
+
+struct BoxRun {
+  bool ok = false;
+  std::string error;
+  RtReport rt;
+  std::uint64_t missed_wakeups = 0;  // periods skipped because a cycle ran past them
+  report::RunReport report;
+};
+
+BoxRun run_realtime(const Config& config, const BoxOptions& options);
+
+}  // namespace aca::box
