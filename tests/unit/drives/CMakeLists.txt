@@ -1,0 +1,1 @@
+aca_test_suite(drives LIBS firmware_drives)
