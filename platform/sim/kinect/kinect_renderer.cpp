@@ -112,28 +112,49 @@ KinectRenderer::Rect KinectRenderer::screen_rect(const Eigen::Vector3d& a_kinect
               clamp_index(std::floor(v_max) + 1.0, k_.height)};
 }
 
+template <class Fn>
+void KinectRenderer::for_each_rect(const Eigen::Vector3d& a_kinect, const Eigen::Vector3d& b_kinect,
+                                   double radius_m, const Fn& fn) const {
+  // A long oblique link has a big, mostly empty bounding rectangle. Cut the segment into pieces
+  // about as long as the primitive is thick on screen: the pieces' capsules cover the primitive
+  // (capsule or cylinder), and their rectangles hug it.
+  const Rect whole = screen_rect(a_kinect, b_kinect, radius_m);
+  if (whole.empty()) return;
+  const double z_near = std::max(std::min(a_kinect.z(), b_kinect.z()), kNearClipM);
+  const double thickness_px = 2.0 * radius_m * k_.fx / z_near + 4.0;
+  const double length_px = std::max(whole.col1 - whole.col0, whole.row1 - whole.row0);
+  const int pieces = std::clamp(static_cast<int>(length_px / thickness_px), 1, kMaxPieces);
+  if (pieces == 1) {
+    fn(whole);
+    return;
+  }
+  const Eigen::Vector3d step = (b_kinect - a_kinect) / pieces;
+  for (int i = 0; i < pieces; ++i) {
+    const Rect rect = screen_rect(a_kinect + step * i, a_kinect + step * (i + 1), radius_m);
+    if (!rect.empty()) fn(rect);
+  }
+}
+
 template <class Hit>
-KinectRenderer::Rect KinectRenderer::raster(const Eigen::Vector3d& a_base,
-                                            const Eigen::Vector3d& b_base, double radius_m,
-                                            const Hit& make_hit) {
+void KinectRenderer::raster(const Eigen::Vector3d& a_base, const Eigen::Vector3d& b_base,
+                            double radius_m, const Hit& make_hit) {
   const Eigen::Vector3d a_kinect = kinect_from_base_ * a_base;
   const Eigen::Vector3d b_kinect = kinect_from_base_ * b_base;
-  const Rect rect = screen_rect(a_kinect, b_kinect, radius_m);
-  if (rect.empty()) return rect;
   const auto hit = make_hit(a_kinect, b_kinect, radius_m);
-  for (int row = rect.row0; row < rect.row1; ++row) {
-    const float y = ray_y_[row];
-    float* z_row = &z_[row * k_.width];
-    std::uint8_t* drop_row = &drop_[row * k_.width];
-    for (int col = rect.col0; col < rect.col1; ++col) {
-      const float t = hit(ray_x_[col], y);
-      if (t < z_row[col]) {  // nearer surface: the background's edge mark no longer applies
-        z_row[col] = t;
-        drop_row[col] = 0;
+  for_each_rect(a_kinect, b_kinect, radius_m, [&](const Rect& rect) {
+    for (int row = rect.row0; row < rect.row1; ++row) {
+      const float y = ray_y_[row];
+      float* z_row = &z_[row * k_.width];
+      std::uint8_t* drop_row = &drop_[row * k_.width];
+      for (int col = rect.col0; col < rect.col1; ++col) {
+        const float t = hit(ray_x_[col], y);
+        if (t < z_row[col]) {  // nearer surface: the background's edge mark no longer applies
+          z_row[col] = t;
+          drop_row[col] = 0;
+        }
       }
     }
-  }
-  return rect;
+  });
 }
 
 void KinectRenderer::draw(const Capsule& capsule) {
@@ -148,9 +169,8 @@ void KinectRenderer::draw(const Cylinder& cylinder) {
 
 template <class Primitive>
 void KinectRenderer::mark_edges_around(const Primitive& p) {
-  const Rect rect =
-      screen_rect(kinect_from_base_ * p.a_base_m, kinect_from_base_ * p.b_base_m, p.radius_m);
-  if (!rect.empty()) mark_edges(rect);
+  for_each_rect(kinect_from_base_ * p.a_base_m, kinect_from_base_ * p.b_base_m, p.radius_m,
+                [this](const Rect& rect) { mark_edges(rect); });
 }
 
 void KinectRenderer::mark_edges(Rect rect) {

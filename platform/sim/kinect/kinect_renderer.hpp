@@ -66,9 +66,13 @@ class KinectRenderer {
   };
   Rect screen_rect(const Eigen::Vector3d& a_kinect, const Eigen::Vector3d& b_kinect,
                    double radius_m) const;
+  static constexpr int kMaxPieces = 16;
+  template <class Fn>
+  void for_each_rect(const Eigen::Vector3d& a_kinect, const Eigen::Vector3d& b_kinect,
+                     double radius_m, const Fn& fn) const;
   template <class Hit>
-  Rect raster(const Eigen::Vector3d& a_base, const Eigen::Vector3d& b_base, double radius_m,
-              const Hit& hit);
+  void raster(const Eigen::Vector3d& a_base, const Eigen::Vector3d& b_base, double radius_m,
+              const Hit& make_hit);
   void draw(const Capsule& capsule);
   void draw(const Cylinder& cylinder);
   template <class Primitive>

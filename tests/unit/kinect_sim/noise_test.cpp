@@ -67,8 +67,8 @@ TEST(KinectNoise, FlatWallAt1_2_3mMatchesModelWithQuantisation) {
         "wall %.1f m: measured std %.2f mm, model sigma_z %.2f mm, model + quantisation "
         "%.2f mm (step %.1f mm), mean error %+.2f mm\n",
         z_m, measured.std_mm, model_mm, expected.std_mm, step_mm, measured.mean_mm - z_m * 1000.0);
-    EXPECT_NEAR(measured.std_mm, expected.std_mm, 0.05 * expected.std_mm) << "z " << z_m;
-    EXPECT_NEAR(measured.mean_mm, expected.mean_mm, 0.05 * expected.std_mm) << "z " << z_m;
+    EXPECT_NEAR(measured.std_mm, expected.std_mm, 0.02 * expected.std_mm) << "z " << z_m;
+    EXPECT_NEAR(measured.mean_mm, expected.mean_mm, 0.02 * expected.std_mm) << "z " << z_m;
     // Quantisation can only add to the model's noise, by at most about a step.
     EXPECT_GT(measured.std_mm, 0.9 * model_mm);
     EXPECT_LT(measured.std_mm, model_mm + step_mm);
