@@ -1,0 +1,1 @@
+aca_test_suite(socketcan LIBS aca_hal firmware_drives)
