@@ -8,6 +8,7 @@
 #include <string>
 
 #include "platform/config/config_loader.hpp"
+#include "tests/support/paths.hpp"
 
 namespace aca {
 namespace {
@@ -80,6 +81,41 @@ rpy_deg = [0, 0, 0]
   // Waypoint 0 takes the path's rpy (yaw 90 deg), waypoint 1 its own.
   EXPECT_NEAR(Eigen::AngleAxisd(c.path.r_base[0]).angle(), M_PI / 2, 1e-12);
   EXPECT_NEAR(Eigen::AngleAxisd(c.path.r_base[1]).angle(), 0.0, 1e-12);
+}
+
+// The [robot] example in docs/robot.md is a valid config that states the defaults.
+TEST(RobotConfigReader, TheDocumentedExampleLoadsAndMatchesTheDefaults) {
+  std::ifstream doc(test::source_dir() + "/docs/robot.md");
+  ASSERT_TRUE(doc) << "docs/robot.md";
+  std::string line, toml;
+  bool in_block = false, seen = false;
+  while (std::getline(doc, line)) {
+    if (!seen && line == "```toml") {
+      in_block = seen = true;
+    } else if (in_block && line == "```") {
+      in_block = false;
+    } else if (in_block) {
+      toml += line + "\n";
+    }
+  }
+  ASSERT_FALSE(toml.empty());
+  const TempConfig file(toml);
+  const config::LoadResult r = file.load();
+  ASSERT_TRUE(r.config) << r.error;
+  const RobotConfig defaults;
+  const RobotConfig& c = r.config->robot;
+  EXPECT_LT((c.limits.qd_max_radps - defaults.limits.qd_max_radps).norm(), 1e-3);
+  EXPECT_LT((c.limits.q_min_rad - defaults.limits.q_min_rad).norm(), 1e-12);
+  EXPECT_EQ(c.path.count, defaults.path.count);
+  for (int i = 0; i < c.path.count; ++i) {
+    EXPECT_EQ(c.path.p_base_m[static_cast<std::size_t>(i)],
+              defaults.path.p_base_m[static_cast<std::size_t>(i)]);
+  }
+  for (int j = 0; j < kArmJoints; ++j) {
+    EXPECT_NEAR(c.dh[static_cast<std::size_t>(j)].alpha_rad,
+                defaults.dh[static_cast<std::size_t>(j)].alpha_rad, 1e-12);
+  }
+  EXPECT_EQ(c.capsules.count, 1);  // the example states one capsule, replacing the set
 }
 
 struct BadCase {
