@@ -86,8 +86,55 @@ void KinectRenderer::precompute_background() {
   }
   std::fill(drop_.begin(), drop_.end(), std::uint8_t{0});
   mark_edges(Rect{0, 0, k_.width, k_.height});
+  for (int i = 0; i < pixel_count(); ++i) model_[i] = pixel_model(z_[i], drop_[i] != 0);
   std::copy_n(z_.begin(), pixel_count(), background_z_.begin());
   std::copy_n(drop_.begin(), pixel_count(), background_drop_.begin());
+  std::copy_n(model_.begin(), pixel_count(), background_model_.begin());
+  std::fill(dirty_col0_.begin(), dirty_col0_.end(), k_.width);
+  std::fill(dirty_col1_.begin(), dirty_col1_.end(), 0);
+}
+
+KinectRenderer::PixelModel KinectRenderer::pixel_model(float z_m, bool dropped) {
+  if (dropped || !(z_m >= kMinRangeM && z_m <= kMaxRangeM)) {
+    return PixelModel{static_cast<float>(perception::kRawNoReading), 0.0f};
+  }
+  // d0 = (C0 - 1/z) / 0.00307 and sigma_d = sigma_z * |dd/dz| = sigma_z / (0.00307 z^2).
+  const double step = -perception::kDisparityC1;
+  const double z = z_m;
+  return PixelModel{static_cast<float>((perception::kDisparityC0 - 1.0 / z) / step),
+                    static_cast<float>(kinect_sigma_z_m(z) / (step * z * z))};
+}
+
+void KinectRenderer::mark_dirty(const Rect& rect) {
+  for (int row = rect.row0; row < rect.row1; ++row) {
+    dirty_col0_[row] = std::min(dirty_col0_[row], rect.col0);
+    dirty_col1_[row] = std::max(dirty_col1_[row], rect.col1);
+  }
+}
+
+void KinectRenderer::restore_dirty_rows() {
+  for (int row = 0; row < k_.height; ++row) {
+    const int col0 = dirty_col0_[row];
+    const int n = dirty_col1_[row] - col0;
+    if (n <= 0) continue;
+    const int i = row * k_.width + col0;
+    std::copy_n(&background_z_[i], n, &z_[i]);
+    std::copy_n(&background_drop_[i], n, &drop_[i]);
+    std::copy_n(&background_model_[i], n, &model_[i]);
+    dirty_col0_[row] = k_.width;
+    dirty_col1_[row] = 0;
+  }
+}
+
+void KinectRenderer::update_dirty_models() {
+  for (int row = 0; row < k_.height; ++row) {
+    for (int i = row * k_.width + dirty_col0_[row]; i < row * k_.width + dirty_col1_[row]; ++i) {
+      // Only pixels a primitive or its edge changed; the rest still hold the background's.
+      if (z_[i] != background_z_[i] || drop_[i] != background_drop_[i]) {
+        model_[i] = pixel_model(z_[i], drop_[i] != 0);
+      }
+    }
+  }
 }
 
 KinectRenderer::Rect KinectRenderer::screen_rect(const Eigen::Vector3d& a_kinect,
@@ -142,6 +189,7 @@ void KinectRenderer::raster(const Eigen::Vector3d& a_base, const Eigen::Vector3d
   const Eigen::Vector3d b_kinect = kinect_from_base_ * b_base;
   const auto hit = make_hit(a_kinect, b_kinect, radius_m);
   for_each_rect(a_kinect, b_kinect, radius_m, [&](const Rect& rect) {
+    mark_dirty(rect);
     for (int row = rect.row0; row < rect.row1; ++row) {
       const float y = ray_y_[row];
       float* z_row = &z_[row * k_.width];
@@ -177,6 +225,9 @@ void KinectRenderer::mark_edges(Rect rect) {
   // A changed pixel can make an edge with its left or upper neighbour too: grow by one.
   rect.col0 = std::max(rect.col0 - 1, 0);
   rect.row0 = std::max(rect.row0 - 1, 0);
+  rect.col1 = std::min(rect.col1 + 1, k_.width);  // the right and lower neighbours change too
+  rect.row1 = std::min(rect.row1 + 1, k_.height);
+  mark_dirty(rect);
   const int w = k_.width;
   for (int row = rect.row0; row < rect.row1; ++row) {
     const float* z = &z_[row * w];
@@ -190,40 +241,32 @@ void KinectRenderer::mark_edges(Rect rect) {
 }
 
 void KinectRenderer::apply_sensor_model(std::span<std::uint16_t> out_mm) {
-  // Per pixel: ideal disparity d0 = (C0 - 1/z) / 0.00307 and its noise sigma_z * |dd/dz|.
-  constexpr float kInvStep = static_cast<float>(-1.0 / perception::kDisparityC1);
-  constexpr float kC0 = static_cast<float>(perception::kDisparityC0);
-  constexpr float kMaxRaw = static_cast<float>(perception::kRawMaxValid);
+  // Branch-free per pixel: noisy disparity, rounded; no-reading pixels have d0 = 2047 and no
+  // noise, and the lookup table maps 2047 (and every raw value without a depth) to 0.
   const int n = pixel_count();
-  const float* z = z_.data();
-  const std::uint8_t* drop = drop_.data();
+  const PixelModel* model = model_.data();
   std::uint16_t* out = out_mm.data();
   for (int i = 0; i < n; i += 4) {  // width is a multiple of 4: one 64-bit draw per 4 pixels
     const std::uint64_t bits = rng_.next();
     for (int j = 0; j < 4; ++j) {
-      const float zi = z[i + j];
-      const float inv_z = 1.0f / zi;
-      const float dz = zi - 0.4f;
-      const float sigma_z = 1.2e-3f + 1.9e-3f * dz * dz;
-      const float d0 = (kC0 - inv_z) * kInvStep;
-      const float d = d0 + sigma_z * inv_z * inv_z * kInvStep *
-                               normal_[static_cast<std::uint32_t>(bits >> (16 * j))];
-      const int raw = static_cast<int>(std::clamp(d + 0.5f, 0.0f, kMaxRaw));
-      const bool valid = zi >= kMinRangeM && zi <= kMaxRangeM && drop[i + j] == 0;
-      out[i + j] = valid ? raw_to_mm_lut_[raw] : std::uint16_t{0};
+      const PixelModel& m = model[i + j];
+      const float d =
+          m.d0 + 0.5f + m.sigma_d * normal_[static_cast<std::uint32_t>(bits >> (16 * j))];
+      const int raw = std::min(static_cast<int>(d), int{perception::kRawNoReading});
+      out[i + j] = raw_to_mm_lut_[raw];
     }
   }
 }
 
 void KinectRenderer::render(const KinectScene& scene, std::span<std::uint16_t> out_mm) {
   assert(static_cast<int>(out_mm.size()) >= pixel_count());
-  std::memcpy(z_.data(), background_z_.data(), sizeof(float) * pixel_count());
-  std::memcpy(drop_.data(), background_drop_.data(), pixel_count());
+  restore_dirty_rows();
   for (const Capsule& capsule : scene.capsules) draw(capsule);
   for (const Cylinder& cylinder : scene.cylinders) draw(cylinder);
   // Edges only once every primitive is in: a later one may cover an earlier one's silhouette.
   for (const Capsule& capsule : scene.capsules) mark_edges_around(capsule);
   for (const Cylinder& cylinder : scene.cylinders) mark_edges_around(cylinder);
+  update_dirty_models();
   apply_sensor_model(out_mm);
 }
 

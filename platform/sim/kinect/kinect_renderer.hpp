@@ -78,6 +78,15 @@ class KinectRenderer {
   template <class Primitive>
   void mark_edges_around(const Primitive& primitive);
   void mark_edges(Rect rect);
+  // Sensor-model inputs of a pixel: ideal disparity and its noise, or d0 = 2047 (no reading).
+  struct PixelModel {
+    float d0 = 0.0f;
+    float sigma_d = 0.0f;
+  };
+  static PixelModel pixel_model(float z_m, bool dropped);
+  void mark_dirty(const Rect& rect);
+  void restore_dirty_rows();
+  void update_dirty_models();
   void apply_sensor_model(std::span<std::uint16_t> out_mm);
   void precompute_background();
 
@@ -90,10 +99,16 @@ class KinectRenderer {
   std::array<std::uint16_t, 2048> raw_to_mm_lut_{};  // rounded mm of each raw value, 0 = none
   std::array<float, 640> ray_x_{};                   // (col - cx) / fx
   std::array<float, 480> ray_y_{};                   // (row - cy) / fy
+  // The background's true depth, edge mask and sensor-model inputs, once per pose. Each frame
+  // works on copies and puts back only the rows' column spans the primitives touched.
   std::array<float, kMaxPixels> background_z_{};
   std::array<std::uint8_t, kMaxPixels> background_drop_{};
+  std::array<PixelModel, kMaxPixels> background_model_{};
   std::array<float, kMaxPixels> z_{};
   std::array<std::uint8_t, kMaxPixels> drop_{};
+  std::array<PixelModel, kMaxPixels> model_{};
+  std::array<int, 480> dirty_col0_{};  // per row: columns [col0, col1) differ from background
+  std::array<int, 480> dirty_col1_{};
 };
 
 }  // namespace aca::sim
