@@ -194,7 +194,10 @@ void KinectRenderer::raster(const Eigen::Vector3d& a_base, const Eigen::Vector3d
       const float y = ray_y_[row];
       float* z_row = &z_[row * k_.width];
       std::uint8_t* drop_row = &drop_[row * k_.width];
-      for (int col = rect.col0; col < rect.col1; ++col) {
+      int col0 = rect.col0;
+      int col1 = rect.col1;
+      hit.narrow_row_span(y, k_.fx, k_.cx, &col0, &col1);
+      for (int col = col0; col < col1; ++col) {
         const float t = hit(ray_x_[col], y);
         if (t < z_row[col]) {  // nearer surface: the background's edge mark no longer applies
           z_row[col] = t;

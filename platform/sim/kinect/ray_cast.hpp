@@ -4,6 +4,7 @@
 // Each caster precomputes what does not depend on the pixel; operator()(x, y) returns the depth
 // of the nearest hit in front of the camera, or kMiss. Formulas after Inigo Quilez's
 // ray-capsule and ray-capped-cylinder intersections, generalised to unnormalised directions.
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -24,6 +25,29 @@ struct AxisRay {
     baoa = -ba.dot(a);
     r2 = static_cast<float>(radius_m * radius_m);
     k0 = baba * a.squaredNorm() - baoa * baoa - r2 * baba;
+  }
+  // Columns [*col0, *col1) of image row y (ray y component) may hit the infinite cylinder:
+  // along a row the discriminant k1^2 - k2 k0 is a quadratic in x; when it opens downwards the
+  // hits lie between its roots (plus a pixel of margin). Narrows, never widens, the span.
+  void narrow_row_span(double y, double fx, double cx, int* col0, int* col1) const {
+    const double cb = bay * y + baz;
+    const double co = -(ay * y + az);
+    const double p = -baba * ax - baoa * bax;
+    const double q = baba * co - baoa * cb;
+    const double qa = p * p - k0 * (baba - bax * bax);
+    if (!(qa < -1e-12)) return;
+    const double qb = 2.0 * (p * q + k0 * bax * cb);
+    const double qc = q * q - k0 * (baba * (y * y + 1.0) - cb * cb);
+    const double disc = qb * qb - 4.0 * qa * qc;
+    if (disc < 0.0) {
+      *col1 = *col0;
+      return;
+    }
+    const double root = std::sqrt(disc);
+    const double x_lo = (-qb + root) / (2.0 * qa);  // qa < 0: this is the smaller root
+    const double x_hi = (-qb - root) / (2.0 * qa);
+    *col0 = std::max(*col0, static_cast<int>(std::floor(x_lo * fx + cx)) - 1);
+    *col1 = std::min(*col1, static_cast<int>(std::ceil(x_hi * fx + cx)) + 2);
   }
   float ax, ay, az, bax, bay, baz, baba, baoa, r2, k0;
 };
