@@ -116,6 +116,7 @@ file(GLOB APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/platform/app/*.cpp
 add_executable(aca ${APP_SOURCES} $<TARGET_OBJECTS:aca_alloc_counter>)
 target_compile_options(aca PRIVATE ${ACA_WARNINGS})
 target_link_libraries(aca PRIVATE aca_platform)
+target_compile_definitions(aca PRIVATE ACA_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools")
 aca_rt_link(aca)
 add_custom_command(TARGET aca POST_BUILD
   COMMAND ${PROJECT_SOURCE_DIR}/tools/rt_section_report.sh $<TARGET_FILE:aca> ${ACA_RT_STATE_BUDGET_BYTES}
@@ -170,6 +171,13 @@ target_link_options(rt_budget_within PRIVATE -Wl,-T,${PROJECT_SOURCE_DIR}/linker
                     -Wl,--defsym=__aca_rt_state_budget=65536)
 add_test(NAME link_budget_within
   COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target rt_budget_within)
+
+# Instruction-count budgets per cycle type (callgrind): deterministic on a noisy machine. Not in
+# sanitizer builds, whose instrumentation changes the counts.
+if(NOT ACA_SANITIZE)
+  add_test(NAME instruction_budget
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/instruction_budget.sh $<TARGET_FILE:aca> ${PROJECT_SOURCE_DIR})
+endif()
 
 # --- benchmarks: tests/bench/*.cpp -> one binary, one run --------------------------------------
 # tests/reference/ holds the textbook oracles (dynamic-size Eigen, heap allowed) that tests and

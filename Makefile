@@ -50,7 +50,7 @@ bench: $(BUILD)/aca
 	$(BUILD)/aca_bench --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json
 
 cycletime: $(BUILD)/aca
-	$(BUILD)/aca cycletime --json $(BUILD)/cycletime.json
+	$(BUILD)/aca cycletime --json $(BUILD)/cycletime.json --plot $(BUILD)/cycletime.png
 
 format:
 	find firmware hal platform tests tools -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i

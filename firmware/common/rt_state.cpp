@@ -14,4 +14,11 @@ std::size_t rt_state_bytes() {
   return static_cast<std::size_t>(__aca_rt_state_end - __aca_rt_state_start);
 }
 
+void prefault_rt_state() {
+  constexpr std::size_t kPage = 4096;
+  volatile char* bytes = __aca_rt_state_start;
+  const std::size_t n = rt_state_bytes();
+  for (std::size_t i = 0; i < n; i += kPage) bytes[i] = bytes[i];
+}
+
 }  // namespace aca

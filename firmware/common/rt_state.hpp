@@ -13,4 +13,8 @@ namespace aca {
 // Bytes of real-time state in the linked image (0 when the binary was linked without the script).
 std::size_t rt_state_bytes();
 
+// Writes every page of the real-time state once (each byte keeps its value), so the loop never
+// takes the first-touch page fault of a NOBITS page. Boot only, before other threads use it.
+void prefault_rt_state();
+
 }  // namespace aca

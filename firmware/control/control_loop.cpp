@@ -1,8 +1,11 @@
 #include "firmware/control/control_loop.hpp"
 
+#include "firmware/common/rt_state.hpp"
+
 namespace aca {
 
 void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage& storage) {
+  prefault_rt_state();
   config_ = &config;
   io_ = io;
   storage_ = &storage;

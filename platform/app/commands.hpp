@@ -8,5 +8,6 @@ int cmd_check_config(int argc, char** argv);
 int cmd_track_eval(int argc, char** argv);
 int cmd_sim(int argc, char** argv);
 int cmd_run(int argc, char** argv);
+int cmd_cycletime(int argc, char** argv);
 
 }  // namespace aca::app

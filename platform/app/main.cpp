@@ -17,6 +17,7 @@ constexpr Command kCommands[] = {
     {"track-eval", aca::app::cmd_track_eval, "--bvh F | --cad60 F | --utkinect F [--json OUT]  tracker accuracy"},
     {"sim", aca::app::cmd_sim, "--scenario FILE ...  run a scenario in the simulated cell"},
     {"run", aca::app::cmd_run, "--config FILE [--dry-run] ...  run the controller in real time"},
+    {"cycletime", aca::app::cmd_cycletime, "[--cycles N] [--rt] ...  measure the cycle time"},
 };
 
 void usage() {

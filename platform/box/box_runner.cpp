@@ -38,7 +38,8 @@ struct BoxContext {
 bool wired(BoxContext& c, ControlIo& io, std::string& error) {
   io.clock = &c.clock;
   io.stopwatch = &c.clock;
-  c.world.boot(*c.config, c.no_scenario, c.clock.now());
+  c.world.boot(*c.config, c.options->scenario != nullptr ? *c.options->scenario : c.no_scenario,
+               c.clock.now());
   if (c.config->drives.bus.backend != CanBackend::kSim) {
     error = "the socketcan backend is not built into this binary yet; set drives.bus.backend = \"sim\"";
     return false;
@@ -69,13 +70,16 @@ void control_thread(void* arg) {
   TimeNs next = c.started;
   const std::uint64_t before = memory::counted_allocations();
   memory::arm_allocation_counter();
+  // The stop is commanded kStopCycles before the end, so the drives see it and the run has
+  // exactly max_cycles cycles.
+  constexpr std::uint64_t kStopCycles = 3;
   bool stopping = false;
-  int cycles_after_stop = 0;
-  while (cycles_after_stop < 3) {  // a few cycles after the stop, so the drives see it
+  std::uint64_t cycles_after_stop = 0;
+  while (cycles_after_stop < kStopCycles) {
     c.clock.sleep_until(next);
     c.world.step_to(c.clock.now());
     const bool limit = (end > 0 && next - c.started >= end) ||
-                       (c.options->max_cycles > 0 && c.loop.cycles() + 1 >= c.options->max_cycles);
+                       (c.options->max_cycles > 0 && c.loop.cycles() + kStopCycles >= c.options->max_cycles);
     if (!stopping && (limit || g_stop_requested.load())) {
       c.loop.command(SupervisorEvent::kStop);
       stopping = true;
@@ -135,6 +139,7 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   if (!started || !run.error.empty()) return run;
 
   run.report = report::collect_report(context.loop, config);
+  run.timing = &context.loop.timing();
   run.report.heap_allocations_in_loop = context.allocations;
   const memory::StackReport s = stack.report();
   run.report.stack_size_bytes = s.size_bytes;

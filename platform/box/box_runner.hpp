@@ -8,6 +8,7 @@
 #include "firmware/control/config.hpp"
 #include "platform/box/rt_settings.hpp"
 #include "platform/report/run_report.hpp"
+#include "platform/sim/scenario.hpp"
 
 namespace aca::box {
 
@@ -17,6 +18,8 @@ struct BoxOptions {
   bool dry_run = false;           // boot and run, but never start (drives stay disabled)
   bool use_rt = true;             // apply config.rt (SCHED_FIFO, affinity, mlockall)
   std::string telemetry_csv;
+  // What the simulated devices (backends set to sim) play; nullptr: an empty cell.
+  const sim::Scenario* scenario = nullptr;
 };
 
 struct BoxRun {
@@ -25,6 +28,7 @@ struct BoxRun {
   RtReport rt;
   std::uint64_t missed_wakeups = 0;  // periods skipped because a cycle ran past them
   report::RunReport report;
+  const CycleTiming* timing = nullptr;  // the loop's histograms (static; valid after the run)
 };
 
 BoxRun run_realtime(const Config& config, const BoxOptions& options);

@@ -51,6 +51,18 @@ void write_latency(JsonWriter& json, const char* key, const LatencySummary& s) {
       .end_object();
 }
 
+void write_histogram(JsonWriter& json, const char* key, const CycleHistogram& h) {
+  int last = -1;
+  for (int us = 0; us < CycleHistogram::kBucketCount; ++us) {
+    if (h.bucket(us) != 0) last = us;
+  }
+  json.begin_object(key).number("bucket_us", 1.0).integer(
+      "overflow", static_cast<std::int64_t>(h.overflow()));
+  json.begin_array("counts");
+  for (int us = 0; us <= last; ++us) json.integer({}, h.bucket(us));
+  json.end_array().end_object();
+}
+
 void write_fields(JsonWriter& json, const RunReport& r) {
   json.integer("cycles", static_cast<std::int64_t>(r.cycles))
       .number("period_us", r.period_us)

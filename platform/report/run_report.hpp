@@ -47,6 +47,8 @@ RunReport collect_report(const ControlLoop& loop, const Config& config);
 // Writes the report's fields into an open JSON object (callers add their own fields around).
 void write_fields(JsonWriter& json, const RunReport& r);
 void write_latency(JsonWriter& json, const char* key, const LatencySummary& s);
+// The histogram's 1 us bucket counts up to the last non-empty one, and the overflow count.
+void write_histogram(JsonWriter& json, const char* key, const CycleHistogram& h);
 // A short human-readable summary.
 void print_summary(std::FILE* out, const RunReport& r);
 
