@@ -104,6 +104,7 @@ void position_bounds(const RobotModel& model, const JointVector& q, double dt,
   const double margin = model.config().ik.joint_limit_margin_rad;
   lo = ((l.q_min_rad.array() + margin - q.array()) / dt).matrix().cwiseMin(cap);
   hi = ((l.q_max_rad.array() - margin - q.array()) / dt).matrix().cwiseMax(-cap);
+  hi = hi.cwiseMax(lo);  // a band narrower than twice the margin: hold its middle side
 }
 
 struct FlangeState {
