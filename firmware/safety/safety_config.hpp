@@ -1,0 +1,47 @@
+#pragma once
+// Configuration of the safety module: the rule table's thresholds, hysteresis and dwell times,
+// and the ISO/TS 15066 protective-separation constants. The paper's three numbers come from
+// SafetyParams (firmware/common/safety_params.hpp); everything else here is an ASSUMPTION,
+// documented in docs/avoidance.md. Not yet read from the TOML config (the lead wires it).
+
+#include "firmware/common/safety_params.hpp"
+
+namespace aca {
+
+struct RuleTableConfig {
+  // Case 1 is entered above v_h_danger + band and left below v_h_danger - band.
+  double speed_band_mps = 0.03;
+  // "Static human" (case 3): the fastest joint slower than this (on), faster than +band (off).
+  double static_speed_mps = 0.05;
+  double static_band_mps = 0.02;
+  // "Approaching" (case 2 needs it): approach speed above this.
+  double approaching_mps = 0.02;
+  // Avoidance is active inside the protective distance D_obs = max(d_obs_m, S_p); it is left
+  // only when the separation exceeds D_obs + distance_band_m.
+  double d_obs_m = 0.5;
+  double distance_band_m = 0.05;
+  // Minimum time in an action before a switch to a LESS protective action (more protective
+  // ones are taken at once: case 2/3 -> case 1, anything -> STOP).
+  double min_dwell_s = 0.3;
+};
+
+struct SeparationConfig {
+  // ISO/TS 15066 S_p = S_h + S_r + S_s + C + Z_d + Z_r (docs/avoidance.md).
+  double human_speed_mps = 1.6;          // ISO 13855 walking speed, used unless tracked speed
+  bool use_tracked_human_speed = false;  // true: max(tracked approach speed, min_human_speed)
+  double min_human_speed_mps = 0.3;      // floor for the tracked speed
+  double sensor_latency_s = 0.066;       // Kinect frame (33 ms) + skeleton extraction (~33 ms)
+  double cycle_s = 0.004;                // one control cycle of reaction
+  double intrusion_c_m = 0.05;           // C: body parts the cylinders do not cover (fingers, hair)
+  double z_d_sigma = 3.0;                // Z_d = z_d_sigma * tracked joint position sigma ...
+  double z_d_min_m = 0.02;               // ... but at least the Kinect depth noise at 2-3 m
+  double z_r_m = 0.01;                   // Z_r: encoder + model (D-H, capsule) uncertainty
+};
+
+struct SafetyConfig {
+  SafetyParams params;
+  RuleTableConfig rules;
+  SeparationConfig separation;
+};
+
+}  // namespace aca
