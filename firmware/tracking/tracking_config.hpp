@@ -17,13 +17,13 @@ struct UkfParams {
 struct TrackingConfig {
   UkfParams ukf;
   // Process noise, as spectral densities (variance per second), so that Q scales with dt.
-  double q_root_pos_m2ps = 1e-4;        // head position (eq. 20 is exact but for unmodelled jerk)
-  double q_root_vel_m2ps3 = 4.0;        // head velocity random walk ((m/s^2)^2 s)
-  double q_joint_pos_m2ps = 0.05;       // child joints: bone stretch and model error
-  double q_joint_rate_rad2ps3 = 200.0;  // theta (bone angular rate) random walk
+  double q_root_pos_m2ps = 1e-4;       // head position (eq. 20 is exact but for unmodelled jerk)
+  double q_root_vel_m2ps3 = 4.0;       // head velocity random walk ((m/s^2)^2 s)
+  double q_joint_pos_m2ps = 0.01;      // child joints: bone stretch and model error
+  double q_joint_rate_rad2ps3 = 30.0;  // theta (bone angular rate) random walk
   // Measurement noise: isotropic joint jitter plus the Kinect v1 depth model on z
   // (sigma_z = 1.2 mm + 1.9 mm (z - 0.4 m)^2 / m^2, Nguyen et al. 2012).
-  double meas_sd_m = 0.02;
+  double meas_sd_m = 0.01;
   bool depth_noise_model = true;
   double min_confidence = 0.5;  // joints below it are left out of the update
   // Initial uncertainty of a freshly (re)initialised state.

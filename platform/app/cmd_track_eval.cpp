@@ -13,24 +13,30 @@ namespace aca::app {
 namespace {
 
 int usage() {
-  std::fprintf(stderr, "usage: aca track-eval --bvh FILE | --cad60 FILE | --utkinect FILE [--json OUT] [--set \"KEY = VALUE\"]...\n");
+  std::fprintf(stderr,
+               "usage: aca track-eval --bvh FILE | --cad60 FILE | --utkinect FILE [--json OUT] "
+               "[--set \"KEY = VALUE\"]...\n");
   return 2;
 }
 
 void print_mocap(const recordings::MocapEval& e) {
   std::printf("frames %d (30 Hz)\n%-16s %10s %10s\n", e.frames, "joint", "raw mm", "filtered mm");
   for (std::size_t i = 0; i < kJointCount; ++i)
-    std::printf("%-16s %10.1f %10.1f\n", kJointName[i], e.joint_rmse_raw_mm[i], e.joint_rmse_filtered_mm[i]);
-  std::printf("%-16s %10.1f %10.1f  (filtered/raw %.0f %%)\n", "all", e.rmse_raw_mm, e.rmse_filtered_mm,
-              100.0 * e.rmse_filtered_mm / e.rmse_raw_mm);
-  std::printf("100 ms ahead: prediction %.1f mm, hold %.1f mm\n", e.predict_100ms_mm, e.hold_100ms_mm);
+    std::printf("%-16s %10.1f %10.1f\n", kJointName[i], e.joint_rmse_raw_mm[i],
+                e.joint_rmse_filtered_mm[i]);
+  std::printf("%-16s %10.1f %10.1f  (filtered/raw %.0f %%)\n", "all", e.rmse_raw_mm,
+              e.rmse_filtered_mm, 100.0 * e.rmse_filtered_mm / e.rmse_raw_mm);
+  std::printf("100 ms ahead: prediction %.1f mm, hold %.1f mm\n", e.predict_100ms_mm,
+              e.hold_100ms_mm);
 }
 
 void print_skeleton(const recordings::SkeletonEval& e) {
   std::printf("frames %d\n%-14s %10s %10s\n", e.frames, "frames ahead", "hold mm", "filter mm");
   for (std::size_t h = 0; h < recordings::kHorizons.size(); ++h)
-    std::printf("%-14d %10.1f %10.1f\n", recordings::kHorizons[h], e.hold_err_mm[h], e.filter_err_mm[h]);
-  std::printf("bone length sd: raw %.1f mm, filtered %.1f mm\n", e.bone_sd_raw_mm, e.bone_sd_filtered_mm);
+    std::printf("%-14d %10.1f %10.1f\n", recordings::kHorizons[h], e.hold_err_mm[h],
+                e.filter_err_mm[h]);
+  std::printf("bone length sd: raw %.1f mm, filtered %.1f mm\n", e.bone_sd_raw_mm,
+              e.bone_sd_filtered_mm);
 }
 
 }  // namespace
@@ -79,7 +85,8 @@ int cmd_track_eval(int argc, char** argv) {
     print_mocap(e);
     json = recordings::to_json(e);
   } else {
-    const recordings::LoadResult r = kind == "cad60" ? recordings::load_cad60(file) : recordings::load_utkinect(file);
+    const recordings::LoadResult r =
+        kind == "cad60" ? recordings::load_cad60(file) : recordings::load_utkinect(file);
     if (!r.error.empty()) {
       std::fprintf(stderr, "%s\n", r.error.c_str());
       return 2;

@@ -30,7 +30,8 @@ class Robustness : public ::testing::Test {
       const HumanEstimate& e = g_tracker.predict_to(m.time_ns);
       for (int i = 0; i < kJointCount; ++i) {
         EXPECT_TRUE(e.joint_base_m[static_cast<std::size_t>(i)].allFinite());
-        if (f - from >= settle && e.tracked) worst = std::max(worst, test::joint_error(e, pose_, i, m.time_ns));
+        if (f - from >= settle && e.tracked)
+          worst = std::max(worst, test::joint_error(e, pose_, i, m.time_ns));
       }
     }
     return worst;
@@ -75,7 +76,8 @@ TEST_F(Robustness, WristsOccludedTwoSeconds) {
 TEST_F(Robustness, OneFrameTeleportIsGated) {
   run(0, 40, no_edit);
   const auto gated_before = g_tracker.tracker().counters().gated_joints;
-  const double worst = run(40, 41, [](int, SkeletonMeasurement& m) { m.joint_kinect_m[4].z() += 1.0; });
+  const double worst =
+      run(40, 41, [](int, SkeletonMeasurement& m) { m.joint_kinect_m[4].z() += 1.0; });
   EXPECT_EQ(g_tracker.tracker().counters().gated_joints, gated_before + 1);
   EXPECT_LT(worst, 0.06);
   EXPECT_LT(run(41, 60, no_edit), 0.06);

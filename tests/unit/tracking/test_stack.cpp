@@ -58,9 +58,10 @@ TEST(Stack, TrackerStepAndEigenKernels) {
   g_p = g_a * g_b;
   const std::size_t llt = stack_high_water([] { g_llt.compute(g_p); });
   const std::size_t product = stack_high_water([] { g_p.noalias() = g_a * g_b; });
-  std::printf("stack bytes: empty thread %zu, tracker update+predict %zu, Eigen LLT<90> %zu, "
-              "Eigen 90x181*181x90 %zu\n",
-              baseline, step, llt, product);
+  std::printf(
+      "stack bytes: empty thread %zu, tracker update+predict %zu, Eigen LLT<90> %zu, "
+      "Eigen 90x181*181x90 %zu\n",
+      baseline, step, llt, product);
   RecordProperty("tracker_step_stack_bytes", static_cast<int>(step));
   EXPECT_LT(step, 64u * 1024u);  // far inside the control thread's 1 MB prefaulted stack
   EXPECT_GT(product, step);      // the reason products are done in panels

@@ -1,0 +1,127 @@
+// Loaders of real Kinect skeleton recordings (CAD-60, UTKinect-Action3D).
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "platform/recordings/skeleton_sequence.hpp"
+
+namespace aca::recordings {
+namespace {
+
+std::string where(const std::string& path, int line) {
+  return path + ":" + std::to_string(line) + ": ";
+}
+
+void set_frame(SkeletonMeasurement& m, long frame_number, double rate_hz, std::uint32_t seq) {
+  m.time_ns =
+      static_cast<TimeNs>(std::llround(static_cast<double>(frame_number - 1) / rate_hz * 1e9));
+  m.sequence = seq;
+  m.person_detected = true;
+}
+
+}  // namespace
+
+// CAD-60 row: frame, 11 x (ORI 3x3, CONF, x, y, z, CONF), 4 x (x, y, z, CONF); 171 numbers.
+// NITE joints 1..15: head, neck, torso, L shoulder, L elbow, R shoulder, R elbow, L hip, L knee,
+// R hip, R knee, L hand, R hand, L foot, R foot. Mapping to the paper's 15: head, shoulder centre
+// = neck, hands -> wrists, hip centre = midpoint of the two hips (NITE has a torso joint instead,
+// unused). Labels are the file's (NITE's left/right). Axes: OpenNI x right, y up, z forward (the
+// README's projection puts image column along +x and image row along -y), so
+// kinect = (x, -y, z) / 1000.
+LoadResult load_cad60(const std::string& path) {
+  LoadResult r;
+  std::ifstream in(path);
+  if (!in) {
+    r.error = path + ": cannot open";
+    return r;
+  }
+  // Our joint -> NITE joint (1-based); hip centre (index 8) is derived.
+  constexpr int kNite[kJointCount] = {1, 2, 6, 7, 13, 4, 5, 12, 0, 10, 11, 15, 8, 9, 14};
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "END" || line == "END\r") continue;
+    for (char& c : line) c = (c == ',') ? ' ' : c;
+    std::istringstream s(line);
+    std::vector<double> v;
+    double d;
+    while (s >> d) v.push_back(d);
+    if (v.size() != 171) {
+      r.error = where(path, line_no) + "expected 171 numbers, found " + std::to_string(v.size());
+      return r;
+    }
+    std::array<Eigen::Vector3d, 16> pos;
+    std::array<bool, 16> conf{};
+    for (int j = 1; j <= 15; ++j) {
+      const std::size_t at = j <= 11 ? 1 + static_cast<std::size_t>(j - 1) * 14 + 10
+                                     : 1 + 11 * 14 + static_cast<std::size_t>(j - 12) * 4;
+      pos[static_cast<std::size_t>(j)] = Eigen::Vector3d(v[at], -v[at + 1], v[at + 2]) / 1000.0;
+      conf[static_cast<std::size_t>(j)] =
+          v[at + 3] > 0.5 && pos[static_cast<std::size_t>(j)].z() > 0.1;
+    }
+    SkeletonMeasurement m;
+    set_frame(m, static_cast<long>(v[0]), r.sequence.frame_rate_hz,
+              static_cast<std::uint32_t>(r.sequence.frames.size()));
+    for (std::size_t i = 0; i < kJointCount; ++i) {
+      if (i == 8) {
+        m.joint_kinect_m[i] = 0.5 * (pos[8] + pos[10]);
+        m.visible[i] = conf[8] && conf[10];
+      } else {
+        m.joint_kinect_m[i] = pos[static_cast<std::size_t>(kNite[i])];
+        m.visible[i] = conf[static_cast<std::size_t>(kNite[i])];
+      }
+      m.confidence[i] = m.visible[i] ? 1.0f : 0.0f;
+    }
+    r.sequence.frames.push_back(m);
+  }
+  if (r.sequence.frames.empty()) r.error = path + ": no frames";
+  return r;
+}
+
+// UTKinect row: frame number, then 20 x (x, y, z) in m, Kinect SDK order: hip centre, spine,
+// shoulder centre, head, L shoulder, L elbow, L wrist, L hand, R shoulder, R elbow, R wrist,
+// R hand, L hip, L knee, L ankle, L foot, R hip, R knee, R ankle, R foot. Mapping: feet = SDK
+// feet. Axes: SDK skeleton space is right-handed, y up, z forward, so x points to the sensor's
+// left: kinect = (-x, -y, z) (a rotation of pi about z).
+LoadResult load_utkinect(const std::string& path) {
+  LoadResult r;
+  std::ifstream in(path);
+  if (!in) {
+    r.error = path + ": cannot open";
+    return r;
+  }
+  constexpr int kSdk[kJointCount] = {3, 2, 8, 9, 10, 4, 5, 6, 0, 16, 17, 19, 12, 13, 15};
+  std::string line;
+  int line_no = 0;
+  long last_frame = -1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    std::istringstream s(line);
+    std::vector<double> v;
+    double d;
+    while (s >> d) v.push_back(d);
+    if (v.empty()) continue;
+    if (v.size() != 61) {
+      r.error = where(path, line_no) + "expected 61 numbers, found " + std::to_string(v.size());
+      return r;
+    }
+    const long frame = static_cast<long>(v[0]);
+    if (frame <= last_frame) continue;  // the files repeat frame numbers
+    last_frame = frame;
+    SkeletonMeasurement m;
+    set_frame(m, frame, r.sequence.frame_rate_hz,
+              static_cast<std::uint32_t>(r.sequence.frames.size()));
+    for (std::size_t i = 0; i < kJointCount; ++i) {
+      const std::size_t at = 1 + 3 * static_cast<std::size_t>(kSdk[i]);
+      m.joint_kinect_m[i] = Eigen::Vector3d(-v[at], -v[at + 1], v[at + 2]);
+      m.visible[i] = v[at + 2] > 0.1;
+      m.confidence[i] = m.visible[i] ? 1.0f : 0.0f;
+    }
+    r.sequence.frames.push_back(m);
+  }
+  if (r.sequence.frames.empty()) r.error = path + ": no frames";
+  return r;
+}
+
+}  // namespace aca::recordings

@@ -1,0 +1,50 @@
+#pragma once
+// Accuracy of the skeleton tracker on recordings (aca track-eval and its test).
+//
+// Mocap (BVH): the truth is known. Sampled at 30 Hz, Kinect depth noise added (design brief
+// section 8: sigma_z = 1.2 mm + 1.9 mm (z - 0.4 m)^2 / m^2 along the optical axis, plus
+// lateral_sd_m in x and y), then: RMSE of raw and filtered joints against the truth, and of the
+// 100 ms-ahead prediction (and of holding the last measurement, for scale).
+// Real skeletons (CAD-60, UTKinect): no truth. Prediction k = 1, 3, 10 frames ahead against the
+// measurement that arrives then, versus holding the last measurement; bone-length standard
+// deviation of raw and filtered skeletons (a rigid body has constant bones).
+// The first warmup_s of every run is left out of the statistics.
+#include <array>
+#include <string>
+
+#include "firmware/tracking/tracking_config.hpp"
+#include "platform/recordings/bvh.hpp"
+#include "platform/recordings/skeleton_sequence.hpp"
+
+namespace aca::recordings {
+
+struct MocapEval {
+  int frames = 0;
+  double rmse_raw_mm = 0, rmse_filtered_mm = 0, predict_100ms_mm = 0, hold_100ms_mm = 0;
+  std::array<double, kJointCount> joint_rmse_raw_mm{}, joint_rmse_filtered_mm{};
+};
+
+struct MocapNoise {
+  double lateral_sd_m = 0.003;  // about half a depth pixel at 2 m (320x240, 57 deg)
+  unsigned seed = 1;
+  double mid_depth_m = 2.0;
+};
+
+MocapEval evaluate_mocap(const BvhMotion& motion, const TrackingConfig& config,
+                         const MocapNoise& noise = {}, double warmup_s = 1.0);
+
+inline constexpr std::array<int, 3> kHorizons = {1, 3, 10};
+
+struct SkeletonEval {
+  int frames = 0;
+  std::array<double, 3> hold_err_mm{}, filter_err_mm{};
+  double bone_sd_raw_mm = 0, bone_sd_filtered_mm = 0;
+};
+
+SkeletonEval evaluate_skeleton(const SkeletonSequence& seq, const TrackingConfig& config,
+                               double warmup_s = 1.0);
+
+std::string to_json(const MocapEval& e);
+std::string to_json(const SkeletonEval& e);
+
+}  // namespace aca::recordings

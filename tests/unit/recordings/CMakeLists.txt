@@ -1,0 +1,1 @@
+aca_test_suite(recordings LIBS aca_platform)
