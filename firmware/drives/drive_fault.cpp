@@ -12,6 +12,8 @@ const char* drive_fault_name(DriveFaultKind kind) {
       return "following_error";
     case DriveFaultKind::kHeartbeatLost:
       return "heartbeat_lost";
+    case DriveFaultKind::kPdoTimeout:
+      return "pdo_timeout";
     case DriveFaultKind::kNodeRestarted:
       return "node_restarted";
     case DriveFaultKind::kBusOff:

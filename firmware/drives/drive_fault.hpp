@@ -11,6 +11,7 @@ enum class DriveFaultKind : std::uint8_t {
   kDriveFault,         // statusword fault bit, or an EMCY that is not a warning
   kFollowingError,     // EMCY 0x8611 or statusword bit 13 in CSP
   kHeartbeatLost,      // heartbeat consumer timeout
+  kPdoTimeout,         // an operational drive sent no TPDO for heartbeat_timeout_s
   kNodeRestarted,      // boot-up message from a drive that was configured
   kBusOff,             // the CAN controller is bus-off, or the port refused a frame (-1)
   kTxQueueFull,        // the port's tx queue overflowed (ENOBUFS): a cycle's frames were lost

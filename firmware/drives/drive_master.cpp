@@ -113,6 +113,7 @@ void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
   }
   c.actual_counts = pdo.position_counts;
   c.have_position = true;
+  c.last_tpdo = now;
   f.sample_time = t;
   f.fresh = true;
   f.q_rad = c.units.rad_from_counts(pdo.position_counts);
@@ -217,6 +218,8 @@ void DriveMaster::check_timeouts(int joint, TimeNs now) {
   }
   if (f.phase != DrivePhase::kOperational) return;
   if (!f.fresh && last_sync_ >= 0 && c.have_position) ++feedback_.counters.tpdo_missed;
+  // Single lost TPDOs are tolerated (counted); a drive that stops answering SYNC is not.
+  if (now - c.last_tpdo > heartbeat_timeout_) latch(joint, DriveFaultKind::kPdoTimeout, now, 0);
   // A transition is due while the goal is not reached; the clock restarts on every state change.
   const cia402::Step step = cia402::step_towards(f.state, c.goal);
   if (step.reached || is_fault_state(f.state)) {
@@ -291,8 +294,10 @@ void DriveMaster::transmit(TimeNs now, const JointVector& q_target_rad, bool ena
     if (phase == DrivePhase::kConfiguring) transmit_boot(j, now);
     if (phase == DrivePhase::kStarting) {
       if (send(canopen::nmt_frame(canopen::NmtCommand::kStart,
-                                  channels_[static_cast<std::size_t>(j)].node)))
+                                  channels_[static_cast<std::size_t>(j)].node))) {
         feedback_.joints[static_cast<std::size_t>(j)].phase = DrivePhase::kOperational;
+        channels_[static_cast<std::size_t>(j)].last_tpdo = now;
+      }
     } else if (phase == DrivePhase::kOperational) {
       transmit_cyclic(j, q_target_rad, enable);
     }

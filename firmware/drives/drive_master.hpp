@@ -107,6 +107,7 @@ class DriveMaster {
     canopen::SdoClient sdo;
     bool heartbeat_armed = false;
     TimeNs last_heartbeat = 0;
+    TimeNs last_tpdo = 0;  // receive() time of the last TPDO (or of NMT start)
     std::int32_t actual_counts = 0;
     bool have_position = false;
     cia402::Goal goal = cia402::Goal::kDisabled;  // of the last transmit()

@@ -104,6 +104,19 @@ TEST_F(SimDrivesFaults, LostTpdosAreCountedWithoutFault) {
   EXPECT_TRUE(rig.master.feedback().all_enabled);
 }
 
+TEST_F(SimDrivesFaults, DriveThatStopsSendingPdosIsAFault) {
+  rig.drives.bus().drop_frames(1000000, 0x183);  // heartbeats still come, TPDOs never
+  const TimeNs from = rig.now;
+  EXPECT_GT(cycles_until_fault(), 0);
+  EXPECT_EQ(fault().kind, DriveFaultKind::kPdoTimeout);
+  EXPECT_EQ(fault().joint, 2);
+  // The TPDO already queued arrives one cycle after `from`; the timeout runs from there and is
+  // seen in the first cycle past it.
+  const double after_s = to_seconds(fault().detected_at - from);
+  EXPECT_GT(after_s, rig.config.heartbeat_timeout_s);
+  EXPECT_LE(after_s, rig.config.heartbeat_timeout_s + 2 * to_seconds(kCycle) + 1e-9);
+}
+
 TEST_F(SimDrivesFaults, AllFramesLostEndsAsHeartbeatLoss) {
   rig.drives.bus().drop_frames(1000000);
   EXPECT_GT(cycles_until_fault(), 0);
