@@ -69,7 +69,7 @@ aca_firmware_module(tracking DEPS firmware_common)
 aca_firmware_module(perception DEPS firmware_common firmware_robot)
 aca_firmware_module(safety DEPS firmware_common firmware_robot firmware_tracking)
 aca_firmware_module(planning DEPS firmware_common firmware_robot firmware_safety)
-aca_firmware_module(control DEPS firmware_common)
+aca_firmware_module(control DEPS firmware_common firmware_robot firmware_tracking)
 
 # --- hal: real drivers (interfaces are header-only) --------------------------------------------
 file(GLOB_RECURSE HAL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/hal/*.cpp)
@@ -194,6 +194,7 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/bench/*.cp
 if(BENCH_SOURCES)
   add_executable(aca_bench ${BENCH_SOURCES} $<TARGET_OBJECTS:aca_alloc_counter>)
   target_compile_options(aca_bench PRIVATE ${ACA_WARNINGS})
-  target_link_libraries(aca_bench PRIVATE aca_test_support aca_reference aca_platform benchmark::benchmark)
+  target_link_libraries(aca_bench PRIVATE aca_test_support aca_reference aca_platform benchmark::benchmark
+                        benchmark::benchmark_main)
   aca_rt_link(aca_bench)
 endif()

@@ -1,6 +1,7 @@
 #include "firmware/control/control_loop.hpp"
 
 #include "firmware/common/rt_state.hpp"
+#include "firmware/robot/path_check.hpp"
 
 namespace aca {
 
@@ -18,6 +19,17 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   last_frame_seq_ = 0;
   consecutive_overruns_ = 0;
   has_pending_command_ = false;
+  stats_ = RunStatistics{};
+  robot_ = RobotModel(config.robot);
+  path_ = WorkingPath(config.robot.path);
+  path_state_ = PathState{};
+  // Slows the path's time law to the joint limits and finds where the arm starts.
+  const PathCheck check = fit_path_to_limits(robot_, path_, config.robot.home_q_rad,
+                                             to_seconds(config.loop.period_ns));
+  start_q_ = check.q_start;
+  state_.q_cmd_rad = start_q_;
+  state_.q_meas_rad = start_q_;
+  storage_->tracker.configure(config.tracking, base_from_kinect(config.camera.mount));
   last_input_time_ = io_.clock->now();
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
 }
@@ -43,9 +55,9 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   };
   timed(Stage::kReadInputs, [&] { read_inputs(); });
   timed(Stage::kPerception, [&] { perception_passthrough(); });
-  timed(Stage::kEstimate, [&] { estimate_passthrough(); });
+  timed(Stage::kEstimate, [&] { estimate_track_human(); });
   timed(Stage::kDecide, [&] { decide_passthrough(); });
-  timed(Stage::kPlan, [&] { plan_hold_passthrough(); });
+  timed(Stage::kPlan, [&] { plan_follow_path(); });
   timed(Stage::kWriteOutputs, [&] { write_outputs_ideal_drives_passthrough(); });
   // Telemetry records the compute time up to here; its own time shows in the next histograms.
   const TimeNs compute = mark - start;
@@ -106,8 +118,19 @@ void ControlLoop::supervise_camera() {
 // Pass-through until perception lands: depth frames are watched for liveness only.
 void ControlLoop::perception_passthrough() {}
 
-// Pass-through until the UKF lands: no human is tracked.
-void ControlLoop::estimate_passthrough() { state_.human = HumanSummary{}; }
+// The UKF fuses each new measurement at its capture time; every cycle reads the estimate
+// extrapolated to the cycle's time.
+void ControlLoop::estimate_track_human() {
+  HumanTracker& tracker = storage_->tracker;
+  if (state_.new_measurement) {
+    tracker.update(state_.measurement);
+    ++stats_.measurements;
+  }
+  const HumanEstimate& h = tracker.predict_to(state_.now);
+  state_.human = HumanSummary{};
+  state_.human.tracked = h.tracked;
+  if (h.tracked) state_.human.nearest_base_m = h.joint_base_m[0];
+}
 
 // Pass-through until the rule table lands: always carry on (action 0, rule 0).
 void ControlLoop::decide_passthrough() {
@@ -115,8 +138,25 @@ void ControlLoop::decide_passthrough() {
   state_.rule = 0;
 }
 
-// Pass-through until the planner lands: hold the commanded position.
-void ControlLoop::plan_hold_passthrough() {}
+// Follows the working path with one CLIK step per cycle; outside RUN the arm holds still and
+// the path waits (it resumes from standstill).
+void ControlLoop::plan_follow_path() {
+  const double dt = to_seconds(config_->loop.period_ns);
+  if (!supervisor_.motion_allowed()) {
+    path_state_.s_dot_mps = 0.0;
+    return;
+  }
+  const IkStepResult step = ik_step(robot_, state_.q_cmd_rad, path_.target(path_state_), dt);
+  state_.q_cmd_rad = step.q_next_rad;
+  const double s_before = path_state_.s_m;
+  path_.advance(path_state_, dt, step.velocity_scale);
+  if (path_state_.s_m < s_before) stats_.path_cycles += 1.0;  // wrapped past waypoint 0
+  state_.ee_base_m = flange_pose(robot_, state_.q_cmd_rad).translation();
+  state_.path_error_m = (state_.ee_base_m - path_.sample(path_state_.s_m).p_base_m).norm();
+  if (state_.on_path && state_.path_error_m > stats_.ee_path_error_max_m) {
+    stats_.ee_path_error_max_m = state_.path_error_m;
+  }
+}
 
 // Pass-through until the CANopen master lands: ideal drives that reach the set-point at once.
 void ControlLoop::write_outputs_ideal_drives_passthrough() {
@@ -137,7 +177,10 @@ void ControlLoop::record_telemetry(TimeNs compute_ns,
     r.q_cmd_rad[static_cast<std::size_t>(j)] = state_.q_cmd_rad[j];
     r.q_meas_rad[static_cast<std::size_t>(j)] = state_.q_meas_rad[j];
   }
-  for (int k = 0; k < 3; ++k) r.human_nearest_base_m[static_cast<std::size_t>(k)] = state_.human.nearest_base_m[k];
+  for (int k = 0; k < 3; ++k) {
+    r.ee_base_m[static_cast<std::size_t>(k)] = state_.ee_base_m[k];
+    r.human_nearest_base_m[static_cast<std::size_t>(k)] = state_.human.nearest_base_m[k];
+  }
   r.min_separation_m = state_.human.min_separation_m;
   r.approach_speed_mps = state_.human.approach_speed_mps;
   for (int s = 0; s < kStageCount; ++s) {

@@ -14,6 +14,9 @@
 #include "firmware/control/cycle_timing.hpp"
 #include "firmware/control/supervisor.hpp"
 #include "firmware/control/telemetry.hpp"
+#include "firmware/robot/kinematics.hpp"
+#include "firmware/robot/path.hpp"
+#include "firmware/tracking/human_tracker.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "hal/depth_camera.hpp"
@@ -34,6 +37,7 @@ struct ControlIo {
 struct ControlStorage {
   CycleTiming timing;
   TelemetryRing telemetry;
+  HumanTracker tracker;  // the 90-state UKF and its workspaces (~0.5 MB)
 };
 
 // What the estimator tells the rest of the cycle about the human.
@@ -55,6 +59,16 @@ struct CycleState {
   std::uint8_t action = 0;
   std::uint16_t rule = 0;
   JointVector q_cmd_rad = JointVector::Zero();
+  Eigen::Vector3d ee_base_m = Eigen::Vector3d::Zero();  // flange at q_cmd
+  double path_error_m = 0.0;  // flange at q_cmd vs the working path's point for it
+  bool on_path = true;        // following the working path (no avoidance active)
+};
+
+// Figures the loop keeps over the whole run, for the report.
+struct RunStatistics {
+  double ee_path_error_max_m = 0.0;  // while on the path
+  std::uint64_t measurements = 0;
+  double path_cycles = 0.0;          // working-path cycles completed
 };
 
 class ControlLoop {
@@ -72,19 +86,28 @@ class ControlLoop {
   const TelemetryRing& telemetry() const { return storage_->telemetry; }
   std::uint64_t cycles() const { return cycle_; }
   const CycleState& last_cycle() const { return state_; }
+  const RunStatistics& statistics() const { return stats_; }
+  const RobotModel& robot() const { return robot_; }
+  // Where the arm starts: the working path's first waypoint (the platform puts the drives there).
+  const JointVector& start_q() const { return start_q_; }
 
  private:
   void read_inputs();
   void supervise_camera();
   void perception_passthrough();
-  void estimate_passthrough();
+  void estimate_track_human();
   void decide_passthrough();
-  void plan_hold_passthrough();
+  void plan_follow_path();
   void write_outputs_ideal_drives_passthrough();
   void record_telemetry(TimeNs compute_ns, const std::array<TimeNs, kStageCount>& stage_ns);
 
   const Config* config_ = nullptr;
   ControlIo io_;
+  RobotModel robot_{RobotConfig{}};
+  WorkingPath path_{RobotConfig{}.path};
+  PathState path_state_;
+  JointVector start_q_ = JointVector::Zero();
+  RunStatistics stats_;
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;
   CycleState state_;

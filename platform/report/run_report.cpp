@@ -36,6 +36,9 @@ RunReport collect_report(const ControlLoop& loop, const Config& config) {
   }
   r.telemetry_dropped = loop.telemetry().dropped();
   r.rt_state_bytes = rt_state_bytes();
+  r.ee_path_error_max_mm = loop.statistics().ee_path_error_max_m * 1e3;
+  r.path_cycles = loop.statistics().path_cycles;
+  r.measurements = loop.statistics().measurements;
   return r;
 }
 
@@ -103,7 +106,10 @@ void write_fields(JsonWriter& json, const RunReport& r) {
       .integer("telemetry_dropped", static_cast<std::int64_t>(r.telemetry_dropped))
       .number("sim_time_s", r.sim_time_s)
       .number("wall_time_s", r.wall_time_s)
-      .number("realtime_factor", r.realtime_factor);
+      .number("realtime_factor", r.realtime_factor)
+      .number("ee_path_error_max_mm", r.ee_path_error_max_mm)
+      .number("path_cycles", r.path_cycles)
+      .integer("measurements", static_cast<std::int64_t>(r.measurements));
 }
 
 void print_summary(std::FILE* out, const RunReport& r) {
@@ -117,6 +123,8 @@ void print_summary(std::FILE* out, const RunReport& r) {
                "overruns %llu)\n",
                r.compute.p50_us, r.compute.p99_us, r.compute.p999_us, r.compute.max_us,
                r.period_us, static_cast<unsigned long long>(r.overruns));
+  std::fprintf(out, "working path: %.1f cycles, end effector within %.3f mm of the path\n",
+               r.path_cycles, r.ee_path_error_max_mm);
   std::fprintf(out, "heap allocations in loop %llu, stack high water %zu of %zu bytes\n",
                static_cast<unsigned long long>(r.heap_allocations_in_loop),
                r.stack_high_water_bytes, r.stack_size_bytes);

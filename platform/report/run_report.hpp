@@ -39,6 +39,9 @@ struct RunReport {
   double sim_time_s = 0;
   double wall_time_s = 0;
   double realtime_factor = 0;  // simulated seconds per wall-clock second
+  double ee_path_error_max_mm = 0;  // flange vs the working path while no avoidance is active
+  double path_cycles = 0;           // working-path cycles completed
+  std::uint64_t measurements = 0;   // skeleton measurements fused
 };
 
 // Fills everything the loop itself knows; the caller adds memory, hash and timing figures.

@@ -27,6 +27,89 @@ void read_fault(config::Section& s, Scenario& scenario) {
   scenario.faults.push_back(f);
 }
 
+std::string resolve(const std::string& scenario_path, const std::string& file) {
+  return file.empty() || file[0] == '/' ? file : folder_of(scenario_path) + "/" + file;
+}
+
+Eigen::Vector2d read_vec2(config::Section& s, const char* key, Eigen::Vector2d value,
+                          bool required = false) {
+  double v[2] = {value.x(), value.y()};
+  s.reals(key, v, 2, -20.0, 20.0, required);
+  return {v[0], v[1]};
+}
+
+void read_scripted_human(config::Section& s, Scenario& scenario) {
+  ScriptedHumanSpec spec;
+  spec.start_base_m = read_vec2(s, "start_base_m", spec.start_base_m, true);
+  s.real("enter_s", spec.enter_s, 0.0, 1e6);
+  s.real("leave_s", spec.leave_s, -1.0, 1e6);
+  s.real("height_m", spec.height_m, 1.0, 2.2);
+  s.each("waypoint", [&](config::Section& w) {
+    HumanWaypoint wp;
+    wp.to_base_m = read_vec2(w, "to_base_m", wp.to_base_m, true);
+    w.real("speed_mps", wp.speed_mps, 0.01, 3.0, true);
+    w.real("pause_s", wp.pause_s, 0.0, 1e6);
+    spec.waypoints.push_back(wp);
+  });
+  s.each("reach", [&](config::Section& r) {
+    HumanReach reach;
+    r.real("start_s", reach.start_s, 0.0, 1e6, true);
+    r.real("duration_s", reach.duration_s, 0.1, 60.0);
+    r.vec3("target_base_m", reach.target_base_m, -20.0, 20.0, true);
+    std::string arm = "right";
+    r.text("arm", arm);
+    if (arm != "right" && arm != "left") r.error_at("arm", "must be \"right\" or \"left\"");
+    reach.right_arm = arm == "right";
+    spec.reaches.push_back(reach);
+  });
+  scenario.scripted_humans.emplace_back(std::move(spec));
+}
+
+void read_recorded_human(config::Section& s, Scenario& scenario) {
+  RecordedHumanSpec spec;
+  s.choice("format", spec.format,
+           {{"bvh", RecordingFormat::kBvh},
+            {"cad60", RecordingFormat::kCad60},
+            {"utkinect", RecordingFormat::kUtkinect}});
+  if (!s.has("format")) s.error_here("format is required (bvh, cad60, utkinect)");
+  s.text("file", spec.file, true);
+  spec.file = resolve(scenario.file, spec.file);
+  spec.position_base_m = read_vec2(s, "position_base_m", spec.position_base_m);
+  double yaw_deg = 0.0;
+  s.real("yaw_deg", yaw_deg, -360.0, 360.0);
+  spec.yaw_rad = yaw_deg * M_PI / 180.0;
+  s.real("start_s", spec.start_s, 0.0, 1e6);
+  s.real("time_scale", spec.time_scale, 0.05, 20.0);
+  s.boolean("loop", spec.loop);
+  if (!s.errors().ok()) return;
+  RecordedHuman human;
+  std::string error;
+  if (!human.load(spec, error)) {
+    s.error_at("file", error);
+    return;
+  }
+  scenario.recorded_humans.push_back(std::move(human));
+}
+
+void read_human(config::Section& s, Scenario& scenario) {
+  std::string kind;
+  s.text("kind", kind, true);
+  if (kind == "scripted") {
+    read_scripted_human(s, scenario);
+  } else if (kind == "recording") {
+    read_recorded_human(s, scenario);
+  } else if (!kind.empty()) {
+    s.error_at("kind", "must be \"scripted\" or \"recording\"");
+  }
+}
+
+void read_sensor(config::Section& s, SensorSpec& out) {
+  s.real("joint_noise_m", out.joint_noise_m, 0.0, 0.2);
+  s.real("frame_dropout_probability", out.frame_dropout_probability, 0.0, 1.0);
+  s.real("joint_dropout_probability", out.joint_dropout_probability, 0.0, 1.0);
+  s.finish();
+}
+
 }  // namespace
 
 const char* to_string(FaultKind kind) {
@@ -57,10 +140,11 @@ ScenarioLoad load_scenario(const std::string& path) {
   root.integer_as("seed", s.seed, 0, INT64_MAX);
   std::string config_path = "../config/sim.toml";
   root.text("config", config_path);
-  s.config_path = config_path.empty() || config_path[0] == '/'
-                      ? config_path
-                      : folder_of(path) + "/" + config_path;
+  s.config_path = resolve(path, config_path);
   root.each("fault", [&](config::Section& f) { read_fault(f, s); });
+  config::Section sensor = root.sub("sensor");
+  read_sensor(sensor, s.sensor);
+  root.each("human", [&](config::Section& h) { read_human(h, s); });
   root.finish();
   out.ok = errors.ok();
   out.error = errors.message();

@@ -5,6 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "platform/sim/human/recorded_human.hpp"
+#include "platform/sim/human/scripted_human.hpp"
+
 namespace aca::sim {
 
 enum class FaultKind : std::uint8_t {
@@ -25,6 +28,14 @@ struct FaultSpec {
   int target = 0;           // joint (NaN) or drive (0..5) the fault hits
 };
 
+// The simulated skeleton sensor's imperfections (the depth-noise model of the Kinect is always
+// applied along the optical axis on top of these).
+struct SensorSpec {
+  double joint_noise_m = 0.015;            // isotropic skeleton-fit jitter per joint (1 sigma)
+  double frame_dropout_probability = 0.0;  // a whole frame lost
+  double joint_dropout_probability = 0.0;  // one joint unseen in a frame
+};
+
 struct Scenario {
   std::string file;
   std::string name;
@@ -32,6 +43,9 @@ struct Scenario {
   std::uint64_t seed = 1;
   std::string config_path;  // controller config, relative paths from the scenario's folder
   std::vector<FaultSpec> faults;
+  SensorSpec sensor;
+  std::vector<ScriptedHuman> scripted_humans;
+  std::vector<RecordedHuman> recorded_humans;  // loaded and placed at scenario load
 };
 
 struct ScenarioLoad {

@@ -1,25 +1,83 @@
 #include "platform/sim/sim_skeleton_sensor.hpp"
 
+#include <cmath>
 #include <limits>
 
 namespace aca::sim {
+namespace {
 
-void SimSkeletonSensor::reset(std::uint64_t seed, TimeNs first_frame) {
+constexpr double kHalfFovX = 57.0 * M_PI / 360.0;
+constexpr double kHalfFovY = 43.0 * M_PI / 360.0;
+constexpr double kMinRangeM = 0.8;
+constexpr double kMaxRangeM = 4.0;
+
+// Kinect v1 axial depth noise (design brief section 8).
+double depth_sigma_m(double z_m) {
+  const double d = z_m - 0.4;
+  return 0.0012 + 0.0019 * d * d;
+}
+
+}  // namespace
+
+void SimSkeletonSensor::reset(std::uint64_t seed, TimeNs first_frame, const SensorSpec& spec,
+                              const Eigen::Isometry3d& kinect_from_base) {
   *this = SimSkeletonSensor{};
   next_frame_ = first_frame;
+  spec_ = spec;
+  kinect_from_base_ = kinect_from_base;
   rng_ = seed == 0 ? 0x9E3779B97F4A7C15ull : seed;
 }
 
-void SimSkeletonSensor::step_to(TimeNs t, const SkeletonMeasurement* truth) {
+// xorshift64*: small, fast, and the same stream on every machine.
+double SimSkeletonSensor::uniform() {
+  rng_ ^= rng_ >> 12;
+  rng_ ^= rng_ << 25;
+  rng_ ^= rng_ >> 27;
+  return static_cast<double>((rng_ * 2685821657736338717ull) >> 11) * 0x1.0p-53;
+}
+
+double SimSkeletonSensor::gaussian() {
+  const double u1 = uniform() + 1e-300;
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+void SimSkeletonSensor::observe(const HumanTruth& truth, SkeletonMeasurement& m) {
+  int visible = 0;
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    const Eigen::Vector3d p = kinect_from_base_ * truth.joint_base_m[jj];
+    const bool in_view = p.z() >= kMinRangeM && p.z() <= kMaxRangeM &&
+                         std::abs(std::atan2(p.x(), p.z())) <= kHalfFovX &&
+                         std::abs(std::atan2(p.y(), p.z())) <= kHalfFovY;
+    // Draw the noise whether or not the joint is seen, so one joint's visibility does not shift
+    // every other joint's random stream.
+    const Eigen::Vector3d jitter(gaussian(), gaussian(), gaussian());
+    const double axial = gaussian();
+    const bool dropped = uniform() < spec_.joint_dropout_probability;
+    m.visible[jj] = in_view && !dropped;
+    m.confidence[jj] = m.visible[jj] ? 1.0f : 0.0f;
+    m.joint_kinect_m[jj] = p + spec_.joint_noise_m * jitter;
+    m.joint_kinect_m[jj].z() += depth_sigma_m(p.z()) * axial;
+    if (m.visible[jj]) ++visible;
+  }
+  m.person_detected = visible >= kMinVisibleJoints;
+}
+
+void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth) {
   if (t < next_frame_) return;
   const TimeNs capture = next_frame_;
   next_frame_ += kFramePeriod;
-  if (dropout_) return;
+  const bool lost = uniform() < spec_.frame_dropout_probability;
+  if (dropout_ || lost) return;
   SkeletonMeasurement m;
-  if (truth != nullptr) m = *truth;
-  m.time_ns = capture;
+  if (frozen_ && has_latest_) {
+    m = latest_;  // a stuck pipeline: the same content delivered again under a new number
+  } else if (truth != nullptr && truth->present) {
+    observe(*truth, m);
+  }
+  m.time_ns = frozen_ && has_latest_ ? latest_.time_ns : capture;
   m.sequence = ++sequence_;
-  m.person_detected = truth != nullptr && truth->person_detected;
   if (nan_joint_ >= 0 && nan_joint_ < kJointCount && m.person_detected) {
     m.joint_kinect_m[static_cast<std::size_t>(nan_joint_)].x() =
         std::numeric_limits<double>::quiet_NaN();

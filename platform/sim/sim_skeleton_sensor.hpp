@@ -1,34 +1,50 @@
 #pragma once
 // The simulated skeleton sensor: a camera backend that delivers 15-joint skeletons directly, at
-// the Kinect's 30 Hz, from the simulated humans' true joints plus Kinect-like noise. Tests of
-// tracking and decision use it to take perception out of the loop. Faults from the scenario:
-// dropout (nothing new arrives), NaN joint.
+// the Kinect's 30 Hz, from a simulated human's true joints. It sees what a Kinect would: joints
+// inside the 57 x 43 degree field of view and the 0.8-4 m range, with the Kinect's depth noise
+// along the optical axis (sigma_z = 1.2 mm + 1.9 mm (z - 0.4 m)^2 / m^2, Nguyen et al. 2012) and
+// an isotropic skeleton-fit jitter, random frame and joint dropouts. Tests of tracking and
+// decision use it to take perception out of the loop. Scenario faults: dropout, frozen frames,
+// NaN joint.
+#include <Eigen/Geometry>
 #include <cstdint>
 
 #include "hal/skeleton_sensor.hpp"
+#include "platform/sim/human/human_truth.hpp"
+#include "platform/sim/scenario.hpp"
 
 namespace aca::sim {
 
 class SimSkeletonSensor final : public hal::SkeletonSensor {
  public:
   static constexpr TimeNs kFramePeriod = kNsPerS / 30;
+  static constexpr int kMinVisibleJoints = 6;  // fewer: no person detected
 
-  // first_frame: the time of the first capture.
-  void reset(std::uint64_t seed, TimeNs first_frame = 0);
-  // Produces a measurement when one is due at time t. truth == nullptr: nobody in view.
-  void step_to(TimeNs t, const SkeletonMeasurement* truth);
+  // first_frame: the time of the first capture. kinect_from_base: the camera's true pose.
+  void reset(std::uint64_t seed, TimeNs first_frame = 0, const SensorSpec& spec = {},
+             const Eigen::Isometry3d& kinect_from_base = Eigen::Isometry3d::Identity());
+  // Produces a measurement when one is due at time t. truth == nullptr: nobody in the cell.
+  void step_to(TimeNs t, const HumanTruth* truth);
   bool latest(SkeletonMeasurement& out) override;
 
   void set_dropout(bool on) { dropout_ = on; }
+  void set_frozen(bool on) { frozen_ = on; }
   void set_nan_joint(int joint) { nan_joint_ = joint; }  // -1 = none
 
  private:
+  double uniform();
+  double gaussian();
+  void observe(const HumanTruth& truth, SkeletonMeasurement& m);
+
+  SensorSpec spec_;
+  Eigen::Isometry3d kinect_from_base_ = Eigen::Isometry3d::Identity();
   SkeletonMeasurement latest_;
   bool has_latest_ = false;
   TimeNs next_frame_ = 0;
   std::uint32_t sequence_ = 0;
   std::uint64_t rng_ = 1;
   bool dropout_ = false;
+  bool frozen_ = false;
   int nan_joint_ = -1;
 };
 

@@ -6,28 +6,61 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   config_ = &config;
   scenario_ = &scenario;
   epoch_ = epoch;
-  skeleton_.reset(scenario.seed, epoch);
+  skeleton_.reset(scenario.seed, epoch, scenario.sensor,
+                  base_from_kinect(config.camera.mount).inverse());
   can_ = NullCanPort{};
+  human_count_ = static_cast<int>(
+      std::min<std::size_t>(kMaxHumans, scenario.scripted_humans.size() +
+                                            scenario.recorded_humans.size()));
+  observed_ = -1;
 }
 
 void SimWorld::step_to(TimeNs t) {
   apply_faults(t - epoch_);
-  skeleton_.step_to(t, nullptr);
+  update_humans(to_seconds(t - epoch_));
+  skeleton_.step_to(t, observed_ >= 0 ? &humans_[static_cast<std::size_t>(observed_)] : nullptr);
+}
+
+// The skeleton sensor reports one person: the one nearest the robot base (the one that matters
+// for safety; a Kinect SDK would track up to two, see docs/scenarios.md).
+void SimWorld::update_humans(double t_s) {
+  int k = 0;
+  for (const ScriptedHuman& h : scenario_->scripted_humans) {
+    if (k < human_count_) humans_[static_cast<std::size_t>(k++)] = h.at(t_s);
+  }
+  for (const RecordedHuman& h : scenario_->recorded_humans) {
+    if (k < human_count_) humans_[static_cast<std::size_t>(k++)] = h.at(t_s);
+  }
+  observed_ = -1;
+  double nearest = 1e9;
+  for (int i = 0; i < human_count_; ++i) {
+    const HumanTruth& h = humans_[static_cast<std::size_t>(i)];
+    if (!h.present) continue;
+    const double d = h.joint_base_m[static_cast<std::size_t>(index(Joint::kHipCenter))].head<2>().norm();
+    if (d < nearest) {
+      nearest = d;
+      observed_ = i;
+    }
+  }
 }
 
 // Faults are active on [start, start + duration) of scenario time, duration 0 meaning until the
 // end.
 void SimWorld::apply_faults(TimeNs t) {
   bool dropout = false;
+  bool frozen = false;
   int nan_joint = -1;
   for (const FaultSpec& f : scenario_->faults) {
     const TimeNs start = from_seconds(f.start_s);
-    const bool active = t >= start && (f.duration_s == 0.0 || t < start + from_seconds(f.duration_s));
+    const bool active =
+        t >= start && (f.duration_s == 0.0 || t < start + from_seconds(f.duration_s));
     if (!active) continue;
     if (f.kind == FaultKind::kSensorDropout) dropout = true;
+    if (f.kind == FaultKind::kFrozenFrames) frozen = true;
     if (f.kind == FaultKind::kNanJoint) nan_joint = f.target;
   }
   skeleton_.set_dropout(dropout);
+  skeleton_.set_frozen(frozen);
   skeleton_.set_nan_joint(nan_joint);
 }
 

@@ -2,12 +2,17 @@
 // The simulated cell: everything outside the controller (humans, drives, cameras), advanced in
 // lockstep with the loop and driven by the scenario (including its faults). Ground truth stays
 // here; the controller sees the world only through its hal devices.
+#include <vector>
+
 #include "firmware/control/config.hpp"
+#include "platform/sim/human/human_truth.hpp"
 #include "platform/sim/null_can_port.hpp"
 #include "platform/sim/scenario.hpp"
 #include "platform/sim/sim_skeleton_sensor.hpp"
 
 namespace aca::sim {
+
+inline constexpr int kMaxHumans = 4;
 
 class SimWorld {
  public:
@@ -20,14 +25,23 @@ class SimWorld {
   hal::SkeletonSensor& skeleton_sensor() { return skeleton_; }
   hal::CanPort& can_port() { return can_; }
 
+  // Ground truth of the last step: every human in the cell, and which one the sensor reports.
+  int human_count() const { return human_count_; }
+  const HumanTruth& human(int i) const { return humans_[static_cast<std::size_t>(i)]; }
+  int observed_human() const { return observed_; }
+
  private:
   void apply_faults(TimeNs t);
+  void update_humans(double t_s);
 
   const Config* config_ = nullptr;
   const Scenario* scenario_ = nullptr;
   TimeNs epoch_ = 0;
   SimSkeletonSensor skeleton_;
   NullCanPort can_;
+  std::array<HumanTruth, kMaxHumans> humans_{};
+  int human_count_ = 0;
+  int observed_ = -1;
 };
 
 }  // namespace aca::sim
