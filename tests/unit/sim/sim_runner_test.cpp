@@ -37,6 +37,25 @@ TEST(SimRunner, SameSeedGivesIdenticalTelemetry) {
   EXPECT_EQ(a.report.cycles, static_cast<std::uint64_t>(scenario.duration_s / 0.004));
 }
 
+TEST(SimRunner, DifferentSeedGivesDifferentTelemetry) {
+  const Config config = sim_config();
+  sim::Scenario scenario = sim::load_scenario(test::source_dir() + "/scenarios/paper.toml").scenario;
+  const auto a = sim::run_scenario(config, scenario, {}).report.telemetry_hash;
+  scenario.seed += 1;  // another noise stream of the skeleton sensor
+  EXPECT_NE(a, sim::run_scenario(config, scenario, {}).report.telemetry_hash);
+}
+
+TEST(SimRunner, ArmFollowsTheWorkingPathAndTheHumanIsTracked) {
+  const sim::Scenario scenario =
+      sim::load_scenario(test::source_dir() + "/scenarios/paper.toml").scenario;
+  const sim::SimRun run = sim::run_scenario(sim_config(), scenario, {});
+  ASSERT_TRUE(run.ok);
+  EXPECT_LT(run.report.ee_path_error_max_mm, 1.0);
+  EXPECT_GE(run.report.path_cycles, 3.0);
+  EXPECT_GT(run.report.measurements, 600u);  // 30 Hz over 24 s
+  EXPECT_EQ(run.report.heap_allocations_in_loop, 0u);
+}
+
 TEST(SimRunner, DifferentScenarioGivesDifferentTelemetry) {
   const Config config = sim_config();
   const auto quiet = scenario_from("quiet.toml", "duration_s = 4.0\n");
