@@ -90,3 +90,34 @@ TEST(SimDrivesMemory, NoAllocationInSteadyState) {
 
 }  // namespace
 }  // namespace aca::test
+
+namespace aca::test {
+namespace {
+
+TEST(SimDrivesBoot, WithoutEnableTheDrivesWaitSwitchedOn) {
+  SimRig rig;
+  for (int n = 0; n < 100; ++n) rig.step(rig.master.feedback().q_actual_rad, false);
+  EXPECT_TRUE(rig.master.feedback().booted);
+  EXPECT_FALSE(rig.master.feedback().all_enabled);
+  EXPECT_EQ(rig.master.feedback().fault.kind, DriveFaultKind::kNone);
+  for (int j = 0; j < kArmJoints; ++j)
+    EXPECT_EQ(rig.drives.drive(j).state(), cia402::State::kSwitchedOn) << j;
+  ASSERT_TRUE(rig.boot(3.0));  // enable then brings them up
+}
+
+TEST(SimDrivesBoot, TwoRunsAreBitIdentical) {
+  SimRig a;
+  SimRig b;
+  for (int n = 0; n < 400; ++n) {
+    JointVector target = a.master.feedback().q_actual_rad;
+    if (a.master.feedback().all_enabled) target[1] += 0.001;
+    a.step(target, true);
+    b.step(target, true);
+  }
+  EXPECT_EQ(a.drives.true_q_rad(), b.drives.true_q_rad());
+  EXPECT_EQ(a.master.feedback().q_actual_rad, b.master.feedback().q_actual_rad);
+  EXPECT_EQ(a.master.feedback().counters.rx_frames, b.master.feedback().counters.rx_frames);
+}
+
+}  // namespace
+}  // namespace aca::test
