@@ -1,5 +1,7 @@
 // aca sim: run a scenario in the simulated cell and report.
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "platform/app/args.hpp"
@@ -12,7 +14,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
-    "               [--telemetry FILE.csv]\n";
+    "               [--telemetry FILE.csv] [--plots DIR]\n";
 
 bool write_report(const std::string& path, const sim::Scenario& scenario,
                   const report::RunReport& r) {
@@ -26,10 +28,25 @@ bool write_report(const std::string& path, const sim::Scenario& scenario,
   return static_cast<bool>(out);
 }
 
+// The plots are matplotlib's (tools/plot_run.py): Debian's python3-matplotlib.
+bool draw_plots(const std::string& telemetry, const std::string& dir, const Config& config) {
+  std::filesystem::create_directories(dir);
+  const std::string command = std::string("/usr/bin/python3 ") + ACA_TOOLS_DIR + "/plot_run.py " +
+                              telemetry + " " + dir + " " +
+                              std::to_string(config.safety.d_hr_min_m);
+  if (std::system(command.c_str()) != 0) {
+    std::fprintf(stderr, "aca sim: plotting failed (%s); it needs python3-matplotlib\n",
+                 command.c_str());
+    return false;
+  }
+  std::printf("plots: %s\n", dir.c_str());
+  return true;
+}
+
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  Args args(argc, argv, {"scenario", "config", "seed", "report", "telemetry"});
+  Args args(argc, argv, {"scenario", "config", "seed", "report", "telemetry", "plots"});
   if (args.ok() && !args.has("scenario")) {
     std::fprintf(stderr, "aca sim: --scenario is required\n%s", kUsage);
     return 2;
@@ -55,6 +72,11 @@ int cmd_sim(int argc, char** argv) {
   }
   sim::SimOutputs outputs;
   outputs.telemetry_csv = args.get("telemetry");
+  // The plots are drawn from the telemetry: write it into the plot folder when not asked for.
+  if (args.has("plots") && outputs.telemetry_csv.empty()) {
+    std::filesystem::create_directories(args.get("plots"));
+    outputs.telemetry_csv = args.get("plots") + "/telemetry.csv";
+  }
   const sim::SimRun run = sim::run_scenario(*config.config, scenario.scenario, outputs);
   if (!run.ok) {
     std::fprintf(stderr, "aca sim: %s\n", run.error.c_str());
@@ -65,6 +87,9 @@ int cmd_sim(int argc, char** argv) {
   report::print_summary(stdout, run.report);
   if (args.has("report") && !write_report(args.get("report"), scenario.scenario, run.report)) {
     std::fprintf(stderr, "aca sim: %s: cannot write the report\n", args.get("report").c_str());
+    return 1;
+  }
+  if (args.has("plots") && !draw_plots(outputs.telemetry_csv, args.get("plots"), *config.config)) {
     return 1;
   }
   return 0;
