@@ -20,6 +20,9 @@ struct RuleTableConfig {
   // only when the separation exceeds D_obs + distance_band_m.
   double d_obs_m = 0.5;
   double distance_band_m = 0.05;
+  // The human "impedes the path" when the path ahead (swept by the flange capsule) passes
+  // closer than this to a body cylinder.
+  double impede_distance_m = 0.3;
   // Minimum time in an action before a switch to a LESS protective action (more protective
   // ones are taken at once: case 2/3 -> case 1, anything -> STOP).
   double min_dwell_s = 0.3;

@@ -1,0 +1,108 @@
+// The baseline: Flacco, Kroger, De Luca, Khatib, "A depth space approach to human-robot
+// collision avoidance", ICRA 2012, as described in secondary sources (docs/avoidance.md lists
+// where this may depart from the paper).
+//
+// Distances D from control points on the arm to the human (here the body cylinders and the
+// nearest depth point instead of the raw depth image) give repulsive velocities of magnitude
+//   v(D) = V_max / (1 + exp((|D| 2/rho - 1) alpha))
+// along D/|D| (away from the obstacle).
+//  - End effector: the commanded Cartesian velocity is the attraction plus the EE's repulsive
+//    velocity, realised through the flange Jacobian (DLS).
+//  - Body points (the closest point of every other link capsule): their repulsion shrinks the
+//    joint-velocity bounds in the directions that move the point towards the obstacle,
+//    qd_max,j -> qd_max,j (1 - v(D)/V_max) for the joints j that push it closer; the commanded
+//    joint velocity is clipped to the shrunken box.
+// A rising edge of "repulsion active" is one new plan (Table 2's avoidance number).
+#include <algorithm>
+#include <cmath>
+
+#include "firmware/planning/plan_common.hpp"
+#include "firmware/planning/strategies.hpp"
+
+namespace aca::planning {
+namespace {
+
+double repulsive_magnitude(const FlaccoConfig& c, double distance_m) {
+  const double d = std::max(distance_m, 0.0);
+  return c.v_max_mps / (1.0 + std::exp((d * 2.0 / c.rho_m - 1.0) * c.alpha));
+}
+
+// Distance of a capsule to the human (cylinders and depth point): the robot point and D.
+struct FlaccoDistance {
+  bool valid = false;
+  double distance_m = 1e9;
+  Eigen::Vector3d p_robot_base_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d d_hat = Eigen::Vector3d::UnitZ();  // obstacle -> robot
+};
+
+FlaccoDistance capsule_to_human(const Capsule& cap, const Situation& s, const SceneInput& scene) {
+  FlaccoDistance f;
+  if (s.obstacle.cylinders != nullptr) {
+    const HumanRobotPair p = closest_to_capsule(cap, *s.obstacle.cylinders);
+    if (p.valid) f = {true, p.distance_m, p.p_robot_base_m, p.n_base};
+  }
+  if (scene.has_depth_point) {
+    ArmCapsules one{};
+    one[0] = cap;
+    const DepthPointPair d = depth_point_distance(one, 1, scene.depth_point_base_m);
+    if (d.valid && d.distance_m < f.distance_m) {
+      const Eigen::Vector3d v = d.p_robot_base_m - scene.depth_point_base_m;
+      f = {true, d.distance_m, d.p_robot_base_m,
+           v.norm() > 1e-12 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::UnitZ()};
+    }
+  }
+  return f;
+}
+
+}  // namespace
+
+PlanStep flacco_step(const PlanInput& in, PlannerState& st) {
+  const RobotModel& model = *in.scene.model;
+  const FlaccoConfig& cfg = st.planning().flacco;
+  const double v_max = st.safety().params.v_r_max_mps;
+  LinkFrames frames;
+  forward_kinematics(model, in.scene.q_rad, frames);
+  ArmCapsules caps;
+  const int n = arm_capsules(model, frames, caps);
+  const int ee = n - 1;  // the last capsule carries the flange
+  PlanStep step;
+
+  Eigen::Matrix<double, 6, 1> x = attraction(frames[kFlangeLink], in.target, cfg.attract_gain_per_s,
+                                             cfg.orient_gain_per_s, v_max);
+  JointVector lo = -model.limits().qd_max_radps, hi = model.limits().qd_max_radps;
+  double strongest = 0.0;
+  if (in.situation.present) {
+    for (int i = 0; i < n; ++i) {
+      const FlaccoDistance f =
+          capsule_to_human(caps[static_cast<std::size_t>(i)], in.situation, in.scene);
+      if (!f.valid) continue;
+      const double v = repulsive_magnitude(cfg, f.distance_m);
+      strongest = std::max(strongest, v);
+      if (i == ee) {
+        x.head<3>() += v * f.d_hat;
+        continue;
+      }
+      const int link = model.config().capsules.capsules[static_cast<std::size_t>(i)].link;
+      const Eigen::Matrix<double, 1, kArmJoints> towards =
+          -(f.d_hat.transpose() * point_jacobian3(frames, link, f.p_robot_base_m));
+      const double keep = 1.0 - v / cfg.v_max_mps;
+      for (int j = 0; j < kArmJoints; ++j) {
+        if (towards(j) > 1e-6) hi(j) = std::min(hi(j), keep * model.limits().qd_max_radps(j));
+        if (towards(j) < -1e-6) lo(j) = std::max(lo(j), -keep * model.limits().qd_max_radps(j));
+      }
+    }
+  }
+  Jacobian6 j_ee;
+  point_jacobian(frames, kFlangeLink, frames[kFlangeLink].translation(), j_ee);
+  JointVector qd = dls<6>(j_ee, x, cfg.damping);
+  qd = qd.cwiseMax(lo).cwiseMin(hi);
+
+  const bool active = st.flacco_active ? strongest > 0.5 * cfg.active_fraction * cfg.v_max_mps
+                                       : strongest > cfg.active_fraction * cfg.v_max_mps;
+  if (active && !st.flacco_active) ++st.replans;
+  st.flacco_active = active;
+  step.repulsion_active = active;
+  return finish_step(in, st, frames, qd, step);
+}
+
+}  // namespace aca::planning

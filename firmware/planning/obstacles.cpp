@@ -1,0 +1,44 @@
+#include "firmware/planning/obstacles.hpp"
+
+#include "firmware/safety/human_robot_geometry.hpp"
+
+namespace aca::planning {
+
+Obstacles body_obstacles(const HumanEstimate& h) {
+  Obstacles o;
+  o.count = kBoneCount;
+  o.shape = h.cylinders;
+  for (int b = 0; b < kBoneCount; ++b) {
+    const auto child = static_cast<std::size_t>(b + 1);
+    o.v_a_base_mps[static_cast<std::size_t>(b)] =
+        h.velocity_base_mps[static_cast<std::size_t>(kJointParent[child])];
+    o.v_b_base_mps[static_cast<std::size_t>(b)] = h.velocity_base_mps[child];
+  }
+  return o;
+}
+
+Obstacles sphere_obstacle(const BoundingSphere& s) {
+  Obstacles o;
+  o.count = 1;
+  o.shape[0] = BodyCylinder{s.centre_base_m, s.centre_base_m, s.radius_m};
+  o.v_a_base_mps[0] = o.v_b_base_mps[0] = s.velocity_base_mps;
+  return o;
+}
+
+Contact closest_contact(const Capsule& capsule, const Obstacles& o) {
+  Contact best;
+  for (int i = 0; i < o.count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const CapsulePair c = capsule_distance(capsule, o.shape[k]);
+    if (c.distance_m >= best.distance_m) continue;
+    best.valid = true;
+    best.distance_m = c.distance_m;
+    const Eigen::Vector3d d = c.p1_axis_base_m - c.p2_axis_base_m;
+    best.n_base = d.norm() > 1e-12 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitZ();
+    best.p_robot_base_m = c.p1_axis_base_m - capsule.radius_m * best.n_base;
+    best.v_obstacle_base_mps = (1.0 - c.t) * o.v_a_base_mps[k] + c.t * o.v_b_base_mps[k];
+  }
+  return best;
+}
+
+}  // namespace aca::planning

@@ -1,0 +1,30 @@
+#pragma once
+// The APF's active obstacles as capsules with end-point velocities: the body cylinders (case 3,
+// RETURN, the STOP probe) or one bounding sphere (case 2). Internal to firmware/planning.
+#include <array>
+
+#include "firmware/planning/plan.hpp"
+
+namespace aca::planning {
+
+struct Obstacles {
+  int count = 0;
+  std::array<BodyCylinder, kBoneCount> shape{};
+  std::array<Eigen::Vector3d, kBoneCount> v_a_base_mps{}, v_b_base_mps{};
+};
+
+Obstacles body_obstacles(const HumanEstimate& human);
+Obstacles sphere_obstacle(const BoundingSphere& sphere);
+
+// Closest obstacle point to one arm capsule: surface distance, escape normal (obstacle ->
+// robot), the robot's surface point, and the obstacle point's velocity.
+struct Contact {
+  bool valid = false;
+  double distance_m = 1e9;
+  Eigen::Vector3d n_base = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d p_robot_base_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_obstacle_base_mps = Eigen::Vector3d::Zero();
+};
+Contact closest_contact(const Capsule& capsule, const Obstacles& obstacles);
+
+}  // namespace aca::planning

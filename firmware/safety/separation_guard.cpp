@@ -1,0 +1,135 @@
+#include "firmware/safety/separation_guard.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace aca {
+namespace {
+
+constexpr int kBisections = 6;  // step resolution 1/64
+
+// Fastest point of the arm's capsules (their end points bound it: rigid links) at q, qd.
+double arm_point_speed(const RobotModel& model, const LinkFrames& frames, const ArmCapsules& caps,
+                       int n, const JointVector& qd) {
+  double v = 0.0;
+  Jacobian6 j;
+  for (int i = 0; i < n; ++i) {
+    const int link = model.config().capsules.capsules[static_cast<std::size_t>(i)].link;
+    for (const Eigen::Vector3d* p : {&caps[static_cast<std::size_t>(i)].a_base_m,
+                                     &caps[static_cast<std::size_t>(i)].b_base_m}) {
+      point_jacobian(frames, link, *p, j);
+      v = std::max(v, (j.topRows<3>() * qd).norm());
+    }
+  }
+  return v;
+}
+
+double separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
+  double d = std::numeric_limits<double>::infinity();
+  if (human.cylinders != nullptr) {
+    for (int i = 0; i < n; ++i) {
+      d = std::min(
+          d, closest_to_capsule(caps[static_cast<std::size_t>(i)], *human.cylinders).distance_m);
+    }
+  }
+  if (human.has_depth_point) {
+    d = std::min(d, depth_point_distance(caps, n, human.depth_point_base_m).distance_m);
+  }
+  return d;
+}
+
+struct Margins {
+  double plain_m;  // separation at q
+  double grown_m;  // minus how far the human and the arm may still move
+};
+
+Margins margins(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                const HumanObstacle& human, double t_react_s) {
+  LinkFrames frames;
+  forward_kinematics(model, q, frames);
+  ArmCapsules caps;
+  const int n = arm_capsules(model, frames, caps);
+  const double t_stop = stopping_time_s(model.limits(), qd);
+  const double v_arm = arm_point_speed(model, frames, caps, n, qd);
+  const double grow =
+      human.max_speed_mps * (t_react_s + t_stop) + v_arm * (t_react_s + 0.5 * t_stop);
+  const double d = separation(caps, n, human);
+  return {d, d - grow};
+}
+
+}  // namespace
+
+double stopping_time_s(const JointLimits& limits, const JointVector& qd) {
+  return (qd.cwiseAbs().array() / limits.qdd_max_radps2.array()).maxCoeff();
+}
+
+ProtectiveSeparation protective_separation(const SeparationConfig& c, double v_h_tracked,
+                                           double v_r, double t_stop_s, double sigma_m) {
+  ProtectiveSeparation p;
+  p.t_react_s = c.cycle_s + c.sensor_latency_s;
+  p.t_stop_s = t_stop_s;
+  p.v_h_mps =
+      c.use_tracked_human_speed ? std::max(v_h_tracked, c.min_human_speed_mps) : c.human_speed_mps;
+  p.v_r_mps = std::max(v_r, 0.0);
+  p.s_h_m = p.v_h_mps * (p.t_react_s + p.t_stop_s);
+  p.s_r_m = p.v_r_mps * p.t_react_s;
+  p.s_s_m = 0.5 * p.v_r_mps * p.t_stop_s;
+  p.c_m = c.intrusion_c_m;
+  p.z_d_m = std::max(c.z_d_sigma * sigma_m, c.z_d_min_m);
+  p.z_r_m = c.z_r_m;
+  p.total_m = p.s_h_m + p.s_r_m + p.s_s_m + p.c_m + p.z_d_m + p.z_r_m;
+  return p;
+}
+
+double arm_separation(const RobotModel& model, const JointVector& q, const HumanObstacle& human) {
+  if (!human.present) return std::numeric_limits<double>::infinity();
+  ArmCapsules caps;
+  const int n = arm_capsules(model, q, caps);
+  return separation(caps, n, human);
+}
+
+GuardResult guard_step(const RobotModel& model, const JointVector& q, const JointVector& q_next,
+                       const JointVector& qd, const HumanObstacle& human, double d_min_m,
+                       double t_react_s) {
+  GuardResult g;
+  g.q_next_rad = q_next;
+  if (!human.present) {
+    g.margin_now_m = g.margin_next_m = std::numeric_limits<double>::infinity();
+    return g;
+  }
+  // The present configuration with the commanded speed (what happens if nothing changes).
+  const Margins now = margins(model, q, qd, human, t_react_s);
+  g.margin_now_m = now.grown_m;
+  const auto passes = [&](double scale, double& margin) {
+    const Margins m = margins(model, q + scale * (q_next - q), scale * qd, human, t_react_s);
+    margin = m.grown_m;
+    // Safe with everything grown, or a step that increases the plain separation (retreat).
+    return m.grown_m >= d_min_m || (scale > 0.0 && m.plain_m > now.plain_m);
+  };
+  if (passes(1.0, g.margin_next_m)) return g;
+  double lo = 0.0, hi = 1.0, lo_margin = g.margin_now_m;
+  for (int i = 0; i < kBisections; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    double m = 0.0;
+    if (passes(mid, m)) {
+      lo = mid;
+      lo_margin = m;
+    } else {
+      hi = mid;
+    }
+  }
+  g.scale = lo;
+  g.limited = true;
+  g.margin_next_m = lo_margin;
+  g.q_next_rad = q + lo * (q_next - q);
+  return g;
+}
+
+double max_joint_sigma(const std::array<Eigen::Matrix3d, kJointCount>& cov) {
+  double v = 0.0;
+  for (const auto& c : cov) v = std::max(v, c.diagonal().maxCoeff());
+  return std::sqrt(std::max(v, 0.0));
+}
+
+}  // namespace aca

@@ -1,0 +1,82 @@
+#include "firmware/safety/situation.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "firmware/safety/segment_distance.hpp"
+
+namespace aca {
+namespace {
+
+// Smallest distance of the path ahead (swept by the flange capsule, the arm's last) to the body.
+double path_clearance(const SceneInput& in, const BodyCylinders& body, double ee_radius_m) {
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i + 1 < in.path_ahead_count; ++i) {
+    const Capsule sweep{in.path_ahead_base_m[static_cast<std::size_t>(i)],
+                        in.path_ahead_base_m[static_cast<std::size_t>(i + 1)], ee_radius_m};
+    d = std::min(d, closest_to_capsule(sweep, body).distance_m);
+  }
+  return d;
+}
+
+}  // namespace
+
+SituationFacts Situation::facts(bool all_blocked, bool on_path) const {
+  SituationFacts f;
+  f.human_present = present;
+  f.approach_speed_mps = approach_speed_mps;
+  f.human_speed_mps = human_speed_mps;
+  f.separation_m = separation_m;
+  f.protective_distance_m = protective.total_m;
+  f.impedes_path = impedes_path;
+  f.all_blocked = all_blocked;
+  f.on_path = on_path;
+  return f;
+}
+
+Situation assess(const SafetyConfig& config, const SceneInput& in) {
+  Situation s;
+  const RobotModel& model = *in.model;
+  LinkFrames frames;
+  forward_kinematics(model, in.q_rad, frames);
+  ArmCapsules caps;
+  const int n = arm_capsules(model, frames, caps);
+  const bool tracked = in.human != nullptr && in.human->tracked;
+  s.present = tracked || in.has_depth_point;
+  double sigma = 0.0;
+  Eigen::Vector3d v_robot = Eigen::Vector3d::Zero();
+  if (tracked) {
+    const HumanEstimate& h = *in.human;
+    s.pair = closest_pair(caps, n, capsule_links(model.config().capsules), h.cylinders);
+    s.separation_m = s.pair.distance_m;
+    s.approach_speed_mps =
+        approach_speed(s.pair, human_point_velocity(s.pair, h.velocity_base_mps));
+    s.human_speed_mps = max_joint_speed(h.velocity_base_mps);
+    sigma = max_joint_sigma(h.joint_cov_base_m2);
+    Jacobian6 j;
+    point_jacobian(frames, s.pair.link, s.pair.p_robot_base_m, j);
+    v_robot = j.topRows<3>() * in.qd_radps;
+    s.robot_speed_towards_mps = std::max(0.0, -v_robot.dot(s.pair.n_base));
+    const int ee = std::max(0, model.config().capsules.count - 1);
+    s.path_clearance_m =
+        path_clearance(in, h.cylinders, caps[static_cast<std::size_t>(ee)].radius_m);
+    s.impedes_path = s.path_clearance_m < config.rules.impede_distance_m;
+    s.obstacle.cylinders = &h.cylinders;
+    s.obstacle.max_speed_mps = s.human_speed_mps;
+  }
+  if (in.has_depth_point) {
+    s.depth = depth_point_distance(caps, n, in.depth_point_base_m);
+    s.separation_m = std::min(s.separation_m, s.depth.distance_m);
+    s.obstacle.has_depth_point = true;
+    s.obstacle.depth_point_base_m = in.depth_point_base_m;
+  }
+  s.obstacle.present = s.present;
+  s.time_to_contact_s = time_to_contact(
+      s.separation_m, std::max(0.0, s.approach_speed_mps) + s.robot_speed_towards_mps);
+  s.protective = protective_separation(config.separation, std::max(0.0, s.approach_speed_mps),
+                                       s.robot_speed_towards_mps,
+                                       stopping_time_s(model.limits(), in.qd_radps), sigma);
+  return s;
+}
+
+}  // namespace aca

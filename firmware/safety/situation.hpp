@@ -1,0 +1,51 @@
+#pragma once
+// One cycle's assessment of the human-robot situation: the closest pair (skeleton) and the
+// nearest depth point (skeleton-free), the governing separation (the smaller), the approach
+// speed, time to contact, the protective separation distance S_p, and whether the human stands
+// in the way of the working path ahead. It produces the rule table's facts.
+#include <Eigen/Core>
+#include <array>
+
+#include "firmware/robot/kinematics.hpp"
+#include "firmware/safety/human_robot_geometry.hpp"
+#include "firmware/safety/rule_table.hpp"
+#include "firmware/safety/separation_guard.hpp"
+#include "firmware/tracking/human_tracker.hpp"
+
+namespace aca {
+
+inline constexpr int kPathAheadPoints = 8;
+
+struct SceneInput {
+  const RobotModel* model = nullptr;
+  JointVector q_rad = JointVector::Zero();
+  JointVector qd_radps = JointVector::Zero();  // the last commanded joint velocity
+  const HumanEstimate* human = nullptr;        // nullptr or !tracked: nobody
+  bool has_depth_point = false;                // nearest raw depth point of the person
+  Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
+  // The working path's flange positions over the next second or so, the first one the current
+  // target (WorkingPath::sample at increasing progress); the "impedes" test sweeps them.
+  std::array<Eigen::Vector3d, kPathAheadPoints> path_ahead_base_m{};
+  int path_ahead_count = 0;
+};
+
+struct Situation {
+  bool present = false;
+  HumanRobotPair pair;        // skeleton closest pair (valid when tracked)
+  DepthPointPair depth;       // depth-point distance (valid when given)
+  double separation_m = 1e9;  // governing: min(pair, depth)
+  double approach_speed_mps = 0.0;
+  double human_speed_mps = 0.0;          // fastest tracked joint
+  double robot_speed_towards_mps = 0.0;  // closest robot point's speed towards the human
+  double time_to_contact_s = 1e9;
+  double path_clearance_m = 1e9;  // body cylinders to the path ahead (EE capsule)
+  bool impedes_path = false;
+  ProtectiveSeparation protective;
+  HumanObstacle obstacle;  // for the guard and the planners (points into the HumanEstimate)
+
+  SituationFacts facts(bool all_blocked, bool on_path) const;
+};
+
+Situation assess(const SafetyConfig& config, const SceneInput& in);
+
+}  // namespace aca
