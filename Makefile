@@ -43,8 +43,8 @@ debug: deps $(DEBUG_BUILD)/CMakeCache.txt
 
 run: $(BUILD)/aca
 	$(BUILD)/aca sim --scenario scenarios/paper.toml --report $(BUILD)/paper-report.json \
-	  --telemetry $(BUILD)/paper-telemetry.csv
-	@echo "report: $(BUILD)/paper-report.json, telemetry: $(BUILD)/paper-telemetry.csv"
+	  --telemetry $(BUILD)/paper-telemetry.csv --canlog $(BUILD)/paper-can.log --plots $(BUILD)/plots
+	@echo "report $(BUILD)/paper-report.json, telemetry $(BUILD)/paper-telemetry.csv, CAN log $(BUILD)/paper-can.log, plots $(BUILD)/plots/"
 
 bench: $(BUILD)/aca
 	$(BUILD)/aca_bench --benchmark_out=$(BUILD)/bench.json --benchmark_out_format=json

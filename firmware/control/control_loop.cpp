@@ -5,6 +5,13 @@
 
 namespace aca {
 
+JointVector ControlLoop::path_start(const Config& config) {
+  const RobotModel robot(config.robot);
+  WorkingPath path(config.robot.path);
+  return fit_path_to_limits(robot, path, config.robot.home_q_rad, to_seconds(config.loop.period_ns))
+      .q_start;
+}
+
 void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage& storage) {
   prefault_rt_state();
   config_ = &config;
@@ -30,6 +37,8 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_.q_cmd_rad = start_q_;
   state_.q_meas_rad = start_q_;
   storage_->tracker.configure(config.tracking, base_from_kinect(config.camera.mount));
+  drives_.emplace(config.drives, *io_.can);
+  start_requested_ = false;
   last_input_time_ = io_.clock->now();
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
 }
@@ -38,10 +47,7 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   const TimeNs wake = io_.clock->now();
   storage_->timing.wake_latency.add(wake - intended_wakeup);
   state_.now = wake;
-  if (has_pending_command_) {
-    supervisor_.handle(pending_command_, wake, cycle_);
-    has_pending_command_ = false;
-  }
+  apply_command();
 
   std::array<TimeNs, kStageCount> stage_ns{};
   const TimeNs start = io_.stopwatch->ticks_ns();
@@ -58,7 +64,7 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   timed(Stage::kEstimate, [&] { estimate_track_human(); });
   timed(Stage::kDecide, [&] { decide_passthrough(); });
   timed(Stage::kPlan, [&] { plan_follow_path(); });
-  timed(Stage::kWriteOutputs, [&] { write_outputs_ideal_drives_passthrough(); });
+  timed(Stage::kWriteOutputs, [&] { write_outputs(); });
   // Telemetry records the compute time up to here; its own time shows in the next histograms.
   const TimeNs compute = mark - start;
   timed(Stage::kTelemetry, [&] { record_telemetry(compute, stage_ns); });
@@ -78,7 +84,36 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   ++cycle_;
 }
 
+// Operator commands. Start waits until every drive is enabled; a fault reset also resets the
+// drives (the explicit recovery step, docs/ARCHITECTURE.md).
+void ControlLoop::apply_command() {
+  if (has_pending_command_) {
+    has_pending_command_ = false;
+    if (pending_command_ == SupervisorEvent::kStart) {
+      start_requested_ = true;
+    } else {
+      if (pending_command_ == SupervisorEvent::kFaultReset) drives_->fault_reset();
+      if (pending_command_ == SupervisorEvent::kStop) start_requested_ = false;
+      supervisor_.handle(pending_command_, state_.now, cycle_);
+    }
+  }
+  if (start_requested_ && supervisor_.state() == SupervisorState::kReady &&
+      drives_->feedback().all_enabled) {
+    // The path starts where the arm is, never where it was told to be.
+    state_.q_cmd_rad = state_.q_meas_rad;
+    supervisor_.handle(SupervisorEvent::kStart, state_.now, cycle_);
+    start_requested_ = false;
+  }
+}
+
 void ControlLoop::read_inputs() {
+  drives_->receive(state_.now);
+  const DriveFeedback& feedback = drives_->feedback();
+  if (feedback.booted) state_.q_meas_rad = feedback.q_actual_rad;
+  if (feedback.all_enabled && stats_.drives_enabled_at < 0) {
+    stats_.drives_enabled_at = feedback.all_enabled_at;
+  }
+  supervise_drives();
   state_.new_measurement = false;
   if (io_.skeleton != nullptr) {
     state_.camera_status = hal::CameraStatus::kStreaming;
@@ -113,6 +148,38 @@ void ControlLoop::supervise_camera() {
   } else if (state_.camera_status == hal::CameraStatus::kStalled) {
     supervisor_.handle(SupervisorEvent::kCameraStalled, state_.now, cycle_);
   }
+}
+
+namespace {
+
+SupervisorEvent supervisor_event(DriveFaultKind kind) {
+  switch (kind) {
+    case DriveFaultKind::kFollowingError: return SupervisorEvent::kFollowingError;
+    case DriveFaultKind::kHeartbeatLost:
+    case DriveFaultKind::kPdoTimeout: return SupervisorEvent::kHeartbeatLost;
+    case DriveFaultKind::kBusOff:
+    case DriveFaultKind::kTxQueueFull: return SupervisorEvent::kBusOff;
+    case DriveFaultKind::kBootTimeout:
+    case DriveFaultKind::kBootFailed: return SupervisorEvent::kDriveBootTimeout;
+    default: return SupervisorEvent::kDriveFault;
+  }
+}
+
+}  // namespace
+
+// A drive-side fault latched in this cycle's receive() goes to FAULT now, so this cycle's
+// transmit() already carries the quick stop.
+void ControlLoop::supervise_drives() {
+  const DriveFault& fault = drives_->feedback().fault;
+  if (fault.kind == DriveFaultKind::kNone) return;
+  const bool new_fault = stats_.fault_count == 0 ||
+                         stats_.faults[static_cast<std::size_t>(stats_.fault_count - 1)].fault.detected_at !=
+                             fault.detected_at ||
+                         stats_.faults[static_cast<std::size_t>(stats_.fault_count - 1)].fault.kind != fault.kind;
+  if (new_fault && stats_.fault_count < RunStatistics::kMaxFaults) {
+    stats_.faults[static_cast<std::size_t>(stats_.fault_count++)] = {fault, cycle_, cycle_};
+  }
+  supervisor_.handle(supervisor_event(fault.kind), state_.now, cycle_);
 }
 
 // Pass-through until perception lands: depth frames are watched for liveness only.
@@ -151,16 +218,29 @@ void ControlLoop::plan_follow_path() {
   const double s_before = path_state_.s_m;
   path_.advance(path_state_, dt, step.velocity_scale);
   if (path_state_.s_m < s_before) stats_.path_cycles += 1.0;  // wrapped past waypoint 0
-  state_.ee_base_m = flange_pose(robot_, state_.q_cmd_rad).translation();
-  state_.path_error_m = (state_.ee_base_m - path_.sample(path_state_.s_m).p_base_m).norm();
+  // The arm as measured (one cycle behind the command) against the path's geometry.
+  state_.ee_base_m = flange_pose(robot_, state_.q_meas_rad).translation();
+  const double s_nearest = path_.closest_progress(state_.ee_base_m);
+  state_.path_error_m = (state_.ee_base_m - path_.sample(s_nearest).p_base_m).norm();
   if (state_.on_path && state_.path_error_m > stats_.ee_path_error_max_m) {
     stats_.ee_path_error_max_m = state_.path_error_m;
   }
 }
 
-// Pass-through until the CANopen master lands: ideal drives that reach the set-point at once.
-void ControlLoop::write_outputs_ideal_drives_passthrough() {
-  if (supervisor_.motion_allowed()) state_.q_meas_rad = state_.q_cmd_rad;
+// The CANopen master: RPDOs and SYNC. Drives are enabled from READY on (so that RUN can
+// start), hold their position outside RUN, and quick-stop in FAULT.
+void ControlLoop::write_outputs() {
+  const SupervisorState s = supervisor_.state();
+  if (s == SupervisorState::kFault && !drives_->feedback().quick_stop) {
+    drives_->quick_stop_all();
+    if (stats_.fault_count > 0) {
+      stats_.faults[static_cast<std::size_t>(stats_.fault_count - 1)].quick_stop_cycle = cycle_;
+    }
+  }
+  if (!supervisor_.motion_allowed()) state_.q_cmd_rad = state_.q_meas_rad;
+  const bool enable = s == SupervisorState::kReady || s == SupervisorState::kRun ||
+                      s == SupervisorState::kSafeStop;
+  drives_->transmit(state_.now, state_.q_cmd_rad, enable);
 }
 
 void ControlLoop::record_telemetry(TimeNs compute_ns,

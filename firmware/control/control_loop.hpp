@@ -7,6 +7,7 @@
 // Stages that later work fills start as explicit pass-throughs (see the *_passthrough methods):
 // the cycle's structure, timing and supervision are real from the start.
 #include <cstdint>
+#include <optional>
 
 #include "firmware/common/arm.hpp"
 #include "firmware/common/skeleton.hpp"
@@ -14,6 +15,7 @@
 #include "firmware/control/cycle_timing.hpp"
 #include "firmware/control/supervisor.hpp"
 #include "firmware/control/telemetry.hpp"
+#include "firmware/drives/drive_master.hpp"
 #include "firmware/robot/kinematics.hpp"
 #include "firmware/robot/path.hpp"
 #include "firmware/tracking/human_tracker.hpp"
@@ -64,8 +66,19 @@ struct CycleState {
   bool on_path = true;        // following the working path (no avoidance active)
 };
 
+// A drive-side fault and how fast the loop reacted to it.
+struct FaultRecord {
+  DriveFault fault;
+  std::uint64_t detected_cycle = 0;
+  std::uint64_t quick_stop_cycle = 0;  // the cycle whose transmit() carried the quick stop
+};
+
 // Figures the loop keeps over the whole run, for the report.
 struct RunStatistics {
+  static constexpr int kMaxFaults = 16;
+  std::array<FaultRecord, kMaxFaults> faults{};
+  int fault_count = 0;
+  TimeNs drives_enabled_at = -1;  // all six in operation enabled (-1: never)
   double ee_path_error_max_m = 0.0;  // while on the path
   std::uint64_t measurements = 0;
   double path_cycles = 0.0;          // working-path cycles completed
@@ -73,10 +86,16 @@ struct RunStatistics {
 
 class ControlLoop {
  public:
+  // The joint vector at the working path's first waypoint, where the arm is parked between
+  // runs (the simulated drives start there). Boot-time: it runs the path check.
+  static JointVector path_start(const Config& config);
+
   // BOOT -> READY once the configuration is taken and the devices answer.
   void boot(const Config& config, const ControlIo& io, ControlStorage& storage);
   // Operator commands (start, stop, resume, fault reset); applied at the start of the next cycle.
   void command(SupervisorEvent event) { pending_command_ = event, has_pending_command_ = true; }
+  // The drive master (for tools and tests); empty before boot().
+  const DriveMaster* drives() const { return drives_ ? &*drives_ : nullptr; }
   // One cycle; intended_wakeup is when the platform meant to start it (for wake-up latency).
   void run_cycle(TimeNs intended_wakeup);
 
@@ -93,12 +112,14 @@ class ControlLoop {
 
  private:
   void read_inputs();
+  void apply_command();
   void supervise_camera();
+  void supervise_drives();
   void perception_passthrough();
   void estimate_track_human();
   void decide_passthrough();
   void plan_follow_path();
-  void write_outputs_ideal_drives_passthrough();
+  void write_outputs();
   void record_telemetry(TimeNs compute_ns, const std::array<TimeNs, kStageCount>& stage_ns);
 
   const Config* config_ = nullptr;
@@ -108,6 +129,8 @@ class ControlLoop {
   PathState path_state_;
   JointVector start_q_ = JointVector::Zero();
   RunStatistics stats_;
+  std::optional<DriveMaster> drives_;  // in place: no heap
+  bool start_requested_ = false;       // RUN as soon as every drive is enabled
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;
   CycleState state_;

@@ -14,7 +14,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
-    "               [--telemetry FILE.csv] [--plots DIR]\n";
+    "               [--telemetry FILE.csv] [--plots DIR] [--canlog FILE.log]\n";
 
 bool write_report(const std::string& path, const sim::Scenario& scenario,
                   const report::RunReport& r) {
@@ -46,7 +46,7 @@ bool draw_plots(const std::string& telemetry, const std::string& dir, const Conf
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  Args args(argc, argv, {"scenario", "config", "seed", "report", "telemetry", "plots"});
+  Args args(argc, argv, {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog"});
   if (args.ok() && !args.has("scenario")) {
     std::fprintf(stderr, "aca sim: --scenario is required\n%s", kUsage);
     return 2;
@@ -72,6 +72,7 @@ int cmd_sim(int argc, char** argv) {
   }
   sim::SimOutputs outputs;
   outputs.telemetry_csv = args.get("telemetry");
+  outputs.canlog = args.get("canlog");
   // The plots are drawn from the telemetry: write it into the plot folder when not asked for.
   if (args.has("plots") && outputs.telemetry_csv.empty()) {
     std::filesystem::create_directories(args.get("plots"));

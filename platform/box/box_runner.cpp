@@ -39,7 +39,7 @@ bool wired(BoxContext& c, ControlIo& io, std::string& error) {
   io.clock = &c.clock;
   io.stopwatch = &c.clock;
   c.world.boot(*c.config, c.options->scenario != nullptr ? *c.options->scenario : c.no_scenario,
-               c.clock.now());
+               c.clock.now(), ControlLoop::path_start(*c.config));
   if (c.config->drives.bus.backend != CanBackend::kSim) {
     error = "the socketcan backend is not built into this binary yet; set drives.bus.backend = \"sim\"";
     return false;

@@ -39,6 +39,14 @@ RunReport collect_report(const ControlLoop& loop, const Config& config) {
   r.ee_path_error_max_mm = loop.statistics().ee_path_error_max_m * 1e3;
   r.path_cycles = loop.statistics().path_cycles;
   r.measurements = loop.statistics().measurements;
+  const RunStatistics& stats = loop.statistics();
+  if (stats.drives_enabled_at >= 0) r.drives_enabled_s = to_seconds(stats.drives_enabled_at);
+  for (int i = 0; i < stats.fault_count; ++i) {
+    const FaultRecord& f = stats.faults[static_cast<std::size_t>(i)];
+    r.faults.push_back({to_seconds(f.fault.detected_at), drive_fault_name(f.fault.kind),
+                        f.fault.joint,
+                        static_cast<std::int64_t>(f.quick_stop_cycle - f.detected_cycle)});
+  }
   return r;
 }
 
@@ -110,6 +118,21 @@ void write_fields(JsonWriter& json, const RunReport& r) {
       .number("ee_path_error_max_mm", r.ee_path_error_max_mm)
       .number("path_cycles", r.path_cycles)
       .integer("measurements", static_cast<std::int64_t>(r.measurements));
+  if (r.drives_enabled_s < 0) {
+    json.null("drives_enabled_s");
+  } else {
+    json.number("drives_enabled_s", r.drives_enabled_s);
+  }
+  json.begin_array("faults");
+  for (const RunReport::Fault& f : r.faults) {
+    json.begin_object()
+        .number("t_s", f.t_s)
+        .text("kind", f.kind)
+        .integer("joint", f.joint)
+        .integer("reaction_cycles", f.reaction_cycles)
+        .end_object();
+  }
+  json.end_array();
 }
 
 void print_summary(std::FILE* out, const RunReport& r) {
@@ -123,8 +146,13 @@ void print_summary(std::FILE* out, const RunReport& r) {
                "overruns %llu)\n",
                r.compute.p50_us, r.compute.p99_us, r.compute.p999_us, r.compute.max_us,
                r.period_us, static_cast<unsigned long long>(r.overruns));
-  std::fprintf(out, "working path: %.1f cycles, end effector within %.3f mm of the path\n",
-               r.path_cycles, r.ee_path_error_max_mm);
+  std::fprintf(out, "drives enabled after %.3f s; working path: %.1f cycles, end effector within "
+               "%.3f mm of the path\n",
+               r.drives_enabled_s, r.path_cycles, r.ee_path_error_max_mm);
+  for (const RunReport::Fault& f : r.faults) {
+    std::fprintf(out, "fault at %.3f s: %s (joint %d), quick stop after %lld cycles\n", f.t_s,
+                 f.kind.c_str(), f.joint, static_cast<long long>(f.reaction_cycles));
+  }
   std::fprintf(out, "heap allocations in loop %llu, stack high water %zu of %zu bytes\n",
                static_cast<unsigned long long>(r.heap_allocations_in_loop),
                r.stack_high_water_bytes, r.stack_size_bytes);

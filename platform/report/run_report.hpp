@@ -42,6 +42,14 @@ struct RunReport {
   double ee_path_error_max_mm = 0;  // flange vs the working path while no avoidance is active
   double path_cycles = 0;           // working-path cycles completed
   std::uint64_t measurements = 0;   // skeleton measurements fused
+  double drives_enabled_s = -1;     // simulated time until all six drives were enabled (-1: never)
+  struct Fault {
+    double t_s;
+    std::string kind;
+    int joint;
+    std::int64_t reaction_cycles;  // detection to the quick stop going out
+  };
+  std::vector<Fault> faults;
 };
 
 // Fills everything the loop itself knows; the caller adds memory, hash and timing figures.

@@ -18,7 +18,8 @@ void read_fault(config::Section& s, Scenario& scenario) {
             {"nan_joint", FaultKind::kNanJoint},
             {"drive_fault", FaultKind::kDriveFault},
             {"heartbeat_loss", FaultKind::kHeartbeatLoss},
-            {"bus_off", FaultKind::kBusOff}});
+            {"bus_off", FaultKind::kBusOff},
+            {"drive_refuses_enable", FaultKind::kDriveRefusesEnable}});
   if (!s.has("kind")) s.error_here("kind is required");
   s.real("start_s", f.start_s, 0.0, 1e6, true);
   s.real("duration_s", f.duration_s, 0.0, 1e6);
@@ -120,6 +121,7 @@ const char* to_string(FaultKind kind) {
     case FaultKind::kDriveFault: return "drive_fault";
     case FaultKind::kHeartbeatLoss: return "heartbeat_loss";
     case FaultKind::kBusOff: return "bus_off";
+    case FaultKind::kDriveRefusesEnable: return "drive_refuses_enable";
   }
   return "?";
 }

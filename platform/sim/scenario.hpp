@@ -17,6 +17,7 @@ enum class FaultKind : std::uint8_t {
   kDriveFault,
   kHeartbeatLoss,
   kBusOff,
+  kDriveRefusesEnable,  // a drive that never leaves "switch on disabled"
 };
 
 const char* to_string(FaultKind kind);

@@ -2,6 +2,8 @@
 
 #include "firmware/common/rt_state.hpp"
 #include "hal/posix/monotonic_clock.hpp"
+#include "platform/canlog/candump_writer.hpp"
+#include "platform/canlog/logging_can_port.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
 #include "platform/report/telemetry_csv.hpp"
@@ -13,11 +15,13 @@ namespace {
 
 // The firmware's big state and the simulated cell: static, one per process, like on the box.
 ACA_RT_STATE ControlStorage g_storage;
+ACA_RT_STATE canlog::CanLogRing g_can_log;
 
 struct SimContext {
   const Config* config = nullptr;
   const Scenario* scenario = nullptr;
   report::TelemetryCsvWriter* csv = nullptr;
+  std::FILE* canlog = nullptr;
   VirtualClock clock;
   hal::MonotonicClock stopwatch;
   SimWorld world;
@@ -33,16 +37,18 @@ void drain_telemetry(SimContext& c) {
     c.hash = hash_decided(r, c.hash);
     if (c.csv != nullptr) c.csv->write(r);
   }
+  if (c.canlog != nullptr) canlog::drain_candump(g_can_log, c.canlog, 0, "can0");
 }
 
 // The control thread: boot, then one cycle per period of virtual time.
 void control_thread(void* arg) {
   auto& c = *static_cast<SimContext*>(arg);
-  c.world.boot(*c.config, *c.scenario);
+  c.world.boot(*c.config, *c.scenario, 0, ControlLoop::path_start(*c.config));
   ControlIo io;
   io.clock = &c.clock;
   io.stopwatch = &c.stopwatch;
-  io.can = &c.world.can_port();
+  canlog::LoggingCanPort logged(c.world.can_port(), c.clock, g_can_log);
+  io.can = c.canlog != nullptr ? static_cast<hal::CanPort*>(&logged) : &c.world.can_port();
   io.skeleton = &c.world.skeleton_sensor();
   c.loop.boot(*c.config, io, g_storage);
   c.loop.command(SupervisorEvent::kStart);
@@ -75,12 +81,28 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
     return run;
   }
   static SimContext context;  // big (the cell); static like the rest of the real-time state
-  context = SimContext{};
+  // Only the per-run fields are reset; the loop and the world re-initialise themselves at boot.
+  context.hash = kHashSeed;
+  context.allocations = 0;
+  context.wall_ns = 0;
+  context.clock.reset();
   context.config = &config;
   context.scenario = &scenario;
   context.csv = csv.is_open() ? &csv : nullptr;
+  context.canlog = nullptr;
+  static char canlog_buffer[1 << 16];
+  if (!outputs.canlog.empty()) {
+    context.canlog = std::fopen(outputs.canlog.c_str(), "w");
+    if (context.canlog == nullptr) {
+      run.error = outputs.canlog + ": cannot write the CAN log";
+      return run;
+    }
+    std::setvbuf(context.canlog, canlog_buffer, _IOFBF, sizeof canlog_buffer);
+  }
   memory::PaintedStack stack(config.rt.stack_bytes);
-  if (!stack.run(control_thread, &context, run.error)) return run;
+  const bool ran = stack.run(control_thread, &context, run.error);
+  if (context.canlog != nullptr) std::fclose(context.canlog);
+  if (!ran) return run;
 
   run.report = report::collect_report(context.loop, config);
   run.report.heap_allocations_in_loop = context.allocations;

@@ -12,6 +12,7 @@ namespace aca::sim {
 
 struct SimOutputs {
   std::string telemetry_csv;  // empty: none
+  std::string canlog;         // candump -l log of every CAN frame; empty: none
 };
 
 struct SimRun {

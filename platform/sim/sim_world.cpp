@@ -2,13 +2,17 @@
 
 namespace aca::sim {
 
-void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch) {
+void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch,
+                    const JointVector& q0) {
   config_ = &config;
   scenario_ = &scenario;
   epoch_ = epoch;
   skeleton_.reset(scenario.seed, epoch, scenario.sensor,
                   base_from_kinect(config.camera.mount).inverse());
-  can_ = NullCanPort{};
+  drives_.reset();
+  drives_.emplace(config.drives, SimDriveDynamics{}, q0);
+  drives_->advance(epoch);
+  fault_applied_.fill(false);
   human_count_ = static_cast<int>(
       std::min<std::size_t>(kMaxHumans, scenario.scripted_humans.size() +
                                             scenario.recorded_humans.size()));
@@ -17,6 +21,7 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
 
 void SimWorld::step_to(TimeNs t) {
   apply_faults(t - epoch_);
+  drives_->advance(t);
   update_humans(to_seconds(t - epoch_));
   skeleton_.step_to(t, observed_ >= 0 ? &humans_[static_cast<std::size_t>(observed_)] : nullptr);
 }
@@ -49,19 +54,40 @@ void SimWorld::update_humans(double t_s) {
 void SimWorld::apply_faults(TimeNs t) {
   bool dropout = false;
   bool frozen = false;
+  bool bus_off = false;
   int nan_joint = -1;
-  for (const FaultSpec& f : scenario_->faults) {
+  std::array<bool, kArmJoints> heartbeat_lost{};
+  std::array<bool, kArmJoints> refuses_enable{};
+  for (std::size_t i = 0; i < scenario_->faults.size(); ++i) {
+    const FaultSpec& f = scenario_->faults[i];
     const TimeNs start = from_seconds(f.start_s);
     const bool active =
         t >= start && (f.duration_s == 0.0 || t < start + from_seconds(f.duration_s));
     if (!active) continue;
-    if (f.kind == FaultKind::kSensorDropout) dropout = true;
-    if (f.kind == FaultKind::kFrozenFrames) frozen = true;
-    if (f.kind == FaultKind::kNanJoint) nan_joint = f.target;
+    const auto drive = static_cast<std::size_t>(f.target % kArmJoints);
+    switch (f.kind) {
+      case FaultKind::kSensorDropout: dropout = true; break;
+      case FaultKind::kFrozenFrames: frozen = true; break;
+      case FaultKind::kNanJoint: nan_joint = f.target; break;
+      case FaultKind::kHeartbeatLoss: heartbeat_lost[drive] = true; break;
+      case FaultKind::kBusOff: bus_off = true; break;
+      case FaultKind::kDriveRefusesEnable: refuses_enable[drive] = true; break;
+      case FaultKind::kDriveFault:  // one-shot: the drive latches it until a fault reset
+        if (i < fault_applied_.size() && !fault_applied_[i]) {
+          drives_->drive(static_cast<int>(drive)).inject_fault();
+          fault_applied_[i] = true;
+        }
+        break;
+    }
   }
   skeleton_.set_dropout(dropout);
   skeleton_.set_frozen(frozen);
   skeleton_.set_nan_joint(nan_joint);
+  drives_->bus().set_bus_off(bus_off);
+  for (int j = 0; j < kArmJoints; ++j) {
+    drives_->drive(j).set_heartbeat_lost(heartbeat_lost[static_cast<std::size_t>(j)]);
+    drives_->drive(j).set_refuse_switch_on(refuses_enable[static_cast<std::size_t>(j)]);
+  }
 }
 
 }  // namespace aca::sim

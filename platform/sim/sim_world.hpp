@@ -2,28 +2,32 @@
 // The simulated cell: everything outside the controller (humans, drives, cameras), advanced in
 // lockstep with the loop and driven by the scenario (including its faults). Ground truth stays
 // here; the controller sees the world only through its hal devices.
+#include <optional>
 #include <vector>
 
 #include "firmware/control/config.hpp"
 #include "platform/sim/human/human_truth.hpp"
-#include "platform/sim/null_can_port.hpp"
 #include "platform/sim/scenario.hpp"
+#include "platform/sim/sim_drive_set.hpp"
 #include "platform/sim/sim_skeleton_sensor.hpp"
 
 namespace aca::sim {
 
 inline constexpr int kMaxHumans = 4;
+inline constexpr int kMaxFaultsApplied = 32;  // one-shot faults (drive faults) are remembered
 
 class SimWorld {
  public:
   // epoch: the controller-clock time at which the scenario starts (0 in the lockstep sim; the
   // boot time of the monotonic clock when simulated devices run in real time).
-  void boot(const Config& config, const Scenario& scenario, TimeNs epoch = 0);
+  // q0: where the simulated arm stands at the start.
+  void boot(const Config& config, const Scenario& scenario, TimeNs epoch, const JointVector& q0);
   // Advances the cell to controller-clock time t (before the cycle of time t reads its inputs).
   void step_to(TimeNs t);
 
   hal::SkeletonSensor& skeleton_sensor() { return skeleton_; }
-  hal::CanPort& can_port() { return can_; }
+  hal::CanPort& can_port() { return drives_->port(); }
+  JointVector true_arm_q() const { return drives_->true_q_rad(); }
 
   // Ground truth of the last step: every human in the cell, and which one the sensor reports.
   int human_count() const { return human_count_; }
@@ -38,7 +42,8 @@ class SimWorld {
   const Scenario* scenario_ = nullptr;
   TimeNs epoch_ = 0;
   SimSkeletonSensor skeleton_;
-  NullCanPort can_;
+  std::optional<SimDriveSet> drives_;  // in place: no heap
+  std::array<bool, kMaxFaultsApplied> fault_applied_{};
   std::array<HumanTruth, kMaxHumans> humans_{};
   int human_count_ = 0;
   int observed_ = -1;
