@@ -6,6 +6,7 @@
 
 #include "firmware/common/rt_state.hpp"
 #include "hal/posix/monotonic_clock.hpp"
+#include "hal/socketcan/socketcan_port.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
 #include "platform/report/telemetry_csv.hpp"
@@ -24,6 +25,7 @@ struct BoxContext {
   const BoxOptions* options = nullptr;
   BoxRun* run = nullptr;
   hal::MonotonicClock clock;
+  hal::SocketCanPort socketcan{clock};
   // Simulated devices for the backends the config sets to sim (a dry run on a host, or a
   // commissioning run with real Kinect and simulated drives).
   sim::Scenario no_scenario;
@@ -40,11 +42,17 @@ bool wired(BoxContext& c, ControlIo& io, std::string& error) {
   io.stopwatch = &c.clock;
   c.world.boot(*c.config, c.options->scenario != nullptr ? *c.options->scenario : c.no_scenario,
                c.clock.now(), ControlLoop::path_start(*c.config));
-  if (c.config->drives.bus.backend != CanBackend::kSim) {
-    error = "the socketcan backend is not built into this binary yet; set drives.bus.backend = \"sim\"";
-    return false;
+  if (c.config->drives.bus.backend == CanBackend::kSocketCan) {
+    char reason[160] = {};
+    if (!c.socketcan.open(c.config->drives.bus.interface.data(), c.config->drives.bus.node_ids,
+                          reason, sizeof reason)) {
+      error = std::string("CAN interface ") + c.config->drives.bus.interface.data() + ": " + reason;
+      return false;
+    }
+    io.can = &c.socketcan;
+  } else {
+    io.can = &c.world.can_port();
   }
-  io.can = &c.world.can_port();
   if (c.config->camera.backend != CameraBackend::kSimSkeleton) {
     error = "only camera.backend = \"sim_skeleton\" is available in this binary yet";
     return false;
