@@ -31,17 +31,45 @@ struct ApfOutcome {
   Eigen::Vector3d nearest_n = Eigen::Vector3d::UnitZ();
 };
 
-void project(const std::array<Row6, kMaxArmCapsules>& a,
-             const std::array<double, kMaxArmCapsules>& b, int m, int sweeps, JointVector& qd) {
-  for (int s = 0; s < sweeps; ++s) {
-    for (int k = 0; k < m; ++k) {
-      const auto i = static_cast<std::size_t>(k);
-      const double r = b[i] - a[i].dot(qd.transpose());
-      const double n2 = a[i].squaredNorm();
-      if (r > 0.0 && n2 > 1e-12) qd += a[i].transpose() * (r / n2);
+// The linearised constraints of eq. 22, a_k qd >= b_k, at most kMaxConstraints (the nearest).
+constexpr int kMaxConstraints = 24;
+struct Constraints {
+  std::array<Row6, kMaxConstraints> a{};
+  std::array<double, kMaxConstraints> b{}, d{};
+  int m = 0;
+
+  void add(const Row6& row, double bound, double distance) {
+    int k = m;
+    if (m == kMaxConstraints) {  // full: replace the farthest if this one is nearer
+      k = static_cast<int>(std::max_element(d.begin(), d.end()) - d.begin());
+      if (d[static_cast<std::size_t>(k)] <= distance) return;
+    } else {
+      ++m;
+    }
+    a[static_cast<std::size_t>(k)] = row;
+    b[static_cast<std::size_t>(k)] = bound;
+    d[static_cast<std::size_t>(k)] = distance;
+  }
+  // Cyclic projection onto the half-spaces (Kaczmarz sweeps).
+  void project(int sweeps, JointVector& qd) const {
+    for (int s = 0; s < sweeps; ++s) {
+      for (int k = 0; k < m; ++k) {
+        const auto i = static_cast<std::size_t>(k);
+        const double r = b[i] - a[i].dot(qd.transpose());
+        const double n2 = a[i].squaredNorm();
+        if (r > 0.0 && n2 > 1e-12) qd += a[i].transpose() * (r / n2);
+      }
     }
   }
-}
+  double residual(const JointVector& qd) const {
+    double r = 0.0;
+    for (int k = 0; k < m; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      r = std::max(r, b[i] - a[i].dot(qd.transpose()));
+    }
+    return r;
+  }
+};
 
 ApfOutcome apf_velocity(const RobotModel& model, const LinkFrames& frames, const Obstacles& obs,
                         const Twist& x_att, const ApfConfig& cfg, const Eigen::Vector3d& goal_dir) {
@@ -56,38 +84,37 @@ ApfOutcome apf_velocity(const RobotModel& model, const LinkFrames& frames, const
 
   ArmCapsules caps;
   const int n = arm_capsules(model, frames, caps);
-  std::array<Row6, kMaxArmCapsules> a{};
-  std::array<double, kMaxArmCapsules> b{};
-  int m = 0;
+  Constraints c;
   double nearest = 1e9;
   JointVector qd_rep = JointVector::Zero();
   const double inv_span = 1.0 / cfg.d_safe_m - 1.0 / cfg.d_obs_m;
+  // Every (capsule, obstacle) pair inside D_obs is a control point: two obstacles on opposite
+  // sides of one link are two constraints (and may leave no feasible direction).
   for (int i = 0; i < n; ++i) {
-    const Contact c = closest_contact(caps[static_cast<std::size_t>(i)], obs);
-    if (!c.valid || c.distance_m >= cfg.d_obs_m) continue;
     const int link = model.config().capsules.capsules[static_cast<std::size_t>(i)].link;
-    const Eigen::Matrix<double, 3, kArmJoints> j = point_jacobian3(frames, link, c.p_robot_base_m);
-    const double d = std::max(c.distance_m, 1e-3);
-    // Khatib-like 1/d profile at velocity level: 0 at D_obs, repulse_max at d_safe, capped 1.5x.
-    const double mag =
-        cfg.repulse_max_mps * std::clamp((1.0 / d - 1.0 / cfg.d_obs_m) / inv_span, 0.0, 1.5);
-    qd_rep += dls<3>(j, Eigen::Vector3d(mag * c.n_base), cfg.damping);
-    const auto k = static_cast<std::size_t>(m++);
-    a[k] = c.n_base.transpose() * j;
-    b[k] =
-        c.v_obstacle_base_mps.dot(c.n_base) - cfg.damper_gain_per_s * (c.distance_m - cfg.d_safe_m);
-    if (c.distance_m < nearest) nearest = c.distance_m, out.nearest_n = c.n_base;
+    for (int k = 0; k < obs.count; ++k) {
+      const Contact ct = contact(caps[static_cast<std::size_t>(i)], obs, k);
+      if (ct.distance_m >= cfg.d_obs_m) continue;
+      const Eigen::Matrix<double, 3, kArmJoints> j =
+          point_jacobian3(frames, link, ct.p_robot_base_m);
+      const double d = std::max(ct.distance_m, 1e-3);
+      // Khatib-like 1/d profile at velocity level: 0 at D_obs, repulse_max at d_safe, capped.
+      const double mag =
+          cfg.repulse_max_mps * std::clamp((1.0 / d - 1.0 / cfg.d_obs_m) / inv_span, 0.0, 1.5);
+      qd_rep += dls<3>(j, Eigen::Vector3d(mag * ct.n_base), cfg.damping);
+      c.add(ct.n_base.transpose() * j,
+            ct.v_obstacle_base_mps.dot(ct.n_base) -
+                cfg.damper_gain_per_s * (ct.distance_m - cfg.d_safe_m),
+            ct.distance_m);
+      if (ct.distance_m < nearest) nearest = ct.distance_m, out.nearest_n = ct.n_base;
+    }
   }
   qd += qd_rep;
-  project(a, b, m, cfg.projection_sweeps, qd);
-  double residual = 0.0;
-  for (int k = 0; k < m; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    residual = std::max(residual, b[i] - a[i].dot(qd.transpose()));
-  }
+  c.project(cfg.projection_sweeps, qd);
+  const double residual = c.residual(qd);
   out.qd = qd;
-  out.active = m;
-  out.repulsion = m > 0;
+  out.active = c.m;
+  out.repulsion = c.m > 0;
   out.infeasible = residual > cfg.constraint_tolerance_mps;
   out.progress_mps = (j_ee.topRows<3>() * qd).dot(goal_dir);
   return out;

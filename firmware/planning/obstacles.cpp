@@ -25,18 +25,24 @@ Obstacles sphere_obstacle(const BoundingSphere& s) {
   return o;
 }
 
+Contact contact(const Capsule& capsule, const Obstacles& o, int i) {
+  const auto k = static_cast<std::size_t>(i);
+  const CapsulePair c = capsule_distance(capsule, o.shape[k]);
+  Contact ct;
+  ct.valid = true;
+  ct.distance_m = c.distance_m;
+  const Eigen::Vector3d d = c.p1_axis_base_m - c.p2_axis_base_m;
+  ct.n_base = d.norm() > 1e-12 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitZ();
+  ct.p_robot_base_m = c.p1_axis_base_m - capsule.radius_m * ct.n_base;
+  ct.v_obstacle_base_mps = (1.0 - c.t) * o.v_a_base_mps[k] + c.t * o.v_b_base_mps[k];
+  return ct;
+}
+
 Contact closest_contact(const Capsule& capsule, const Obstacles& o) {
   Contact best;
   for (int i = 0; i < o.count; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const CapsulePair c = capsule_distance(capsule, o.shape[k]);
-    if (c.distance_m >= best.distance_m) continue;
-    best.valid = true;
-    best.distance_m = c.distance_m;
-    const Eigen::Vector3d d = c.p1_axis_base_m - c.p2_axis_base_m;
-    best.n_base = d.norm() > 1e-12 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::UnitZ();
-    best.p_robot_base_m = c.p1_axis_base_m - capsule.radius_m * best.n_base;
-    best.v_obstacle_base_mps = (1.0 - c.t) * o.v_a_base_mps[k] + c.t * o.v_b_base_mps[k];
+    const Contact c = contact(capsule, o, i);
+    if (c.distance_m < best.distance_m) best = c;
   }
   return best;
 }

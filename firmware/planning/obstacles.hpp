@@ -26,5 +26,7 @@ struct Contact {
   Eigen::Vector3d v_obstacle_base_mps = Eigen::Vector3d::Zero();
 };
 Contact closest_contact(const Capsule& capsule, const Obstacles& obstacles);
+// The same for obstacle k alone.
+Contact contact(const Capsule& capsule, const Obstacles& obstacles, int k);
 
 }  // namespace aca::planning

@@ -48,17 +48,20 @@ enum Condition : std::uint16_t {
 enum class RuleId : std::uint8_t {
   kBlockedStop = 0,
   kBreachKeepAway,
-  kFastKeepAway,         // case 1 (also 2 -> 1 and 3 -> 1 on sudden acceleration)
-  kSlowBypassSphere,     // case 2 (also 3 -> 2 when the human starts to move)
-  kMovingImpedesSphere,  // case 2 for a human who moves in the way without approaching
-  kStaticBypassBody,     // case 3
+  kFastKeepAway,           // case 1 (also 2 -> 1 and 3 -> 1 on sudden acceleration)
+  kSlowBypassSphere,       // case 2 (also 3 -> 2 when the human starts to move)
+  kMovingImpedesSphere,    // case 2 for a human who moves in the way without approaching
+  kStaticBypassBody,       // case 3
+  kApproachingKeepSphere,  // avoiding, arm already clear, the human still approaches
+  kImpedingKeepSphere,     // avoiding, arm already clear, a moving human still in the way
+  kImpedingKeepBody,       // avoiding, arm already clear, a static human still in the way
   kClearReturn,
   kReturnDone,
   kReturning,
   kDefaultContinue,
   kDwellHold,  // pseudo-rule: a lower-rank switch is waiting for its dwell time
 };
-inline constexpr int kRuleCount = 10;  // table rows (kDwellHold is not a row)
+inline constexpr int kRuleCount = 13;  // table rows (kDwellHold is not a row)
 const char* rule_name(RuleId id);
 
 struct Rule {
@@ -86,6 +89,14 @@ inline constexpr std::array<Rule, kRuleCount> kRuleTable = {{
     {RuleId::kMovingImpedesSphere, kPresent | kNear | kImpedes, kStatic, 0,
      AvoidAction::kBypassSphere},
     {RuleId::kStaticBypassBody, kPresent | kNear | kStatic | kImpedes, 0, 0,
+     AvoidAction::kBypassBody},
+    // Out of the protective zone, but the human still approaches or stands in the way of the
+    // path ahead: keep bypassing (returning now would lead back into the zone and re-trigger).
+    {RuleId::kApproachingKeepSphere, kPresent | kApproaching, kStatic, kAvoiding,
+     AvoidAction::kBypassSphere},
+    {RuleId::kImpedingKeepSphere, kPresent | kImpedes, kStatic, kAvoiding,
+     AvoidAction::kBypassSphere},
+    {RuleId::kImpedingKeepBody, kPresent | kImpedes | kStatic, 0, kAvoiding,
      AvoidAction::kBypassBody},
     {RuleId::kClearReturn, 0, 0, kAvoiding, AvoidAction::kReturn},
     {RuleId::kReturnDone, kOnPath, 0, from(AvoidAction::kReturn), AvoidAction::kContinue},

@@ -196,6 +196,31 @@ TEST_F(RuleTableTest, UnblockedReturnsAfterTheDwellOnceTheHumanLeaves) {
   EXPECT_EQ(run(leaving(), config.rules.min_dwell_s + 0.01).action, AvoidAction::kReturn);
 }
 
+TEST_F(RuleTableTest, ArmClearButHumanStillApproachingKeepsBypassingTheSphere) {
+  run(slow_near(), 0.5);
+  SituationFacts f = slow_near();
+  f.separation_m = 1.0;  // the APF took the arm out of the zone
+  const RuleDecision d = run(f, config.rules.min_dwell_s + 0.1);
+  EXPECT_EQ(d.action, AvoidAction::kBypassSphere);
+  EXPECT_EQ(d.rule, RuleId::kApproachingKeepSphere);
+}
+
+TEST_F(RuleTableTest, ArmClearButHumanStillInTheWayKeepsBypassing) {
+  run(slow_near(), 0.5);
+  SituationFacts f = slow_near();
+  f.separation_m = 1.0;
+  f.approach_speed_mps = -0.05;  // moving, not approaching, still in the way
+  f.impedes_path = true;
+  RuleDecision d = run(f, config.rules.min_dwell_s + 0.1);
+  EXPECT_EQ(d.action, AvoidAction::kBypassSphere);
+  EXPECT_EQ(d.rule, RuleId::kImpedingKeepSphere);
+  f.human_speed_mps = 0.0;  // stands still in the way: case 3 around the body
+  f.approach_speed_mps = 0.0;
+  d = run_until_change(f, config.rules.min_dwell_s + 0.1);
+  EXPECT_EQ(d.action, AvoidAction::kBypassBody);
+  EXPECT_EQ(d.rule, RuleId::kImpedingKeepBody);
+}
+
 TEST_F(RuleTableTest, BreachKeepsAwayEvenWhenTheHumanIsStatic) {
   SituationFacts f = static_near_impeding();
   f.separation_m = config.params.d_hr_min_m - 0.01;
