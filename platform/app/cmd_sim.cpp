@@ -14,6 +14,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
+    "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
     "               [--telemetry FILE.csv] [--plots DIR] [--canlog FILE.log]\n";
 
 bool write_report(const std::string& path, const sim::Scenario& scenario,
@@ -46,9 +47,20 @@ bool draw_plots(const std::string& telemetry, const std::string& dir, const Conf
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  Args args(argc, argv, {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog"});
+  Args args(argc, argv, {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite"});
+  if (args.ok() && args.has("suite")) {
+    std::uint64_t count = 0, seed = 1;
+    args.get_u64("suite", count);
+    if (args.has("seed")) args.get_u64("seed", seed);
+    const config::LoadResult config = config::load_config(args.get("config", "config/sim.toml"));
+    if (!args.ok() || !config.config) {
+      std::fprintf(stderr, "%s\n", args.ok() ? config.error.c_str() : args.error().c_str());
+      return 2;
+    }
+    return run_suite(*config.config, count, seed, args.get("report"));
+  }
   if (args.ok() && !args.has("scenario")) {
-    std::fprintf(stderr, "aca sim: --scenario is required\n%s", kUsage);
+    std::fprintf(stderr, "aca sim: --scenario or --suite is required\n%s", kUsage);
     return 2;
   }
   if (!args.ok()) {

@@ -1,0 +1,56 @@
+// Property test over randomised scenarios (aca sim --suite): whatever the people do and whatever
+// fault is injected, every run completes without heap allocation in the loop, ends in a defined
+// state, and a run without faults keeps the arm on its path.
+#include <gtest/gtest.h>
+
+#include "platform/config/config_loader.hpp"
+#include "platform/sim/scenario_suite.hpp"
+#include "platform/sim/sim_runner.hpp"
+#include "tests/support/paths.hpp"
+
+namespace aca {
+namespace {
+
+TEST(ScenarioSuite, SameSeedAndIndexGiveTheSameScenario) {
+  const auto config = *config::load_config(test::source_dir() + "/config/sim.toml").config;
+  const sim::Scenario a = sim::random_scenario(config, 5, 3);
+  const sim::Scenario b = sim::random_scenario(config, 5, 3);
+  ASSERT_EQ(a.scripted_humans.size(), b.scripted_humans.size());
+  EXPECT_EQ(a.scripted_humans[0].at(5.0).joint_base_m[0], b.scripted_humans[0].at(5.0).joint_base_m[0]);
+  EXPECT_NE(a.scripted_humans[0].at(5.0).joint_base_m[0],
+            sim::random_scenario(config, 5, 4).scripted_humans[0].at(5.0).joint_base_m[0]);
+}
+
+TEST(ScenarioSuite, EveryRunEndsDefinedAndAllocationFree) {
+  const auto config = *config::load_config(test::source_dir() + "/config/sim.toml").config;
+  sim::SuiteOptions options;
+  options.duration_s = 10.0;
+  options.fault_probability = 0.5;
+  int with_fault = 0;
+  for (int k = 0; k < 24; ++k) {
+    const sim::Scenario s = sim::random_scenario(config, 11, k, options);
+    const sim::SimRun run = sim::run_scenario(config, s, {});
+    ASSERT_TRUE(run.ok) << s.name << ": " << run.error;
+    EXPECT_EQ(run.report.heap_allocations_in_loop, 0u) << s.name;
+    EXPECT_TRUE(run.report.final_state == "SAFE_STOP" || run.report.final_state == "FAULT")
+        << s.name;
+    if (s.faults.empty()) {
+      EXPECT_EQ(run.report.stop_reason, "stop_commanded") << s.name;
+      EXPECT_LT(run.report.ee_path_error_max_mm, 1.0) << s.name;
+      EXPECT_GE(run.report.path_cycles, 1.0) << s.name;
+    } else {
+      ++with_fault;
+      const sim::FaultKind kind = s.faults[0].kind;
+      if (kind == sim::FaultKind::kDriveFault || kind == sim::FaultKind::kHeartbeatLoss ||
+          kind == sim::FaultKind::kBusOff) {
+        EXPECT_EQ(run.report.final_state, "FAULT") << s.name;
+        ASSERT_FALSE(run.report.faults.empty()) << s.name;
+        EXPECT_LE(run.report.faults[0].reaction_cycles, 1) << s.name;
+      }
+    }
+  }
+  EXPECT_GT(with_fault, 3);  // the suite really injects faults
+}
+
+}  // namespace
+}  // namespace aca
