@@ -29,7 +29,7 @@ struct CanBusStatus {
   std::uint32_t tx_queue_full_count = 0;  // sends refused because the tx queue was full
   std::uint32_t rx_overrun_count = 0;     // frames lost on receive
   std::uint32_t error_frame_count = 0;
-  std::uint32_t restart_count = 0;        // controller restarts after bus-off
+  std::uint32_t restart_count = 0;  // controller restarts after bus-off
 };
 
 class CanPort {

@@ -30,7 +30,9 @@ enum class Joint : std::uint8_t {
   kLeftFoot,
 };
 
-constexpr int index(Joint j) { return static_cast<int>(j); }
+constexpr int index(Joint j) {
+  return static_cast<int>(j);
+}
 
 // Parent of every joint in the kinematic tree; the head (the paper's joint 1) is the root.
 inline constexpr std::array<std::int8_t, kJointCount> kJointParent = {
@@ -52,17 +54,17 @@ inline constexpr std::array<std::int8_t, kJointCount> kJointParent = {
 };
 
 inline constexpr std::array<const char*, kJointCount> kJointName = {
-    "head",      "shoulder_center", "r_shoulder", "r_elbow", "r_wrist",
-    "l_shoulder", "l_elbow",        "l_wrist",    "hip_center", "r_hip",
-    "r_knee",    "r_foot",          "l_hip",      "l_knee",  "l_foot",
+    "head",       "shoulder_center", "r_shoulder", "r_elbow",    "r_wrist",
+    "l_shoulder", "l_elbow",         "l_wrist",    "hip_center", "r_hip",
+    "r_knee",     "r_foot",          "l_hip",      "l_knee",     "l_foot",
 };
 
 // One skeleton observation in the Kinect frame: the camera's optical frame, right-handed, x right,
 // y down, z forward along the optical axis, metres (firmware/common/camera_pose.hpp). Joints with
 // visible[i] == false carry no information and must be ignored.
 struct SkeletonMeasurement {
-  TimeNs time_ns = 0;           // capture time of the depth frame it came from
-  std::uint32_t sequence = 0;   // increments for every new measurement
+  TimeNs time_ns = 0;          // capture time of the depth frame it came from
+  std::uint32_t sequence = 0;  // increments for every new measurement
   bool person_detected = false;
   std::array<Eigen::Vector3d, kJointCount> joint_kinect_m{};
   std::array<float, kJointCount> confidence{};  // 0..1

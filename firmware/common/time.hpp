@@ -12,8 +12,14 @@ inline constexpr TimeNs kNsPerUs = 1'000;
 inline constexpr TimeNs kNsPerMs = 1'000'000;
 inline constexpr TimeNs kNsPerS = 1'000'000'000;
 
-constexpr double to_seconds(TimeNs t) { return static_cast<double>(t) * 1e-9; }
-constexpr double to_microseconds(TimeNs t) { return static_cast<double>(t) * 1e-3; }
-constexpr TimeNs from_seconds(double s) { return static_cast<TimeNs>(s * 1e9 + (s >= 0 ? 0.5 : -0.5)); }
+constexpr double to_seconds(TimeNs t) {
+  return static_cast<double>(t) * 1e-9;
+}
+constexpr double to_microseconds(TimeNs t) {
+  return static_cast<double>(t) * 1e-3;
+}
+constexpr TimeNs from_seconds(double s) {
+  return static_cast<TimeNs>(s * 1e9 + (s >= 0 ? 0.5 : -0.5));
+}
 
 }  // namespace aca

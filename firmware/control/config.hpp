@@ -22,9 +22,9 @@ struct LoopConfig {
 
 // Real-time settings of the control thread on the box (platform/box).
 struct RtConfig {
-  bool enabled = true;             // try SCHED_FIFO + mlockall; best-effort when refused
-  int priority = 80;               // SCHED_FIFO priority 1..99
-  int cpu = -1;                    // pin to this CPU, -1 = no pinning
+  bool enabled = true;                   // try SCHED_FIFO + mlockall; best-effort when refused
+  int priority = 80;                     // SCHED_FIFO priority 1..99
+  int cpu = -1;                          // pin to this CPU, -1 = no pinning
   std::uint32_t stack_bytes = 1u << 20;  // preallocated, prefaulted control-thread stack
 };
 

@@ -31,8 +31,8 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   path_ = WorkingPath(config.robot.path);
   path_state_ = PathState{};
   // Slows the path's time law to the joint limits and finds where the arm starts.
-  const PathCheck check = fit_path_to_limits(robot_, path_, config.robot.home_q_rad,
-                                             to_seconds(config.loop.period_ns));
+  const PathCheck check =
+      fit_path_to_limits(robot_, path_, config.robot.home_q_rad, to_seconds(config.loop.period_ns));
   start_q_ = check.q_start;
   state_.q_cmd_rad = start_q_;
   state_.q_meas_rad = start_q_;
@@ -154,14 +154,19 @@ namespace {
 
 SupervisorEvent supervisor_event(DriveFaultKind kind) {
   switch (kind) {
-    case DriveFaultKind::kFollowingError: return SupervisorEvent::kFollowingError;
+    case DriveFaultKind::kFollowingError:
+      return SupervisorEvent::kFollowingError;
     case DriveFaultKind::kHeartbeatLost:
-    case DriveFaultKind::kPdoTimeout: return SupervisorEvent::kHeartbeatLost;
+    case DriveFaultKind::kPdoTimeout:
+      return SupervisorEvent::kHeartbeatLost;
     case DriveFaultKind::kBusOff:
-    case DriveFaultKind::kTxQueueFull: return SupervisorEvent::kBusOff;
+    case DriveFaultKind::kTxQueueFull:
+      return SupervisorEvent::kBusOff;
     case DriveFaultKind::kBootTimeout:
-    case DriveFaultKind::kBootFailed: return SupervisorEvent::kDriveBootTimeout;
-    default: return SupervisorEvent::kDriveFault;
+    case DriveFaultKind::kBootFailed:
+      return SupervisorEvent::kDriveBootTimeout;
+    default:
+      return SupervisorEvent::kDriveFault;
   }
 }
 
@@ -172,10 +177,11 @@ SupervisorEvent supervisor_event(DriveFaultKind kind) {
 void ControlLoop::supervise_drives() {
   const DriveFault& fault = drives_->feedback().fault;
   if (fault.kind == DriveFaultKind::kNone) return;
-  const bool new_fault = stats_.fault_count == 0 ||
-                         stats_.faults[static_cast<std::size_t>(stats_.fault_count - 1)].fault.detected_at !=
-                             fault.detected_at ||
-                         stats_.faults[static_cast<std::size_t>(stats_.fault_count - 1)].fault.kind != fault.kind;
+  const bool new_fault =
+      stats_.fault_count == 0 ||
+      stats_.faults[static_cast<std::size_t>(stats_.fault_count - 1)].fault.detected_at !=
+          fault.detected_at ||
+      stats_.faults[static_cast<std::size_t>(stats_.fault_count - 1)].fault.kind != fault.kind;
   if (new_fault && stats_.fault_count < RunStatistics::kMaxFaults) {
     stats_.faults[static_cast<std::size_t>(stats_.fault_count++)] = {fault, cycle_, cycle_};
   }
@@ -238,8 +244,8 @@ void ControlLoop::write_outputs() {
     }
   }
   if (!supervisor_.motion_allowed()) state_.q_cmd_rad = state_.q_meas_rad;
-  const bool enable = s == SupervisorState::kReady || s == SupervisorState::kRun ||
-                      s == SupervisorState::kSafeStop;
+  const bool enable =
+      s == SupervisorState::kReady || s == SupervisorState::kRun || s == SupervisorState::kSafeStop;
   drives_->transmit(state_.now, state_.q_cmd_rad, enable);
 }
 
@@ -264,7 +270,8 @@ void ControlLoop::record_telemetry(TimeNs compute_ns,
   r.min_separation_m = state_.human.min_separation_m;
   r.approach_speed_mps = state_.human.approach_speed_mps;
   for (int s = 0; s < kStageCount; ++s) {
-    r.stage_ns[static_cast<std::size_t>(s)] = static_cast<std::uint32_t>(stage_ns[static_cast<std::size_t>(s)]);
+    r.stage_ns[static_cast<std::size_t>(s)] =
+        static_cast<std::uint32_t>(stage_ns[static_cast<std::size_t>(s)]);
   }
   r.compute_ns = static_cast<std::uint32_t>(compute_ns);
   storage_->telemetry.push(r);

@@ -78,10 +78,10 @@ struct RunStatistics {
   static constexpr int kMaxFaults = 16;
   std::array<FaultRecord, kMaxFaults> faults{};
   int fault_count = 0;
-  TimeNs drives_enabled_at = -1;  // all six in operation enabled (-1: never)
+  TimeNs drives_enabled_at = -1;     // all six in operation enabled (-1: never)
   double ee_path_error_max_m = 0.0;  // while on the path
   std::uint64_t measurements = 0;
-  double path_cycles = 0.0;          // working-path cycles completed
+  double path_cycles = 0.0;  // working-path cycles completed
 };
 
 class ControlLoop {
@@ -137,7 +137,7 @@ class ControlLoop {
   std::uint64_t cycle_ = 0;
   std::uint32_t last_skeleton_seq_ = 0;
   std::uint32_t last_frame_seq_ = 0;
-  TimeNs last_input_time_ = 0;   // newest camera frame or skeleton measurement
+  TimeNs last_input_time_ = 0;  // newest camera frame or skeleton measurement
   int consecutive_overruns_ = 0;
   bool has_pending_command_ = false;
   SupervisorEvent pending_command_ = SupervisorEvent::kStart;

@@ -14,9 +14,9 @@ using CycleHistogram = LatencyHistogram<kTimingBuckets>;
 
 struct CycleTiming {
   std::array<CycleHistogram, kStageCount> stage;
-  CycleHistogram compute;        // whole cycle, first stage start to last stage end
-  CycleHistogram wake_latency;   // actual minus intended wake-up (box; 0 in the lockstep sim)
-  std::uint64_t overruns = 0;    // cycles whose compute time exceeded the period
+  CycleHistogram compute;       // whole cycle, first stage start to last stage end
+  CycleHistogram wake_latency;  // actual minus intended wake-up (box; 0 in the lockstep sim)
+  std::uint64_t overruns = 0;   // cycles whose compute time exceeded the period
 
   void reset() {
     for (auto& h : stage) h.reset();

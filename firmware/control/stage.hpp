@@ -22,6 +22,8 @@ inline constexpr std::array<const char*, kStageCount> kStageName = {
     "read_inputs", "perception", "estimate", "decide", "plan", "write_outputs", "telemetry",
 };
 
-constexpr int index(Stage s) { return static_cast<int>(s); }
+constexpr int index(Stage s) {
+  return static_cast<int>(s);
+}
 
 }  // namespace aca

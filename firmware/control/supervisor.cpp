@@ -6,7 +6,9 @@ namespace {
 using S = SupervisorState;
 using E = SupervisorEvent;
 
-constexpr std::uint8_t bit(S s) { return static_cast<std::uint8_t>(1u << static_cast<int>(s)); }
+constexpr std::uint8_t bit(S s) {
+  return static_cast<std::uint8_t>(1u << static_cast<int>(s));
+}
 constexpr std::uint8_t kAnyButBoot = bit(S::kReady) | bit(S::kRun) | bit(S::kSafeStop);
 
 struct Rule {
@@ -61,32 +63,52 @@ const SupervisorTransition& Supervisor::transition(int i) const {
 
 const char* to_string(SupervisorState s) {
   switch (s) {
-    case S::kBoot: return "BOOT";
-    case S::kReady: return "READY";
-    case S::kRun: return "RUN";
-    case S::kSafeStop: return "SAFE_STOP";
-    case S::kFault: return "FAULT";
+    case S::kBoot:
+      return "BOOT";
+    case S::kReady:
+      return "READY";
+    case S::kRun:
+      return "RUN";
+    case S::kSafeStop:
+      return "SAFE_STOP";
+    case S::kFault:
+      return "FAULT";
   }
   return "?";
 }
 
 const char* to_string(SupervisorEvent e) {
   switch (e) {
-    case E::kBootComplete: return "boot_complete";
-    case E::kStart: return "start";
-    case E::kStop: return "stop_commanded";
-    case E::kCameraLost: return "camera_lost";
-    case E::kCameraStalled: return "camera_stalled";
-    case E::kDeadlineMissed: return "deadline_missed";
-    case E::kInvalidInput: return "invalid_input";
-    case E::kResume: return "resume";
-    case E::kDriveFault: return "drive_fault";
-    case E::kHeartbeatLost: return "heartbeat_lost";
-    case E::kBusOff: return "bus_off";
-    case E::kFollowingError: return "following_error";
-    case E::kDriveBootTimeout: return "drive_boot_timeout";
-    case E::kFaultReset: return "fault_reset";
-    case E::kCount: break;
+    case E::kBootComplete:
+      return "boot_complete";
+    case E::kStart:
+      return "start";
+    case E::kStop:
+      return "stop_commanded";
+    case E::kCameraLost:
+      return "camera_lost";
+    case E::kCameraStalled:
+      return "camera_stalled";
+    case E::kDeadlineMissed:
+      return "deadline_missed";
+    case E::kInvalidInput:
+      return "invalid_input";
+    case E::kResume:
+      return "resume";
+    case E::kDriveFault:
+      return "drive_fault";
+    case E::kHeartbeatLost:
+      return "heartbeat_lost";
+    case E::kBusOff:
+      return "bus_off";
+    case E::kFollowingError:
+      return "following_error";
+    case E::kDriveBootTimeout:
+      return "drive_boot_timeout";
+    case E::kFaultReset:
+      return "fault_reset";
+    case E::kCount:
+      break;
   }
   return "?";
 }

@@ -20,11 +20,11 @@ enum class SupervisorState : std::uint8_t { kBoot, kReady, kRun, kSafeStop, kFau
 enum class SupervisorEvent : std::uint8_t {
   kBootComplete,
   kStart,
-  kStop,             // operator or end of scenario
-  kCameraLost,       // no device
-  kCameraStalled,    // no new frame within the stall timeout
-  kDeadlineMissed,   // consecutive cycle overruns
-  kInvalidInput,     // input the estimator cannot use (e.g. non-finite drive feedback)
+  kStop,            // operator or end of scenario
+  kCameraLost,      // no device
+  kCameraStalled,   // no new frame within the stall timeout
+  kDeadlineMissed,  // consecutive cycle overruns
+  kInvalidInput,    // input the estimator cannot use (e.g. non-finite drive feedback)
   kResume,
   kDriveFault,
   kHeartbeatLost,

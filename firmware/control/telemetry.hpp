@@ -16,17 +16,17 @@ struct TelemetryRecord {
   // --- decided (deterministic) ---
   std::uint64_t cycle = 0;
   TimeNs time_ns = 0;
-  std::uint8_t state = 0;         // SupervisorState
-  std::uint8_t action = 0;        // avoidance action of the rule table
-  std::uint16_t rule = 0;         // rule that fired
-  std::uint32_t skeleton_seq = 0; // newest measurement used
+  std::uint8_t state = 0;          // SupervisorState
+  std::uint8_t action = 0;         // avoidance action of the rule table
+  std::uint16_t rule = 0;          // rule that fired
+  std::uint32_t skeleton_seq = 0;  // newest measurement used
   std::uint8_t human_tracked = 0;
   std::array<double, kArmJoints> q_cmd_rad{};
   std::array<double, kArmJoints> q_meas_rad{};
   std::array<double, 3> ee_base_m{};
   std::array<double, 3> human_nearest_base_m{};  // the human's point closest to the arm
-  double min_separation_m = 0;    // arm-human distance (negative: no human tracked)
-  double approach_speed_mps = 0;  // human speed along the closest human-robot line
+  double min_separation_m = 0;                   // arm-human distance (negative: no human tracked)
+  double approach_speed_mps = 0;                 // human speed along the closest human-robot line
   // --- measured (not deterministic) ---
   std::array<std::uint32_t, kStageCount> stage_ns{};
   std::uint32_t compute_ns = 0;

@@ -31,8 +31,8 @@ void print_text(const box::BoxRun& run) {
   std::printf("  SCHED_FIFO %s, memory locked %s, CPU pinned %s\n",
               run.rt.fifo_scheduled ? "yes" : "no", run.rt.memory_locked ? "yes" : "no",
               run.rt.cpu_pinned ? "yes" : "no");
-  std::printf("  %-14s %8s %8s %8s %8s %8s %8s %8s\n", "(us)", "min", "mean", "p50", "p99",
-              "p99.9", "max", "p99.9/T");
+  std::printf("  %-14s %8s %8s %8s %8s %8s %8s %8s\n", "(us)", "min", "mean", "p50", "p99", "p99.9",
+              "max", "p99.9/T");
   print_row("wake latency", r.wake_latency, r.period_us);
   print_row("compute", r.compute, r.period_us);
   for (int s = 0; s < kStageCount; ++s) {
@@ -118,7 +118,8 @@ int cmd_cycletime(int argc, char** argv) {
     return 1;
   }
   print_text(run);
-  const std::string json_path = args.get("json", args.has("plot") ? args.get("plot") + ".json" : "");
+  const std::string json_path =
+      args.get("json", args.has("plot") ? args.get("plot") + ".json" : "");
   if (!json_path.empty() && !write_json(json_path, run)) {
     std::fprintf(stderr, "aca cycletime: %s: cannot write\n", json_path.c_str());
     return 1;

@@ -50,8 +50,7 @@ int cmd_run(int argc, char** argv) {
   report::print_summary(stdout, run.report);
   std::printf("wake-up latency us: p50 %.0f  p99 %.0f  max %.0f, missed wake-ups %llu\n",
               run.report.wake_latency.p50_us, run.report.wake_latency.p99_us,
-              run.report.wake_latency.max_us,
-              static_cast<unsigned long long>(run.missed_wakeups));
+              run.report.wake_latency.max_us, static_cast<unsigned long long>(run.missed_wakeups));
   if (args.has("report")) {
     report::JsonWriter json;
     json.begin_object().text("config", args.get("config")).boolean("dry_run", options.dry_run);

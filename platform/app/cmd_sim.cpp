@@ -47,7 +47,8 @@ bool draw_plots(const std::string& telemetry, const std::string& dir, const Conf
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  Args args(argc, argv, {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite"});
+  Args args(argc, argv,
+            {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite"});
   if (args.ok() && args.has("suite")) {
     std::uint64_t count = 0, seed = 1;
     args.get_u64("suite", count);

@@ -26,7 +26,8 @@ int run_suite(const Config& config, std::uint64_t count, std::uint64_t seed,
     faulted += scenario.faults.empty() ? 0 : 1;
     stopped_by_fault += r.final_state == "FAULT" ? 1 : 0;
     min_realtime = std::min(min_realtime, r.realtime_factor);
-    if (scenario.faults.empty()) max_path_error_mm = std::max(max_path_error_mm, r.ee_path_error_max_mm);
+    if (scenario.faults.empty())
+      max_path_error_mm = std::max(max_path_error_mm, r.ee_path_error_max_mm);
     path_cycles += r.path_cycles;
     std::printf("%-14s people %zu fault %-15s final %-9s reason %-16s path cycles %4.1f\n",
                 scenario.name.c_str(), scenario.scripted_humans.size(),
@@ -34,13 +35,13 @@ int run_suite(const Config& config, std::uint64_t count, std::uint64_t seed,
                 r.final_state.c_str(), r.stop_reason.empty() ? "-" : r.stop_reason.c_str(),
                 r.path_cycles);
   }
-  std::printf("suite: %llu scenarios (seed %llu), %llu with a fault (%llu ended in FAULT), "
-              "%llu cycles, heap allocations in loop %llu, slowest %.0fx real time\n",
-              static_cast<unsigned long long>(count), static_cast<unsigned long long>(seed),
-              static_cast<unsigned long long>(faulted),
-              static_cast<unsigned long long>(stopped_by_fault),
-              static_cast<unsigned long long>(cycles),
-              static_cast<unsigned long long>(allocations), min_realtime);
+  std::printf(
+      "suite: %llu scenarios (seed %llu), %llu with a fault (%llu ended in FAULT), "
+      "%llu cycles, heap allocations in loop %llu, slowest %.0fx real time\n",
+      static_cast<unsigned long long>(count), static_cast<unsigned long long>(seed),
+      static_cast<unsigned long long>(faulted), static_cast<unsigned long long>(stopped_by_fault),
+      static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(allocations),
+      min_realtime);
   if (!report_path.empty()) {
     report::JsonWriter json;
     json.begin_object()

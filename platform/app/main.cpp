@@ -14,7 +14,8 @@ struct Command {
 
 constexpr Command kCommands[] = {
     {"check-config", aca::app::cmd_check_config, "FILE  validate a controller config"},
-    {"track-eval", aca::app::cmd_track_eval, "--bvh F | --cad60 F | --utkinect F [--json OUT]  tracker accuracy"},
+    {"track-eval", aca::app::cmd_track_eval,
+     "--bvh F | --cad60 F | --utkinect F [--json OUT]  tracker accuracy"},
     {"sim", aca::app::cmd_sim, "--scenario FILE ...  run a scenario in the simulated cell"},
     {"run", aca::app::cmd_run, "--config FILE [--dry-run] ...  run the controller in real time"},
     {"cycletime", aca::app::cmd_cycletime, "[--cycles N] [--rt] ...  measure the cycle time"},

@@ -18,7 +18,9 @@ namespace {
 ACA_RT_STATE ControlStorage g_storage;
 std::atomic<bool> g_stop_requested{false};
 
-void on_signal(int) { g_stop_requested.store(true); }
+void on_signal(int) {
+  g_stop_requested.store(true);
+}
 
 struct BoxContext {
   const Config* config = nullptr;
@@ -86,8 +88,9 @@ void control_thread(void* arg) {
   while (cycles_after_stop < kStopCycles) {
     c.clock.sleep_until(next);
     c.world.step_to(c.clock.now());
-    const bool limit = (end > 0 && next - c.started >= end) ||
-                       (c.options->max_cycles > 0 && c.loop.cycles() + kStopCycles >= c.options->max_cycles);
+    const bool limit =
+        (end > 0 && next - c.started >= end) ||
+        (c.options->max_cycles > 0 && c.loop.cycles() + kStopCycles >= c.options->max_cycles);
     if (!stopping && (limit || g_stop_requested.load())) {
       c.loop.command(SupervisorEvent::kStop);
       stopping = true;

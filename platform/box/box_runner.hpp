@@ -13,10 +13,10 @@
 namespace aca::box {
 
 struct BoxOptions {
-  double duration_s = 0.0;        // 0: until SIGINT/SIGTERM
-  std::uint64_t max_cycles = 0;   // 0: no limit
-  bool dry_run = false;           // boot and run, but never start (drives stay disabled)
-  bool use_rt = true;             // apply config.rt (SCHED_FIFO, affinity, mlockall)
+  double duration_s = 0.0;       // 0: until SIGINT/SIGTERM
+  std::uint64_t max_cycles = 0;  // 0: no limit
+  bool dry_run = false;          // boot and run, but never start (drives stay disabled)
+  bool use_rt = true;            // apply config.rt (SCHED_FIFO, affinity, mlockall)
   std::string telemetry_csv;
   // What the simulated devices (backends set to sim) play; nullptr: an empty cell.
   const sim::Scenario* scenario = nullptr;

@@ -34,8 +34,8 @@ void apply_thread_settings(const RtConfig& config, RtReport& report) {
   if (const int rc = pthread_setaffinity_np(pthread_self(), sizeof set, &set); rc == 0) {
     report.cpu_pinned = true;
   } else {
-    report.refused += "pinning to CPU " + std::to_string(config.cpu) + " refused (" +
-                      std::strerror(rc) + ")\n";
+    report.refused +=
+        "pinning to CPU " + std::to_string(config.cpu) + " refused (" + std::strerror(rc) + ")\n";
   }
 }
 

@@ -8,8 +8,8 @@ namespace aca::config {
 
 void ErrorSink::report(std::int64_t line, std::string_view key, std::string_view message) {
   if (!message_.empty()) return;
-  message_ = file_ + ":" + std::to_string(line) + ": " + std::string(key) + ": " +
-             std::string(message);
+  message_ =
+      file_ + ":" + std::to_string(line) + ": " + std::string(key) + ": " + std::string(message);
 }
 
 Section::Section(ErrorSink& errors, const toml::table& table, std::string path)
@@ -19,7 +19,9 @@ std::string Section::full(std::string_view key) const {
   return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
 }
 
-bool Section::has(std::string_view key) const { return table_.get(key) != nullptr; }
+bool Section::has(std::string_view key) const {
+  return table_.get(key) != nullptr;
+}
 
 const toml::node* Section::mark(std::string_view key) {
   read_.emplace(key);
@@ -46,7 +48,9 @@ void Section::error_node(const toml::node& node, std::string_view key, std::stri
   errors_.report(line == 0 ? line_of(key) : static_cast<std::int64_t>(line), full(key), message);
 }
 
-void Section::missing(std::string_view key) { error_at(key, "required key is missing"); }
+void Section::missing(std::string_view key) {
+  error_at(key, "required key is missing");
+}
 
 namespace {
 
@@ -73,8 +77,8 @@ void Section::real(std::string_view key, double& out, double min, double max, bo
   out = *value;
 }
 
-void Section::integer(std::string_view key, std::int64_t& out, std::int64_t min,
-                      std::int64_t max, bool required) {
+void Section::integer(std::string_view key, std::int64_t& out, std::int64_t min, std::int64_t max,
+                      bool required) {
   const toml::node* node = mark(key);
   if (node == nullptr) {
     if (required) missing(key);

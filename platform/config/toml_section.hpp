@@ -3,13 +3,13 @@
 // into the firmware's plain structs. Every getter checks type and range and records the first
 // error as "FILE:LINE: KEY: what is wrong"; finish() reports any key that nobody read as unknown.
 // Boot-time only: it allocates freely.
+#include <toml++/toml.h>
 #include <Eigen/Core>
 #include <cstdint>
 #include <initializer_list>
 #include <set>
 #include <string>
 #include <string_view>
-#include <toml++/toml.h>
 #include <utility>
 
 namespace aca::config {

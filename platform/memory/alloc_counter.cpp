@@ -20,21 +20,32 @@ inline void note_allocation() {
 
 }  // namespace
 
-void arm_allocation_counter() { t_armed = true; }
-void disarm_allocation_counter() { t_armed = false; }
-std::uint64_t counted_allocations() { return g_counted.load(std::memory_order_relaxed); }
-std::uint64_t total_allocations() { return g_total.load(std::memory_order_relaxed); }
+void arm_allocation_counter() {
+  t_armed = true;
+}
+void disarm_allocation_counter() {
+  t_armed = false;
+}
+std::uint64_t counted_allocations() {
+  return g_counted.load(std::memory_order_relaxed);
+}
+std::uint64_t total_allocations() {
+  return g_total.load(std::memory_order_relaxed);
+}
 
 }  // namespace aca::memory
 
 #if defined(ACA_SANITIZE)
 // ASan owns malloc; its allocator calls these hooks on every allocation (operator new included).
 // Declared here: GCC's runtime exports it, but Debian ships its header only with clang.
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t), void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 namespace aca::memory {
 namespace {
-void on_malloc(const volatile void*, std::size_t) { note_allocation(); }
+void on_malloc(const volatile void*, std::size_t) {
+  note_allocation();
+}
 void on_free(const volatile void*) {}
 const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
 }  // namespace
@@ -66,7 +77,9 @@ void* realloc(void* p, std::size_t size) {
   return __libc_realloc(p, size);
 }
 
-void free(void* p) { __libc_free(p); }
+void free(void* p) {
+  __libc_free(p);
+}
 
 void* memalign(std::size_t alignment, std::size_t size) {
   aca::memory::note_allocation();
@@ -95,7 +108,9 @@ void* operator new(std::size_t size) {
   if (p == nullptr) throw std::bad_alloc();
   return p;
 }
-void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
   return malloc(size == 0 ? 1 : size);
 }
@@ -113,12 +128,28 @@ void* operator new(std::size_t size, std::align_val_t alignment) {
 void* operator new[](std::size_t size, std::align_val_t alignment) {
   return operator new(size, alignment);
 }
-void operator delete(void* p) noexcept { free(p); }
-void operator delete[](void* p) noexcept { free(p); }
-void operator delete(void* p, std::size_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t) noexcept { free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { free(p); }
+void operator delete(void* p) noexcept {
+  free(p);
+}
+void operator delete[](void* p) noexcept {
+  free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  free(p);
+}
 #endif

@@ -67,8 +67,9 @@ void write_histogram(JsonWriter& json, const char* key, const CycleHistogram& h)
   for (int us = 0; us < CycleHistogram::kBucketCount; ++us) {
     if (h.bucket(us) != 0) last = us;
   }
-  json.begin_object(key).number("bucket_us", 1.0).integer(
-      "overflow", static_cast<std::int64_t>(h.overflow()));
+  json.begin_object(key)
+      .number("bucket_us", 1.0)
+      .integer("overflow", static_cast<std::int64_t>(h.overflow()));
   json.begin_array("counts");
   for (int us = 0; us <= last; ++us) json.integer({}, h.bucket(us));
   json.end_array().end_object();
@@ -144,9 +145,10 @@ void print_summary(std::FILE* out, const RunReport& r) {
   std::fprintf(out,
                "cycle compute us: p50 %.0f  p99 %.0f  p99.9 %.0f  max %.0f  (period %.0f, "
                "overruns %llu)\n",
-               r.compute.p50_us, r.compute.p99_us, r.compute.p999_us, r.compute.max_us,
-               r.period_us, static_cast<unsigned long long>(r.overruns));
-  std::fprintf(out, "drives enabled after %.3f s; working path: %.1f cycles, end effector within "
+               r.compute.p50_us, r.compute.p99_us, r.compute.p999_us, r.compute.max_us, r.period_us,
+               static_cast<unsigned long long>(r.overruns));
+  std::fprintf(out,
+               "drives enabled after %.3f s; working path: %.1f cycles, end effector within "
                "%.3f mm of the path\n",
                r.drives_enabled_s, r.path_cycles, r.ee_path_error_max_mm);
   for (const RunReport::Fault& f : r.faults) {

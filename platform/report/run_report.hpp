@@ -38,7 +38,7 @@ struct RunReport {
   std::uint64_t telemetry_dropped = 0;
   double sim_time_s = 0;
   double wall_time_s = 0;
-  double realtime_factor = 0;  // simulated seconds per wall-clock second
+  double realtime_factor = 0;       // simulated seconds per wall-clock second
   double ee_path_error_max_mm = 0;  // flange vs the working path while no avoidance is active
   double path_cycles = 0;           // working-path cycles completed
   std::uint64_t measurements = 0;   // skeleton measurements fused

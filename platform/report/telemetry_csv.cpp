@@ -12,9 +12,10 @@ bool TelemetryCsvWriter::open(const std::string& path) {
   std::fputs("cycle,t_s,state,action,rule,skeleton_seq,human_tracked", file_);
   for (int j = 1; j <= kArmJoints; ++j) std::fprintf(file_, ",q%d_cmd_rad", j);
   for (int j = 1; j <= kArmJoints; ++j) std::fprintf(file_, ",q%d_meas_rad", j);
-  std::fputs(",ee_x_m,ee_y_m,ee_z_m,human_x_m,human_y_m,human_z_m,min_separation_m,"
-             "approach_speed_mps",
-             file_);
+  std::fputs(
+      ",ee_x_m,ee_y_m,ee_z_m,human_x_m,human_y_m,human_z_m,min_separation_m,"
+      "approach_speed_mps",
+      file_);
   for (const char* stage : kStageName) std::fprintf(file_, ",%s_us", stage);
   std::fputs(",compute_us\n", file_);
   return true;

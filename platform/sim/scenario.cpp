@@ -115,13 +115,20 @@ void read_sensor(config::Section& s, SensorSpec& out) {
 
 const char* to_string(FaultKind kind) {
   switch (kind) {
-    case FaultKind::kSensorDropout: return "sensor_dropout";
-    case FaultKind::kFrozenFrames: return "frozen_frames";
-    case FaultKind::kNanJoint: return "nan_joint";
-    case FaultKind::kDriveFault: return "drive_fault";
-    case FaultKind::kHeartbeatLoss: return "heartbeat_loss";
-    case FaultKind::kBusOff: return "bus_off";
-    case FaultKind::kDriveRefusesEnable: return "drive_refuses_enable";
+    case FaultKind::kSensorDropout:
+      return "sensor_dropout";
+    case FaultKind::kFrozenFrames:
+      return "frozen_frames";
+    case FaultKind::kNanJoint:
+      return "nan_joint";
+    case FaultKind::kDriveFault:
+      return "drive_fault";
+    case FaultKind::kHeartbeatLoss:
+      return "heartbeat_loss";
+    case FaultKind::kBusOff:
+      return "bus_off";
+    case FaultKind::kDriveRefusesEnable:
+      return "drive_refuses_enable";
   }
   return "?";
 }

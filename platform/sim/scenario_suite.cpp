@@ -42,14 +42,15 @@ Scenario random_scenario(const Config& config, std::uint64_t seed, int index,
     const Eigen::Vector2d mid = h.start_base_m + uniform(0.3, 0.7) * (near - h.start_base_m);
     h.waypoints.push_back({mid, std::max(approach, 0.05), uniform(0.0, 1.0)});
     // A second leg at another speed: a sudden acceleration or a slow-down.
-    h.waypoints.push_back({near, std::max(uniform(0.0, options.max_speed_mps), 0.05),
-                           uniform(0.0, 4.0)});
-    h.waypoints.push_back({h.start_base_m, std::max(uniform(0.3, options.max_speed_mps), 0.05),
-                           0.0});
+    h.waypoints.push_back(
+        {near, std::max(uniform(0.0, options.max_speed_mps), 0.05), uniform(0.0, 4.0)});
+    h.waypoints.push_back(
+        {h.start_base_m, std::max(uniform(0.3, options.max_speed_mps), 0.05), 0.0});
     if (uniform(0, 1) < 0.3) {
-      h.reaches.push_back({uniform(2.0, options.duration_s - 2.0), uniform(1.0, 2.5),
-                           Eigen::Vector3d(uniform(0.4, 0.8), uniform(-0.4, 0.4), uniform(0.4, 1.2)),
-                           uniform(0, 1) < 0.5});
+      h.reaches.push_back(
+          {uniform(2.0, options.duration_s - 2.0), uniform(1.0, 2.5),
+           Eigen::Vector3d(uniform(0.4, 0.8), uniform(-0.4, 0.4), uniform(0.4, 1.2)),
+           uniform(0, 1) < 0.5});
     }
     s.scripted_humans.emplace_back(std::move(h));
   }

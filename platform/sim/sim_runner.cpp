@@ -110,7 +110,8 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   run.report.stack_size_bytes = s.size_bytes;
   run.report.stack_high_water_bytes = s.high_water_bytes;
   run.report.telemetry_hash = context.hash;
-  run.report.sim_time_s = to_seconds(static_cast<TimeNs>(run.report.cycles) * config.loop.period_ns);
+  run.report.sim_time_s =
+      to_seconds(static_cast<TimeNs>(run.report.cycles) * config.loop.period_ns);
   run.report.wall_time_s = to_seconds(context.wall_ns);
   run.report.realtime_factor =
       context.wall_ns > 0 ? run.report.sim_time_s / run.report.wall_time_s : 0.0;

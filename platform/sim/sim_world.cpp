@@ -13,9 +13,8 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   drives_.emplace(config.drives, SimDriveDynamics{}, q0);
   drives_->advance(epoch);
   fault_applied_.fill(false);
-  human_count_ = static_cast<int>(
-      std::min<std::size_t>(kMaxHumans, scenario.scripted_humans.size() +
-                                            scenario.recorded_humans.size()));
+  human_count_ = static_cast<int>(std::min<std::size_t>(
+      kMaxHumans, scenario.scripted_humans.size() + scenario.recorded_humans.size()));
   observed_ = -1;
 }
 
@@ -41,7 +40,8 @@ void SimWorld::update_humans(double t_s) {
   for (int i = 0; i < human_count_; ++i) {
     const HumanTruth& h = humans_[static_cast<std::size_t>(i)];
     if (!h.present) continue;
-    const double d = h.joint_base_m[static_cast<std::size_t>(index(Joint::kHipCenter))].head<2>().norm();
+    const double d =
+        h.joint_base_m[static_cast<std::size_t>(index(Joint::kHipCenter))].head<2>().norm();
     if (d < nearest) {
       nearest = d;
       observed_ = i;
@@ -66,12 +66,24 @@ void SimWorld::apply_faults(TimeNs t) {
     if (!active) continue;
     const auto drive = static_cast<std::size_t>(f.target % kArmJoints);
     switch (f.kind) {
-      case FaultKind::kSensorDropout: dropout = true; break;
-      case FaultKind::kFrozenFrames: frozen = true; break;
-      case FaultKind::kNanJoint: nan_joint = f.target; break;
-      case FaultKind::kHeartbeatLoss: heartbeat_lost[drive] = true; break;
-      case FaultKind::kBusOff: bus_off = true; break;
-      case FaultKind::kDriveRefusesEnable: refuses_enable[drive] = true; break;
+      case FaultKind::kSensorDropout:
+        dropout = true;
+        break;
+      case FaultKind::kFrozenFrames:
+        frozen = true;
+        break;
+      case FaultKind::kNanJoint:
+        nan_joint = f.target;
+        break;
+      case FaultKind::kHeartbeatLoss:
+        heartbeat_lost[drive] = true;
+        break;
+      case FaultKind::kBusOff:
+        bus_off = true;
+        break;
+      case FaultKind::kDriveRefusesEnable:
+        refuses_enable[drive] = true;
+        break;
       case FaultKind::kDriveFault:  // one-shot: the drive latches it until a fault reset
         if (i < fault_applied_.size() && !fault_applied_[i]) {
           drives_->drive(static_cast<int>(drive)).inject_fault();

@@ -6,4 +6,6 @@
 
 ACA_RT_STATE std::array<char, 128 * 1024> g_oversized_state;
 
-int main() { return g_oversized_state[0]; }
+int main() {
+  return g_oversized_state[0];
+}

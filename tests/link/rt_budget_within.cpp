@@ -6,4 +6,6 @@
 
 ACA_RT_STATE std::array<char, 32 * 1024> g_state;
 
-int main() { return g_state[0]; }
+int main() {
+  return g_state[0];
+}

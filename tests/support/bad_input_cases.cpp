@@ -13,7 +13,8 @@ namespace aca::test {
 
 std::vector<BadInputCase> bad_input_cases(const std::string& folder) {
   std::vector<BadInputCase> cases;
-  for (const auto& entry : std::filesystem::directory_iterator(source_dir() + "/tests/data/" + folder)) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(source_dir() + "/tests/data/" + folder)) {
     std::ifstream in(entry.path());
     std::string first;
     std::getline(in, first);

@@ -5,8 +5,12 @@
 
 namespace aca::test {
 
-inline std::string source_dir() { return ACA_SOURCE_DIR; }
-inline std::string binary_dir() { return ACA_BINARY_DIR; }
+inline std::string source_dir() {
+  return ACA_SOURCE_DIR;
+}
+inline std::string binary_dir() {
+  return ACA_BINARY_DIR;
+}
 inline std::string aca_binary() {
   const char* env = std::getenv("ACA_BINARY");
   return env != nullptr ? env : std::string(ACA_BINARY_DIR) + "/aca";

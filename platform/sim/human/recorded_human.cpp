@@ -1,8 +1,8 @@
 #include "platform/sim/human/recorded_human.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Geometry>
 
 #include "platform/recordings/bvh.hpp"
 #include "platform/recordings/skeleton_sequence.hpp"
@@ -16,7 +16,9 @@ constexpr double kCmuMetresPerUnit = 0.0564;
 using Frame = std::array<Eigen::Vector3d, kJointCount>;
 
 // Kinect optical frame (x right, y down, z forward) -> floor frame (x forward, y left, z up).
-Eigen::Vector3d optical_to_floor(const Eigen::Vector3d& p) { return {p.z(), -p.x(), -p.y()}; }
+Eigen::Vector3d optical_to_floor(const Eigen::Vector3d& p) {
+  return {p.z(), -p.x(), -p.y()};
+}
 
 bool load_frames(const RecordedHumanSpec& spec, std::vector<Frame>& frames, double& period_s,
                  std::string& error) {
@@ -32,7 +34,8 @@ bool load_frames(const RecordedHumanSpec& spec, std::vector<Frame>& frames, doub
       Frame frame;
       for (int j = 0; j < kJointCount; ++j) {
         const Eigen::Vector3d& p = bvh.motion.frames[f][static_cast<std::size_t>(j)];
-        frame[static_cast<std::size_t>(j)] = kCmuMetresPerUnit * Eigen::Vector3d(p.x(), -p.z(), p.y());
+        frame[static_cast<std::size_t>(j)] =
+            kCmuMetresPerUnit * Eigen::Vector3d(p.x(), -p.z(), p.y());
       }
       frames.push_back(frame);
     }
@@ -48,7 +51,8 @@ bool load_frames(const RecordedHumanSpec& spec, std::vector<Frame>& frames, doub
     for (const SkeletonMeasurement& m : r.sequence.frames) {
       Frame frame;
       for (int j = 0; j < kJointCount; ++j) {
-        frame[static_cast<std::size_t>(j)] = optical_to_floor(m.joint_kinect_m[static_cast<std::size_t>(j)]);
+        frame[static_cast<std::size_t>(j)] =
+            optical_to_floor(m.joint_kinect_m[static_cast<std::size_t>(j)]);
       }
       frames.push_back(frame);
     }
@@ -71,7 +75,8 @@ bool RecordedHuman::load(const RecordedHumanSpec& spec, std::string& error) {
   const double ankle = std::min(first[static_cast<std::size_t>(index(Joint::kRightFoot))].z(),
                                 first[static_cast<std::size_t>(index(Joint::kLeftFoot))].z());
   const Eigen::Vector3d shift(-hip.x(), -hip.y(), kAnkleHeightM - ankle);
-  const Eigen::Matrix3d yaw = Eigen::AngleAxisd(spec.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d yaw =
+      Eigen::AngleAxisd(spec.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d place(spec.position_base_m.x(), spec.position_base_m.y(), 0.0);
   frames_base_m_.clear();
   for (const Frame& f : frames) {

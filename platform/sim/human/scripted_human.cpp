@@ -1,8 +1,8 @@
 #include "platform/sim/human/scripted_human.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <Eigen/Geometry>
 
 namespace aca::sim {
 namespace {
@@ -10,25 +10,25 @@ namespace {
 // Standing body of a 1.75 m adult, facing +x, origin on the floor under the hip centre; right
 // is -y. Proportions after the NASA anthropometric tables also used by the tracker's body model.
 const std::array<Eigen::Vector3d, kJointCount> kStanding = {{
-    {0.0, 0.0, 1.62},     // head
-    {0.0, 0.0, 1.42},     // shoulder centre
-    {0.0, -0.19, 1.40},   // right shoulder
-    {0.0, -0.21, 1.10},   // right elbow
-    {0.0, -0.22, 0.84},   // right wrist
-    {0.0, 0.19, 1.40},    // left shoulder
-    {0.0, 0.21, 1.10},    // left elbow
-    {0.0, 0.22, 0.84},    // left wrist
-    {0.0, 0.0, 0.95},     // hip centre
-    {0.0, -0.10, 0.92},   // right hip
-    {0.0, -0.10, 0.50},   // right knee
-    {0.0, -0.10, 0.07},   // right foot (ankle)
-    {0.0, 0.10, 0.92},    // left hip
-    {0.0, 0.10, 0.50},    // left knee
-    {0.0, 0.10, 0.07},    // left foot
+    {0.0, 0.0, 1.62},    // head
+    {0.0, 0.0, 1.42},    // shoulder centre
+    {0.0, -0.19, 1.40},  // right shoulder
+    {0.0, -0.21, 1.10},  // right elbow
+    {0.0, -0.22, 0.84},  // right wrist
+    {0.0, 0.19, 1.40},   // left shoulder
+    {0.0, 0.21, 1.10},   // left elbow
+    {0.0, 0.22, 0.84},   // left wrist
+    {0.0, 0.0, 0.95},    // hip centre
+    {0.0, -0.10, 0.92},  // right hip
+    {0.0, -0.10, 0.50},  // right knee
+    {0.0, -0.10, 0.07},  // right foot (ankle)
+    {0.0, 0.10, 0.92},   // left hip
+    {0.0, 0.10, 0.50},   // left knee
+    {0.0, 0.10, 0.07},   // left foot
 }};
 
-constexpr double kStrideM = 1.4;         // one gait cycle (two steps) at walking speed
-constexpr double kArmLengthM = 0.56;     // shoulder to wrist, straight
+constexpr double kStrideM = 1.4;      // one gait cycle (two steps) at walking speed
+constexpr double kArmLengthM = 0.56;  // shoulder to wrist, straight
 
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -53,8 +53,8 @@ ScriptedHuman::ScriptedHuman(ScriptedHumanSpec spec) : spec_(std::move(spec)) {
   for (const HumanWaypoint& w : spec_.waypoints) {
     const double length = (w.to_base_m - from).norm();
     const double speed = std::max(w.speed_mps, 1e-3);
-    Leg leg{from, w.to_base_m, t, t + length / speed, t + length / speed + w.pause_s, speed,
-            distance};
+    Leg leg{from,  w.to_base_m, t, t + length / speed, t + length / speed + w.pause_s,
+            speed, distance};
     legs_.push_back(leg);
     t = leg.leave_s;
     distance += length;
@@ -101,7 +101,8 @@ void ScriptedHuman::joints_at(double t_s, std::array<Eigen::Vector3d, kJointCoun
     const double x = phase_sign * swing * s;
     local[static_cast<std::size_t>(knee)].x() += 0.5 * x;
     local[static_cast<std::size_t>(foot)].x() += x;
-    local[static_cast<std::size_t>(foot)].z() += lift * std::max(0.0, phase_sign * std::cos(pose.gait_phase_rad));
+    local[static_cast<std::size_t>(foot)].z() +=
+        lift * std::max(0.0, phase_sign * std::cos(pose.gait_phase_rad));
   };
   leg(index(Joint::kRightKnee), index(Joint::kRightFoot), 1.0);
   leg(index(Joint::kLeftKnee), index(Joint::kLeftFoot), -1.0);

@@ -25,9 +25,9 @@ struct HumanReach {
 
 struct ScriptedHumanSpec {
   Eigen::Vector2d start_base_m = Eigen::Vector2d(3.0, 0.0);
-  double enter_s = 0.0;     // appears at the start point at this time
-  double leave_s = -1.0;    // disappears at this time (< 0: stays)
-  double height_m = 1.75;   // scales the body
+  double enter_s = 0.0;    // appears at the start point at this time
+  double leave_s = -1.0;   // disappears at this time (< 0: stays)
+  double height_m = 1.75;  // scales the body
   std::vector<HumanWaypoint> waypoints;
   std::vector<HumanReach> reaches;
 };

@@ -58,10 +58,10 @@ TEST(CheckConfigCommand, ExitsTwoWithOneLineOnEachMalformedExample) {
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
     EXPECT_EQ(err.rfind(c.expected_prefix, 0), 0u) << err;
   }
-  EXPECT_EQ(test::run_command(test::aca_binary() + " check-config " + test::source_dir() +
-                                  "/config/sim.toml",
-                              nullptr),
-            0);
+  EXPECT_EQ(
+      test::run_command(
+          test::aca_binary() + " check-config " + test::source_dir() + "/config/sim.toml", nullptr),
+      0);
 }
 
 TEST(BusLoad, DefaultPeriodFitsAndOneKilohertzDoesNot) {
@@ -69,9 +69,9 @@ TEST(BusLoad, DefaultPeriodFitsAndOneKilohertzDoesNot) {
   EXPECT_LT(cyclic_bus_load(bus, 4 * kNsPerMs), 0.70);
   EXPECT_GT(cyclic_bus_load(bus, 1 * kNsPerMs), 1.0);  // the brief: 1 kHz needs > 1 Mbit/s
   // SYNC + 6 x (RPDO + TPDO) per 4 ms + 6 heartbeats (1 data byte) per 0.1 s, 1 Mbit/s.
-  const double per_cycle = can_frame_bits_worst_case(0) +
-                           6 * (can_frame_bits_worst_case(kRpdoBytes) +
-                                can_frame_bits_worst_case(kTpdoBytes));
+  const double per_cycle =
+      can_frame_bits_worst_case(0) +
+      6 * (can_frame_bits_worst_case(kRpdoBytes) + can_frame_bits_worst_case(kTpdoBytes));
   EXPECT_NEAR(cyclic_bus_load(bus, 4 * kNsPerMs), (per_cycle / 0.004 + 6 * 65 / 0.1) / 1e6, 1e-12);
   EXPECT_EQ(can_frame_bits_worst_case(8), 135);  // 8-byte standard frame, worst-case stuffing
 }

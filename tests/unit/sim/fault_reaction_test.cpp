@@ -39,9 +39,9 @@ class InjectedFault : public ::testing::TestWithParam<FaultCase> {};
 
 TEST_P(InjectedFault, QuickStopsWithinOneCycleAndReportsIt) {
   const FaultCase c = GetParam();
-  const sim::SimRun run = run_with(std::string(c.kind) + ".toml",
-                                   std::string("[[fault]]\nkind = \"") + c.kind +
-                                       "\"\nstart_s = 2.0\ntarget = 2\n");
+  const sim::SimRun run =
+      run_with(std::string(c.kind) + ".toml",
+               std::string("[[fault]]\nkind = \"") + c.kind + "\"\nstart_s = 2.0\ntarget = 2\n");
   ASSERT_TRUE(run.ok);
   EXPECT_EQ(run.report.final_state, "FAULT") << c.kind;
   EXPECT_EQ(run.report.stop_reason, c.stop_reason) << c.kind;
@@ -54,15 +54,15 @@ TEST_P(InjectedFault, QuickStopsWithinOneCycleAndReportsIt) {
   EXPECT_GE(f.reaction_cycles, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Faults, InjectedFault,
-    ::testing::Values(FaultCase{"drive_fault", "drive_fault", "drive_fault"},
-                      FaultCase{"heartbeat_loss", "heartbeat_lost", "heartbeat_lost"},
-                      FaultCase{"bus_off", "bus_off", "bus_off"}));
+INSTANTIATE_TEST_SUITE_P(Faults, InjectedFault,
+                         ::testing::Values(FaultCase{"drive_fault", "drive_fault", "drive_fault"},
+                                           FaultCase{"heartbeat_loss", "heartbeat_lost",
+                                                     "heartbeat_lost"},
+                                           FaultCase{"bus_off", "bus_off", "bus_off"}));
 
 TEST(DrivesInTheCell, ADriveThatNeverEnablesNeverStartsTheArm) {
-  const sim::SimRun run = run_with("refuses.toml",
-                                   "[[fault]]\nkind = \"drive_refuses_enable\"\nstart_s = 0.0\n");
+  const sim::SimRun run =
+      run_with("refuses.toml", "[[fault]]\nkind = \"drive_refuses_enable\"\nstart_s = 0.0\n");
   ASSERT_TRUE(run.ok);
   EXPECT_LT(run.report.drives_enabled_s, 0.0);  // null in the JSON
   EXPECT_EQ(run.report.final_state, "FAULT");

@@ -51,9 +51,9 @@ TEST(SimCommand, WritesTheReportFields) {
   std::ifstream in(report);
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   for (const char* field :
-       {"\"cycles\"", "\"overruns\"", "\"heap_allocations_in_loop\": 0", "\"stack_high_water_bytes\"",
-        "\"cycle_compute_us\"", "\"p50\"", "\"p99\"", "\"p999\"", "\"max\"", "\"final_state\"",
-        "\"stop_reason\"", "\"realtime_factor\""}) {
+       {"\"cycles\"", "\"overruns\"", "\"heap_allocations_in_loop\": 0",
+        "\"stack_high_water_bytes\"", "\"cycle_compute_us\"", "\"p50\"", "\"p99\"", "\"p999\"",
+        "\"max\"", "\"final_state\"", "\"stop_reason\"", "\"realtime_factor\""}) {
     EXPECT_NE(json.find(field), std::string::npos) << field;
   }
 }

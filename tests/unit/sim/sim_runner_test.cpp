@@ -26,9 +26,10 @@ sim::Scenario scenario_from(const std::string& name, const std::string& toml) {
 
 TEST(SimRunner, SameSeedGivesIdenticalTelemetry) {
   const Config config = sim_config();
-  const sim::Scenario scenario = test::source_dir().empty()
-                                     ? sim::Scenario{}
-                                     : sim::load_scenario(test::source_dir() + "/scenarios/paper.toml").scenario;
+  const sim::Scenario scenario =
+      test::source_dir().empty()
+          ? sim::Scenario{}
+          : sim::load_scenario(test::source_dir() + "/scenarios/paper.toml").scenario;
   const sim::SimRun a = sim::run_scenario(config, scenario, {});
   const sim::SimRun b = sim::run_scenario(config, scenario, {});
   ASSERT_TRUE(a.ok && b.ok) << a.error << b.error;
@@ -39,7 +40,8 @@ TEST(SimRunner, SameSeedGivesIdenticalTelemetry) {
 
 TEST(SimRunner, DifferentSeedGivesDifferentTelemetry) {
   const Config config = sim_config();
-  sim::Scenario scenario = sim::load_scenario(test::source_dir() + "/scenarios/paper.toml").scenario;
+  sim::Scenario scenario =
+      sim::load_scenario(test::source_dir() + "/scenarios/paper.toml").scenario;
   const auto a = sim::run_scenario(config, scenario, {}).report.telemetry_hash;
   scenario.seed += 1;  // another noise stream of the skeleton sensor
   EXPECT_NE(a, sim::run_scenario(config, scenario, {}).report.telemetry_hash);
@@ -68,7 +70,8 @@ TEST(SimRunner, DifferentScenarioGivesDifferentTelemetry) {
 
 TEST(SimRunner, RunsFarFasterThanRealTime) {
   const Config config = sim_config();
-  const sim::SimRun run = sim::run_scenario(config, scenario_from("fast.toml", "duration_s = 60.0\n"), {});
+  const sim::SimRun run =
+      sim::run_scenario(config, scenario_from("fast.toml", "duration_s = 60.0\n"), {});
   ASSERT_TRUE(run.ok) << run.error;
   EXPECT_EQ(run.report.cycles, 15000u);
   EXPECT_LT(run.report.wall_time_s, 30.0);  // sanity bound only; the figure is in the report
@@ -86,7 +89,8 @@ TEST(SimRunner, NoHeapAllocationOverHundredThousandCycles) {
 
 TEST(SimRunner, MeasuresTheControlStackHighWaterMark) {
   const Config config = sim_config();
-  const sim::SimRun run = sim::run_scenario(config, scenario_from("s.toml", "duration_s = 1.0\n"), {});
+  const sim::SimRun run =
+      sim::run_scenario(config, scenario_from("s.toml", "duration_s = 1.0\n"), {});
   ASSERT_TRUE(run.ok);
   EXPECT_EQ(run.report.stack_size_bytes, config.rt.stack_bytes);
   EXPECT_GT(run.report.stack_high_water_bytes, 1000u);

@@ -16,7 +16,8 @@ TEST(ScenarioSuite, SameSeedAndIndexGiveTheSameScenario) {
   const sim::Scenario a = sim::random_scenario(config, 5, 3);
   const sim::Scenario b = sim::random_scenario(config, 5, 3);
   ASSERT_EQ(a.scripted_humans.size(), b.scripted_humans.size());
-  EXPECT_EQ(a.scripted_humans[0].at(5.0).joint_base_m[0], b.scripted_humans[0].at(5.0).joint_base_m[0]);
+  EXPECT_EQ(a.scripted_humans[0].at(5.0).joint_base_m[0],
+            b.scripted_humans[0].at(5.0).joint_base_m[0]);
   EXPECT_NE(a.scripted_humans[0].at(5.0).joint_base_m[0],
             sim::random_scenario(config, 5, 4).scripted_humans[0].at(5.0).joint_base_m[0]);
 }

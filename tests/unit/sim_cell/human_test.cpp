@@ -43,12 +43,13 @@ TEST(ScriptedHuman, WalksTheWaypointsAtTheirSpeeds) {
 TEST(ScriptedHuman, StandsUprightWithPlausibleProportions) {
   const HumanTruth t = ScriptedHuman(walk_and_pause()).at(4.0);
   const auto& j = t.joint_base_m;
-  EXPECT_NEAR(j[0].z(), 1.62, 0.01);                 // head
-  EXPECT_LT(j[11].z(), 0.15);                       // feet near the floor
-  EXPECT_NEAR((j[2] - j[5]).norm(), 0.38, 0.02);    // shoulder width
-  for (int i = 1; i < kJointCount; ++i) {           // every bone 0.1-0.5 m
+  EXPECT_NEAR(j[0].z(), 1.62, 0.01);              // head
+  EXPECT_LT(j[11].z(), 0.15);                     // feet near the floor
+  EXPECT_NEAR((j[2] - j[5]).norm(), 0.38, 0.02);  // shoulder width
+  for (int i = 1; i < kJointCount; ++i) {         // every bone 0.1-0.5 m
     const double bone = (j[static_cast<std::size_t>(i)] -
-                         j[static_cast<std::size_t>(kJointParent[static_cast<std::size_t>(i)])]).norm();
+                         j[static_cast<std::size_t>(kJointParent[static_cast<std::size_t>(i)])])
+                            .norm();
     EXPECT_GT(bone, 0.09) << i;
     EXPECT_LT(bone, 0.5) << i;
   }
