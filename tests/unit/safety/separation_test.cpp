@@ -1,0 +1,127 @@
+// The ISO/TS 15066 protective separation distance, the stopping time, the separation guard and
+// the situation assessment.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "firmware/robot/capsules.hpp"
+#include "firmware/safety/separation_guard.hpp"
+#include "firmware/safety/situation.hpp"
+
+namespace aca {
+namespace {
+
+using Eigen::Vector3d;
+
+const RobotModel& model() {
+  static const RobotModel m{RobotConfig{}};
+  return m;
+}
+
+TEST(ProtectiveSeparation, SumsTheIsoTermsFromTheirDefinitions) {
+  SeparationConfig c;
+  const double t_stop = 0.2, v_r = 1.0, sigma = 0.01;
+  const ProtectiveSeparation p = protective_separation(c, 0.4, v_r, t_stop, sigma);
+  const double t_r = c.cycle_s + c.sensor_latency_s;
+  EXPECT_DOUBLE_EQ(p.t_react_s, t_r);
+  EXPECT_DOUBLE_EQ(p.s_h_m, 1.6 * (t_r + t_stop));
+  EXPECT_DOUBLE_EQ(p.s_r_m, v_r * t_r);
+  EXPECT_DOUBLE_EQ(p.s_s_m, 0.5 * v_r * t_stop);
+  EXPECT_DOUBLE_EQ(p.z_d_m, 0.03);  // 3 sigma beats the 2 cm floor
+  EXPECT_DOUBLE_EQ(p.total_m, p.s_h_m + p.s_r_m + p.s_s_m + c.intrusion_c_m + 0.03 + c.z_r_m);
+  c.use_tracked_human_speed = true;
+  EXPECT_DOUBLE_EQ(protective_separation(c, 0.4, v_r, t_stop, sigma).v_h_mps, 0.4);
+  EXPECT_DOUBLE_EQ(protective_separation(c, 0.1, v_r, t_stop, sigma).v_h_mps,
+                   c.min_human_speed_mps);
+  EXPECT_DOUBLE_EQ(protective_separation(c, 0.4, -1.0, t_stop, 0.0).s_r_m, 0.0);
+}
+
+TEST(ProtectiveSeparation, StoppingTimeIsTheSlowestJointAtItsDecelerationLimit) {
+  const JointLimits lim;
+  JointVector qd = JointVector::Zero();
+  qd(1) = 2.0;   // 2 / 10 = 0.2 s
+  qd(5) = -4.5;  // 4.5 / 30 = 0.15 s
+  EXPECT_DOUBLE_EQ(stopping_time_s(lim, qd), 0.2);
+  EXPECT_DOUBLE_EQ(stopping_time_s(lim, JointVector::Zero()), 0.0);
+}
+
+// At q = 0 the forearm is horizontal along +x and ends at the wrist centre (0.8, 0, 0.97) with
+// radius 0.07; the flange capsule hangs below it (z 0.97 -> 0.72, radius 0.06). A vertical trunk
+// (radius 0.16) `gap` metres in front of the wrist.
+BodyCylinders trunk_in_front(double gap) {
+  const Vector3d x(0.8 + 0.07 + gap + 0.16, 0, 0.97);
+  BodyCylinders body;
+  for (auto& c : body) c = BodyCylinder{{9, 9, 0}, {9, 9, 1}, 0.05};
+  body[7] = BodyCylinder{x - Vector3d(0, 0, 0.4), x + Vector3d(0, 0, 0.4), 0.16};
+  return body;
+}
+
+TEST(SeparationGuard, ScalesAStepTowardsTheHumanAndPassesARetreat) {
+  const JointVector q = JointVector::Zero();
+  const BodyCylinders body = trunk_in_front(0.25);
+  HumanObstacle h;
+  h.present = true;
+  h.cylinders = &body;
+  h.max_speed_mps = 0.5;
+  const double d0 = arm_separation(model(), q, h);
+  ASSERT_NEAR(d0, 0.25, 1e-9);
+  // A joint-2 step that swings the arm forward (+x) at ~1 m/s towards the trunk.
+  Jacobian6 j;
+  flange_jacobian(model(), q, j);
+  JointVector qd = JointVector::Zero();
+  qd(1) = std::copysign(1.0, j(0, 1));
+  const double dt = 0.004;
+  const GuardResult towards = guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07);
+  EXPECT_TRUE(towards.limited);
+  EXPECT_LT(towards.scale, 1.0);
+  // What goes out keeps the grown margin, or does not reduce the separation.
+  EXPECT_TRUE(towards.margin_next_m >= 0.2 ||
+              arm_separation(model(), towards.q_next_rad, h) >= d0 - 1e-12);
+  const GuardResult away = guard_step(model(), q, q - qd * dt, -qd, h, 0.2, 0.07);
+  EXPECT_FALSE(away.limited);
+  EXPECT_DOUBLE_EQ(away.scale, 1.0);
+  // Far away: unchanged.
+  const BodyCylinders far = trunk_in_front(2.0);
+  h.cylinders = &far;
+  EXPECT_FALSE(guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07).limited);
+}
+
+TEST(Situation, TheSmallerOfSkeletonAndDepthPointGovernsAndThePathIsImpeded) {
+  const JointVector q = JointVector::Zero();
+  HumanEstimate h;
+  h.tracked = true;
+  h.cylinders = trunk_in_front(0.4);
+  for (auto& v : h.velocity_base_mps) v = Vector3d(-0.3, 0, 0);  // towards the robot (-x)
+  for (auto& c : h.joint_cov_base_m2) c = 1e-4 * Eigen::Matrix3d::Identity();
+  SceneInput in;
+  in.model = &model();
+  in.q_rad = q;
+  in.human = &h;
+  const Vector3d f = flange_pose(model(), q).translation();
+  in.path_ahead_count = 2;
+  in.path_ahead_base_m[0] = f;
+  in.path_ahead_base_m[1] = f + Vector3d(0.5, 0, 0);  // straight into the trunk
+  const SafetyConfig config;
+  Situation s = assess(config, in);
+  EXPECT_TRUE(s.present);
+  EXPECT_NEAR(s.separation_m, 0.4, 1e-9);
+  EXPECT_NEAR(s.approach_speed_mps, 0.3, 0.05);
+  EXPECT_NEAR(s.time_to_contact_s, s.separation_m / s.approach_speed_mps, 1e-9);
+  EXPECT_TRUE(s.impedes_path);
+  EXPECT_GT(s.protective.total_m, 0.0);
+  // A depth point 0.1 m from the flange: it governs.
+  in.has_depth_point = true;
+  in.depth_point_base_m = f + Vector3d(0, 0, -0.05 - 0.06 - 0.1);  // below the flange capsule
+  s = assess(config, in);
+  EXPECT_NEAR(s.separation_m, 0.1, 1e-6);
+  const SituationFacts facts = s.facts(false, true);
+  EXPECT_EQ(facts.separation_m, s.separation_m);
+  EXPECT_TRUE(facts.impedes_path);
+  // Nobody.
+  in.human = nullptr;
+  in.has_depth_point = false;
+  EXPECT_FALSE(assess(config, in).present);
+}
+
+}  // namespace
+}  // namespace aca
