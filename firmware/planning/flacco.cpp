@@ -16,16 +16,21 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/planning/flacco.hpp"
 #include "firmware/planning/plan_common.hpp"
 #include "firmware/planning/strategies.hpp"
 
-namespace aca::planning {
-namespace {
+namespace aca {
 
-double repulsive_magnitude(const FlaccoConfig& c, double distance_m) {
+double flacco_repulsive_magnitude(const FlaccoConfig& c, double distance_m) {
   const double d = std::max(distance_m, 0.0);
   return c.v_max_mps / (1.0 + std::exp((d * 2.0 / c.rho_m - 1.0) * c.alpha));
 }
+
+}  // namespace aca
+
+namespace aca::planning {
+namespace {
 
 // Distance of a capsule to the human (cylinders and depth point): the robot point and D.
 struct FlaccoDistance {
@@ -76,7 +81,7 @@ PlanStep flacco_step(const PlanInput& in, PlannerState& st) {
       const FlaccoDistance f =
           capsule_to_human(caps[static_cast<std::size_t>(i)], in.situation, in.scene);
       if (!f.valid) continue;
-      const double v = repulsive_magnitude(cfg, f.distance_m);
+      const double v = flacco_repulsive_magnitude(cfg, f.distance_m);
       strongest = std::max(strongest, v);
       if (i == ee) {
         x.head<3>() += v * f.d_hat;

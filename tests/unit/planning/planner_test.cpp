@@ -1,0 +1,98 @@
+// Unit pieces of the planners: the Flacco magnitude, case 2's bounding sphere, the limits every
+// step respects, and the local-minimum escape.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "cell.hpp"
+#include "firmware/planning/flacco.hpp"
+#include "firmware/planning/plan_common.hpp"
+
+namespace aca::test {
+namespace {
+
+using Eigen::Vector3d;
+
+TEST(Flacco, RepulsiveMagnitudeFollowsTheLogisticProfile) {
+  const FlaccoConfig c;
+  EXPECT_NEAR(flacco_repulsive_magnitude(c, c.rho_m / 2), c.v_max_mps / 2, 1e-12);
+  EXPECT_NEAR(flacco_repulsive_magnitude(c, 0.0), c.v_max_mps / (1 + std::exp(-c.alpha)), 1e-12);
+  EXPECT_NEAR(flacco_repulsive_magnitude(c, c.rho_m), c.v_max_mps / (1 + std::exp(c.alpha)), 1e-12);
+  EXPECT_GT(flacco_repulsive_magnitude(c, 0.1), flacco_repulsive_magnitude(c, 0.2));
+  EXPECT_EQ(flacco_repulsive_magnitude(c, -0.1), flacco_repulsive_magnitude(c, 0.0));
+}
+
+TEST(BoundingSphere, ContainsTheClosestBoneAndItsReachOverTheHorizon) {
+  HumanEstimate h = standing_person({1.0, 0.0, 0.3}, Vector3d(-0.1, 0, 0));
+  const int bone = 3;  // right forearm
+  const BoundingSphere s = human_bounding_sphere(h, bone, 0.2, 0.6);
+  const BodyCylinder& c = h.cylinders[bone];
+  // Both bone ends plus radius plus 0.2 m/s (> tracked 0.1) * 0.6 s inside, tight.
+  const double reach = 0.2 * 0.6;
+  EXPECT_NEAR((c.a_base_m - s.centre_base_m).norm() + c.radius_m + reach, s.radius_m, 1e-12);
+  EXPECT_NEAR((c.b_base_m - s.centre_base_m).norm() + c.radius_m + reach, s.radius_m, 1e-12);
+  EXPECT_LT((s.velocity_base_mps - Vector3d(-0.1, 0, 0)).norm(), 1e-12);
+  // A faster bone grows the sphere by its own speed.
+  move_person(h, Vector3d(-0.5, 0, 0), 0.0);
+  EXPECT_NEAR(human_bounding_sphere(h, bone, 0.2, 0.6).radius_m - s.radius_m, 0.3 * 0.6, 1e-12);
+}
+
+// Every step of a busy scenario (case 2 then case 3 then leaving) stays inside the joint
+// velocity limits and v_R_max at every capsule end point.
+TEST(Limits, EveryStepRespectsJointSpeedLimitsAndVrMax) {
+  for (Strategy strategy : {Strategy::kExpert, Strategy::kFlacco}) {
+    Cell cell(strategy);
+    HumanEstimate h = standing_person({1.4, 0.0, 0.3}, Vector3d(-0.3, 0, 0));
+    for (int i = 0; i < 2000; ++i) {
+      const PlanStep s = cell.cycle(&h);
+      const JointVector& lim = cell.model().limits().qd_max_radps;
+      for (int j = 0; j < kArmJoints; ++j) ASSERT_LE(std::abs(s.qd_radps(j)), lim(j) + 1e-12);
+      ASSERT_LE(s.max_point_speed_mps, cell.safety.params.v_r_max_mps + 1e-9);
+      ASSERT_LT((s.q_next_rad - cell.last_input().scene.q_rad - s.qd_radps * Cell::kDt).norm(),
+                1e-12);
+      move_person(h, cell.now_s() < 1.5 ? Vector3d(-0.3, 0, 0) : Vector3d(0.5, 0.2, 0), Cell::kDt);
+    }
+  }
+}
+
+// The target straight behind a static obstacle: the repulsion cancels the attraction, the arm
+// stalls, the planner detects the local minimum and escapes tangentially (a re-plan).
+TEST(LocalMinimum, StallBehindAnObstacleIsEscapedTangentially) {
+  Cell cell(Strategy::kExpert);
+  const Vector3d f = cell.flange();
+  HumanEstimate h = standing_person({6.0, 6.0, 0.3}, Vector3d::Zero());
+  // A thin vertical pole 0.33 m in front of the flange (+x), the target 0.7 m behind it.
+  h.cylinders[7] = BodyCylinder{f + Vector3d(0.45, 0, -0.5), f + Vector3d(0.45, 0, 0.5), 0.06};
+  PlannerState& st = cell.planner;
+  PlanInput in = cell.last_input();
+  in.scene.q_rad = cell.q();
+  in.scene.human = &h;
+  in.scene.path_ahead_count = 0;
+  in.action = AvoidAction::kBypassBody;
+  in.target.p_base_m = f + Vector3d(1.0, 0, 0);
+  in.target.r_base = Eigen::Quaterniond(flange_pose(cell.model(), cell.q()).rotation());
+  in.dt_s = Cell::kDt;
+  bool escaped = false;
+  double min_sep = 1e9;
+  for (int i = 0; i < 1500 && !escaped; ++i) {
+    in.now_s = i * Cell::kDt;
+    in.situation = assess(cell.safety, in.scene);
+    const Vector3d normal_before = st.last_normal_base;
+    const PlanStep s = plan_step(Strategy::kExpert, in, st);
+    escaped = s.local_minimum;
+    if (escaped) {
+      // Tangential: perpendicular to the nearest obstacle normal it was computed from.
+      EXPECT_LT(std::abs(st.escape_direction_base.dot(normal_before)), 1e-9);
+    }
+    min_sep = std::min(min_sep, in.situation.separation_m);
+    in.scene.qd_radps = s.qd_radps;
+    in.scene.q_rad = s.q_next_rad;
+  }
+  EXPECT_TRUE(escaped);
+  EXPECT_GE(st.replans, 2u) << "entering case 3 and the escape";
+  EXPECT_GT(st.escape_direction_base.norm(), 0.99);
+  EXPECT_GE(min_sep, cell.safety.params.d_hr_min_m);
+}
+
+}  // namespace
+}  // namespace aca::test
