@@ -1,0 +1,69 @@
+#include "hal/freenect/fakenect_recording.hpp"
+
+#include <dlfcn.h>
+#include <libfreenect.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+
+namespace aca::hal {
+namespace {
+
+// Header line of a fakenect PGM ("P5 640 480 65535\n"): its length including the newline, or 0
+// when the first 64 bytes hold no newline or the header is not a 640x480 P5 image.
+std::size_t pgm_header_bytes(std::ifstream& in) {
+  char header[64] = {};
+  in.read(header, sizeof(header) - 1);
+  const char* newline = std::strchr(header, '\n');
+  if (newline == nullptr) return 0;
+  int width = 0, height = 0, maxval = 0;
+  if (std::sscanf(header, "P5 %d %d %d", &width, &height, &maxval) != 3) return 0;
+  if (width != 640 || height != 480) return 0;
+  return static_cast<std::size_t>(newline - header) + 1;
+}
+
+bool fail(char* error, std::size_t error_size, const std::string& message) {
+  std::snprintf(error, error_size, "%s", message.c_str());
+  return false;
+}
+
+}  // namespace
+
+bool validate_fakenect_recording(const char* dir, char* error, std::size_t error_size) {
+  const std::string index_path = std::string(dir) + "/INDEX.txt";
+  std::ifstream index(index_path);
+  if (!index) return fail(error, error_size, index_path + ": cannot open the recording's index");
+  std::string line;
+  int frames = 0;
+  for (int line_no = 1; std::getline(index, line); ++line_no) {
+    const std::string where = index_path + ":" + std::to_string(line_no) + ": ";
+    const std::string path = std::string(dir) + "/" + line;
+    std::ifstream file(path, std::ios::binary | std::ios::ate);
+    if (!file) return fail(error, error_size, where + line + ": cannot open");
+    if (line.rfind("d-", 0) != 0) continue;  // rgb and accelerometer entries: not ours
+    const std::size_t size = static_cast<std::size_t>(file.tellg());
+    file.seekg(0);
+    const std::size_t header = pgm_header_bytes(file);
+    if (header == 0) return fail(error, error_size, where + line + ": not a 640x480 P5 PGM");
+    if (size < header + kDepthFrameBytes) {
+      return fail(error, error_size,
+                  where + line + ": truncated (" + std::to_string(size - header) + " of " +
+                      std::to_string(kDepthFrameBytes) + " bytes)");
+    }
+    ++frames;
+  }
+  if (frames == 0) return fail(error, error_size, index_path + ": no depth frames");
+  return true;
+}
+
+bool running_fakenect() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&freenect_init), &info) == 0 || info.dli_fname == nullptr) {
+    return false;
+  }
+  return std::strstr(info.dli_fname, "fakenect") != nullptr;
+}
+
+}  // namespace aca::hal

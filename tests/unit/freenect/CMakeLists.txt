@@ -1,0 +1,1 @@
+aca_test_suite(freenect LIBS aca_hal)
