@@ -1,0 +1,88 @@
+#pragma once
+// Depth perception: one 640x480 depth frame (mm) -> the person's 15-joint skeleton in the Kinect
+// frame and the nearest distance from any person to the arm, with no allocation per frame.
+//
+//   ACA_RT_STATE perception::Perception g_perception;   // ~3 MB: static, never on the stack
+//   g_perception.configure(config);                       // boot
+//   every new frame (frame->sequence changed):
+//     const PerceptionResult& r = g_perception.process(*frame, capsules_base, base_from_kinect);
+//     if (r.skeleton.person_detected) tracker.update(r.skeleton);
+//     if (r.has_nearest) ... r.nearest_m (m to the arm's surface), r.nearest_kinect_m
+//
+// Pipeline (docs/perception.md): subsample to 320x240 cells; the first learn_frames frames
+// learn the background; foreground = cells in front of the background; the self-filter drops
+// foreground within self_filter_margin_m of the arm's capsules; connected components with depth
+// continuity; size / extent / width tests -> person candidates; the tracked candidate gets the
+// skeleton (SkeletonFit); the nearest distance is over all candidates, so a second person near
+// the arm is never missed.
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <span>
+
+#include "firmware/common/skeleton.hpp"
+#include "firmware/perception/arm_distance.hpp"
+#include "firmware/perception/background_model.hpp"
+#include "firmware/perception/segmentation.hpp"
+#include "firmware/perception/skeleton_fit.hpp"
+#include "firmware/robot/capsule.hpp"
+#include "hal/depth_camera.hpp"
+
+namespace aca::perception {
+
+enum class FrameVerdict : std::uint8_t {
+  kLearning,    // background still being learned: nothing is detected yet
+  kNoReadings,  // every reading of the frame is missing: nothing can be said (not "no person")
+  kProcessed,
+};
+
+struct PerceptionResult {
+  FrameVerdict verdict = FrameVerdict::kLearning;
+  SkeletonMeasurement skeleton;  // person_detected: the tracked candidate's skeleton
+  int candidates = 0;            // person candidates in this frame
+  int tracked = -1;              // which candidate got the skeleton (index into candidate())
+  bool has_nearest = false;      // a person and an arm capsule were both present
+  double nearest_m = 0.0;        // min over all candidates' points of the distance to the arm
+  Eigen::Vector3d nearest_kinect_m = Eigen::Vector3d::Zero();  // that point
+  int valid_cells = 0;                                         // cells with a reading
+  int foreground_cells = 0;                                    // after the self-filter
+  int robot_cells = 0;                                         // removed by the self-filter
+};
+
+class Perception {
+ public:
+  void configure(const PerceptionConfig& config);
+  // Forgets the background and the track (a new scene or a moved camera).
+  void reset();
+  const PerceptionResult& process(const hal::DepthFrame& frame,
+                                  std::span<const Capsule> capsules_base,
+                                  const Eigen::Isometry3d& base_from_kinect);
+  const PerceptionResult& result() const { return result_; }
+  const Segmentation& segmentation() const { return segmentation_; }
+  const BackgroundModel& background() const { return background_; }
+  const PerceptionConfig& config() const { return config_; }
+
+ private:
+  int subsample(const hal::DepthFrame& frame);
+  void classify_cells();
+  int choose_tracked() const;
+  void update_background();
+
+  PerceptionConfig config_;
+  DepthIntrinsics intrinsics_;
+  GridRays rays_;
+  BodyFrame body_;
+  BackgroundModel background_;
+  ArmDistance arm_;
+  Segmentation segmentation_;
+  SkeletonFit skeleton_fit_;
+  std::array<std::uint16_t, kGridCells> depth_mm_;
+  std::array<std::uint8_t, kGridCells> mask_;
+  std::array<float, kGridCells> arm_distance_m_;
+  PerceptionResult result_;
+  bool has_track_;
+  Eigen::Vector3f track_centroid_kinect_m_;
+  std::uint32_t sequence_;
+};
+
+}  // namespace aca::perception

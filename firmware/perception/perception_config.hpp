@@ -1,0 +1,32 @@
+#pragma once
+// Tunables of the depth perception pipeline (defaults documented in docs/perception.md).
+#include <Eigen/Core>
+
+namespace aca::perception {
+
+struct PerceptionConfig {
+  // Background: the first learn_frames frames are taken as the empty scene.
+  int learn_frames = 30;
+  float background_alpha = 0.02f;    // per-frame update weight where no person is
+  float min_margin_mm = 80.0f;       // a reading this much in front of the background is foreground
+  float sigma_factor = 3.0f;         // ... or this many background standard deviations
+  float quantisation_factor = 4.0f;  // ... or this many disparity steps, whichever is largest
+  // Segmentation: neighbours join a component when their depths differ by less than
+  // continuity_mm + continuity_steps disparity steps.
+  float continuity_mm = 50.0f;
+  float continuity_steps = 6.0f;
+  float min_area_m2 = 0.08f;  // a person's visible part (a partly occluded torso or a leg)
+  float max_area_m2 = 3.0f;
+  float min_extent_m = 0.5f;  // extent along up (a person is tall; a box or a cable is not)
+  float max_width_m = 2.5f;
+  // Self-filter: points within this distance of the arm's capsules are the robot, not a person.
+  float self_filter_margin_m = 0.05f;
+  // Tracked candidate: the one whose centroid is within this of the last tracked centroid.
+  float track_gate_m = 0.6f;
+  // Skeleton: stature assumed when the person's top or bottom is outside the image.
+  float default_stature_m = 1.70f;
+  // Up direction (against gravity) in the Kinect frame; for a mount, R_kinect_base * (0, 0, 1).
+  Eigen::Vector3f up_kinect{0.0f, -1.0f, 0.0f};
+};
+
+}  // namespace aca::perception

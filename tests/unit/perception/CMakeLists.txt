@@ -1,0 +1,1 @@
+aca_test_suite(perception LIBS aca_platform firmware_perception)
