@@ -58,15 +58,19 @@ bool BackgroundModel::is_foreground(int cell, std::uint16_t z_mm,
 
 void BackgroundModel::update(int cell, std::uint16_t z_mm, float alpha) {
   if (z_mm == hal::kNoDepth) return;
-  if (valid_[cell] < kMinValidFraction * std::min<int>(frames_, kValidCap)) {
-    // A cell that had no background: adopt the first reading, then forget as elsewhere.
-    if (valid_[cell] == 0) mean_mm_[cell] = z_mm;
-  }
+  if (valid_[cell] == 0) mean_mm_[cell] = z_mm;  // a cell that never had a reading adopts one
   if (valid_[cell] < kValidCap) ++valid_[cell];
   const float delta = z_mm - mean_mm_[cell];
   mean_mm_[cell] += alpha * delta;
   var_mm2_[cell] = std::max((1.0f - alpha) * (var_mm2_[cell] + alpha * delta * delta),
                             kMinSigmaMm * kMinSigmaMm);
+}
+
+void BackgroundModel::absorb(int cell, std::uint16_t z_mm, float alpha) {
+  if (z_mm == hal::kNoDepth) return;
+  if (valid_[cell] == 0) mean_mm_[cell] = z_mm;
+  if (valid_[cell] < kValidCap) ++valid_[cell];
+  mean_mm_[cell] += alpha * (z_mm - mean_mm_[cell]);
 }
 
 }  // namespace aca::perception

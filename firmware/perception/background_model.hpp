@@ -22,8 +22,11 @@ class BackgroundModel {
   // the background by the largest of the configured margins, or valid where the background
   // (almost) never had a reading.
   bool is_foreground(int cell, std::uint16_t z_mm, const PerceptionConfig& config) const;
-  // Slow update of one cell where no person is.
+  // Update of a background cell (mean and variance, weight alpha).
   void update(int cell, std::uint16_t z_mm, float alpha);
+  // Slow absorption of a foreground cell that is not a person (an object put down): the mean
+  // only, so the variance, and with it the foreground margin, is not inflated by the jump.
+  void absorb(int cell, std::uint16_t z_mm, float alpha);
   int frames_learned() const { return frames_; }
   float mean_mm(int cell) const { return mean_mm_[cell]; }
 

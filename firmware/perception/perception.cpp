@@ -79,13 +79,16 @@ int Perception::choose_tracked() const {
   return best;
 }
 
-// Slow background update wherever no person candidate (and no robot) is.
+// Background cells follow the scene at background_alpha; foreground that is no person (and not
+// the robot) fades in at absorb_alpha; person candidates never change the background.
 void Perception::update_background() {
   const auto& labels = segmentation_.labels();
   for (int cell = 0; cell < kGridCells; ++cell) {
-    const bool person = labels[cell] != 0 && labels[cell] != Segmentation::kNoise;
-    if (person || mask_[cell] == kCellRobot) continue;
-    background_.update(cell, depth_mm_[cell], config_.background_alpha);
+    if (mask_[cell] == kCellBackground) {
+      background_.update(cell, depth_mm_[cell], config_.background_alpha);
+    } else if (mask_[cell] == kCellForeground && labels[cell] == Segmentation::kNoise) {
+      background_.absorb(cell, depth_mm_[cell], config_.absorb_alpha);
+    }
   }
 }
 

@@ -7,13 +7,14 @@ namespace aca::perception {
 struct PerceptionConfig {
   // Background: the first learn_frames frames are taken as the empty scene.
   int learn_frames = 30;
-  float background_alpha = 0.02f;    // per-frame update weight where no person is
+  float background_alpha = 0.02f;    // per-frame update weight of background cells
+  float absorb_alpha = 0.002f;       // ... of foreground that is no person (fades in ~17 s)
   float min_margin_mm = 80.0f;       // a reading this much in front of the background is foreground
   float sigma_factor = 3.0f;         // ... or this many background standard deviations
   float quantisation_factor = 4.0f;  // ... or this many disparity steps, whichever is largest
   // Segmentation: neighbours join a component when their depths differ by less than
   // continuity_mm + continuity_steps disparity steps.
-  float continuity_mm = 50.0f;
+  float continuity_mm = 100.0f;
   float continuity_steps = 6.0f;
   float min_area_m2 = 0.08f;  // a person's visible part (a partly occluded torso or a leg)
   float max_area_m2 = 3.0f;

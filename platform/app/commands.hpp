@@ -17,5 +17,6 @@ int run_suite(const Config& config, std::uint64_t count, std::uint64_t seed,
               const std::string& report_path);
 int cmd_run(int argc, char** argv);
 int cmd_cycletime(int argc, char** argv);
+int cmd_perceive(int argc, char** argv);
 
 }  // namespace aca::app
