@@ -1,0 +1,110 @@
+// Cost of perception on one 640x480 depth frame (target <= 5 ms on one core):
+//   BM_PerceptionFrame           the simulated cell: the arm (6 capsules, self-filter on) and one
+//                                person at 1.2 m from the robot, seen from the paper's pose;
+//   BM_PerceptionFrameCloseUp    the real recording's frame 120: a person 1 m from the camera
+//                                filling half the image (about 33k foreground cells, the worst
+//                                case for the per-point work), with the same 6 capsules;
+//   BM_PerceptionFrameEmpty      the simulated cell with nobody in it: the per-cell floor.
+// Each learns the background from 30 empty frames first, then processes the same frame.
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "firmware/common/camera_pose.hpp"
+#include "firmware/common/rt_state.hpp"
+#include "firmware/perception/kinect_disparity.hpp"
+#include "firmware/perception/perception.hpp"
+#include "platform/sim/kinect/example_scene.hpp"
+#include "tests/support/paths.hpp"
+
+namespace {
+
+using aca::perception::Perception;
+
+ACA_RT_STATE Perception g_perception;
+ACA_RT_STATE aca::hal::DepthFrame g_bench_frame;
+ACA_RT_STATE aca::hal::DepthFrame g_learn_frame;
+
+std::vector<aca::Capsule> arm_capsules(const aca::sim::ExampleScene& scene) {
+  std::vector<aca::Capsule> arm;
+  for (const auto& c : scene.arm) arm.push_back({c.a_base_m, c.b_base_m, c.radius_m});
+  return arm;
+}
+
+void run(benchmark::State& state, const std::vector<aca::Capsule>& arm,
+         const Eigen::Isometry3d& base_from_kinect,
+         const aca::perception::PerceptionConfig& config) {
+  g_perception.configure(config);
+  for (int i = 0; i < config.learn_frames; ++i) {
+    g_perception.process(g_learn_frame, arm, base_from_kinect);
+  }
+  for (auto _ : state) {
+    const auto& r = g_perception.process(g_bench_frame, arm, base_from_kinect);
+    benchmark::DoNotOptimize(&r);
+  }
+  state.counters["candidates"] = g_perception.result().candidates;
+  state.counters["fg_cells"] = g_perception.result().foreground_cells;
+}
+
+void sim_frames(bool with_person) {
+  const Eigen::Isometry3d pose = aca::base_from_kinect(aca::CameraMount{});
+  auto renderer = std::make_unique<aca::sim::KinectRenderer>(
+      aca::sim::KinectResolution::k640x480, aca::sim::default_cell_background(), pose, 3);
+  const aca::sim::ExampleScene scene = aca::sim::example_scene();
+  renderer->render({}, g_learn_frame.depth_mm);
+  renderer->render(with_person ? scene.scene() : aca::sim::KinectScene{}, g_bench_frame.depth_mm);
+}
+
+aca::perception::PerceptionConfig sim_config() {
+  aca::perception::PerceptionConfig config;
+  const Eigen::Isometry3d pose = aca::base_from_kinect(aca::CameraMount{});
+  config.up_kinect = (pose.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();
+  return config;
+}
+
+void BM_PerceptionFrame(benchmark::State& state) {
+  sim_frames(true);
+  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+      sim_config());
+}
+
+void BM_PerceptionFrameEmpty(benchmark::State& state) {
+  sim_frames(false);
+  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+      sim_config());
+}
+
+bool load_recording_frame(int n, aca::hal::DepthFrame& frame) {
+  const std::string dir = aca::test::shared_dir() + "/data/kinect/openiss-walkin";
+  std::ifstream index(dir + "/INDEX.txt");
+  std::string name;
+  for (int i = 0; i <= n; ++i) std::getline(index, name);
+  std::ifstream file(dir + "/" + name, std::ios::binary);
+  std::string header;
+  std::getline(file, header);
+  std::vector<std::uint16_t> raw(aca::hal::kDepthPixels);
+  file.read(reinterpret_cast<char*>(raw.data()), aca::hal::kDepthPixels * 2);
+  for (int i = 0; i < aca::hal::kDepthPixels; ++i) {
+    const double mm = aca::perception::raw_to_mm(raw[i]);
+    frame.depth_mm[i] = mm > 0.0 ? static_cast<std::uint16_t>(mm + 0.5) : aca::hal::kNoDepth;
+  }
+  return static_cast<bool>(file);
+}
+
+void BM_PerceptionFrameCloseUp(benchmark::State& state) {
+  if (!load_recording_frame(0, g_learn_frame) || !load_recording_frame(120, g_bench_frame)) {
+    state.SkipWithError("shared/data/kinect/openiss-walkin not found");
+    return;
+  }
+  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+      aca::perception::PerceptionConfig{});
+}
+
+BENCHMARK(BM_PerceptionFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerceptionFrameCloseUp)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerceptionFrameEmpty)->Unit(benchmark::kMillisecond);
+
+}  // namespace
