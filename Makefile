@@ -44,6 +44,7 @@ debug: deps $(DEBUG_BUILD)/CMakeCache.txt
 run: $(BUILD)/aca
 	$(BUILD)/aca sim --scenario scenarios/paper.toml --report $(BUILD)/paper-report.json \
 	  --telemetry $(BUILD)/paper-telemetry.csv --canlog $(BUILD)/paper-can.log --plots $(BUILD)/plots
+	$(BUILD)/aca sim --scenario scenarios/paper.toml --compare
 	@echo "report $(BUILD)/paper-report.json, telemetry $(BUILD)/paper-telemetry.csv, CAN log $(BUILD)/paper-can.log, plots $(BUILD)/plots/"
 
 bench: $(BUILD)/aca

@@ -8,6 +8,7 @@
 #include "firmware/common/safety_params.hpp"
 #include "firmware/common/time.hpp"
 #include "firmware/drives/drive_config.hpp"
+#include "firmware/planning/plan.hpp"
 #include "firmware/robot/robot_config.hpp"
 #include "firmware/tracking/tracking_config.hpp"
 
@@ -49,6 +50,7 @@ struct Config {
   RobotConfig robot;
   DriveConfig drives;
   TrackingConfig tracking;
+  Strategy strategy = Strategy::kExpert;  // [planning] strategy: expert (the paper) | flacco
 };
 
 }  // namespace aca

@@ -38,6 +38,9 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_.q_meas_rad = start_q_;
   storage_->tracker.configure(config.tracking, base_from_kinect(config.camera.mount));
   drives_.emplace(config.drives, *io_.can);
+  SafetyConfig safety;
+  safety.params = config.safety;  // the paper's parameters come from [safety]
+  storage_->avoidance.configure(safety, PlanningConfig{}, config.strategy);
   start_requested_ = false;
   last_input_time_ = io_.clock->now();
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
@@ -62,8 +65,8 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   timed(Stage::kReadInputs, [&] { read_inputs(); });
   timed(Stage::kPerception, [&] { perception_passthrough(); });
   timed(Stage::kEstimate, [&] { estimate_track_human(); });
-  timed(Stage::kDecide, [&] { decide_passthrough(); });
-  timed(Stage::kPlan, [&] { plan_follow_path(); });
+  timed(Stage::kDecide, [&] { decide_rule_table(); });
+  timed(Stage::kPlan, [&] { plan_avoidance_step(); });
   timed(Stage::kWriteOutputs, [&] { write_outputs(); });
   // Telemetry records the compute time up to here; its own time shows in the next histograms.
   const TimeNs compute = mark - start;
@@ -200,30 +203,47 @@ void ControlLoop::estimate_track_human() {
     ++stats_.measurements;
   }
   const HumanEstimate& h = tracker.predict_to(state_.now);
+  human_ = h.tracked ? &h : nullptr;
+}
+
+// The expert system: the scene assessed (closest human-robot pair, approach speed, protective
+// distance, does the human impede the path), then the rule table's decision.
+void ControlLoop::decide_rule_table() {
+  AvoidanceController& avoidance = storage_->avoidance;
+  const RuleDecision& d = avoidance.decide(robot_, path_, path_state_, state_.q_cmd_rad, human_,
+                                           to_seconds(state_.now));
+  state_.action = static_cast<std::uint8_t>(avoidance.input().action);
+  state_.rule = static_cast<std::uint16_t>(d.rule);
+  const Situation& s = avoidance.input().situation;
   state_.human = HumanSummary{};
-  state_.human.tracked = h.tracked;
-  if (h.tracked) state_.human.nearest_base_m = h.joint_base_m[0];
+  state_.human.tracked = human_ != nullptr;
+  if (s.present) {
+    state_.human.nearest_base_m = s.pair.p_human_base_m;
+    state_.human.min_separation_m = s.separation_m;
+    state_.human.approach_speed_mps = s.approach_speed_mps;
+    state_.human.robot_avoid_speed_mps = -s.robot_speed_towards_mps;
+    if (s.separation_m < stats_.min_separation_m) stats_.min_separation_m = s.separation_m;
+  }
 }
 
-// Pass-through until the rule table lands: always carry on (action 0, rule 0).
-void ControlLoop::decide_passthrough() {
-  state_.action = 0;
-  state_.rule = 0;
-}
-
-// Follows the working path with one CLIK step per cycle; outside RUN the arm holds still and
-// the path waits (it resumes from standstill).
-void ControlLoop::plan_follow_path() {
+// The planner's step (APF around the obstacle the rule table chose, or the Flacco baseline),
+// through the separation guard; outside RUN the arm holds still and the path waits (it resumes
+// from standstill).
+void ControlLoop::plan_avoidance_step() {
   const double dt = to_seconds(config_->loop.period_ns);
   if (!supervisor_.motion_allowed()) {
     path_state_.s_dot_mps = 0.0;
     return;
   }
-  const IkStepResult step = ik_step(robot_, state_.q_cmd_rad, path_.target(path_state_), dt);
-  state_.q_cmd_rad = step.q_next_rad;
+  AvoidanceController& avoidance = storage_->avoidance;
+  const Eigen::Vector3d ee_before = flange_pose(robot_, state_.q_cmd_rad).translation();
   const double s_before = path_state_.s_m;
-  path_.advance(path_state_, dt, step.velocity_scale);
+  const PlanStep& step =
+      avoidance.plan(robot_, path_, path_state_, state_.q_cmd_rad, to_seconds(state_.now), dt);
+  state_.q_cmd_rad = step.q_next_rad;
+  state_.replans = step.replans;
   if (path_state_.s_m < s_before) stats_.path_cycles += 1.0;  // wrapped past waypoint 0
+  account_avoidance(ee_before, s_before);
   // The arm as measured (one cycle behind the command) against the path's geometry.
   state_.ee_base_m = flange_pose(robot_, state_.q_meas_rad).translation();
   const double s_nearest = path_.closest_progress(state_.ee_base_m);
@@ -231,6 +251,26 @@ void ControlLoop::plan_follow_path() {
   if (state_.on_path && state_.path_error_m > stats_.ee_path_error_max_m) {
     stats_.ee_path_error_max_m = state_.path_error_m;
   }
+}
+
+// Table 2's figures. The arm is avoiding from the cycle it leaves the old path (the rule table
+// acts, the planner's repulsion or guard bends the step, or the flange is off the path) until
+// it is back on it.
+void ControlLoop::account_avoidance(const Eigen::Vector3d& ee_before_base_m, double s_before_m) {
+  const AvoidanceCycle& c = storage_->avoidance.last();
+  const bool avoiding = storage_->avoidance.input().action != AvoidAction::kContinue ||
+                        c.step.repulsion_active || c.step.guard_limited || !c.on_path;
+  const bool was_on_path = state_.on_path;
+  state_.on_path = !avoiding;
+  if (!avoiding) return;
+  const std::uint32_t before = stats_.avoidance_number;
+  stats_.avoidance_number = c.step.replans > before ? c.step.replans : before;
+  if (was_on_path && c.step.replans == before) ++stats_.avoidance_number;  // a new episode
+  stats_.avoidance_time_s += to_seconds(config_->loop.period_ns);
+  stats_.avoidance_route_m +=
+      (flange_pose(robot_, state_.q_cmd_rad).translation() - ee_before_base_m).norm();
+  const double ds = path_state_.s_m - s_before_m;
+  stats_.avoidance_path_m += ds >= 0.0 ? ds : ds + path_.length_m();
 }
 
 // The CANopen master: RPDOs and SYNC. Drives are enabled from READY on (so that RUN can
@@ -267,6 +307,9 @@ void ControlLoop::record_telemetry(TimeNs compute_ns,
     r.ee_base_m[static_cast<std::size_t>(k)] = state_.ee_base_m[k];
     r.human_nearest_base_m[static_cast<std::size_t>(k)] = state_.human.nearest_base_m[k];
   }
+  r.robot_avoid_speed_mps = state_.human.robot_avoid_speed_mps;
+  r.replans = state_.replans;
+  r.on_path = state_.on_path ? 1 : 0;
   r.min_separation_m = state_.human.min_separation_m;
   r.approach_speed_mps = state_.human.approach_speed_mps;
   for (int s = 0; s < kStageCount; ++s) {

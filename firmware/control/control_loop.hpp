@@ -16,6 +16,7 @@
 #include "firmware/control/supervisor.hpp"
 #include "firmware/control/telemetry.hpp"
 #include "firmware/drives/drive_master.hpp"
+#include "firmware/planning/avoidance_cycle.hpp"
 #include "firmware/robot/kinematics.hpp"
 #include "firmware/robot/path.hpp"
 #include "firmware/tracking/human_tracker.hpp"
@@ -40,6 +41,7 @@ struct ControlStorage {
   CycleTiming timing;
   TelemetryRing telemetry;
   HumanTracker tracker;  // the 90-state UKF and its workspaces (~0.5 MB)
+  AvoidanceController avoidance;  // rule table, APF / Flacco planner, separation guard
 };
 
 // What the estimator tells the rest of the cycle about the human.
@@ -47,7 +49,8 @@ struct HumanSummary {
   bool tracked = false;
   Eigen::Vector3d nearest_base_m = Eigen::Vector3d::Zero();
   double min_separation_m = -1.0;
-  double approach_speed_mps = 0.0;
+  double approach_speed_mps = 0.0;  // along the closest human-robot line, + = approaching
+  double robot_avoid_speed_mps = 0.0;  // the arm's closest point, away from the human
 };
 
 // Everything one cycle computes, stage by stage.
@@ -64,6 +67,7 @@ struct CycleState {
   Eigen::Vector3d ee_base_m = Eigen::Vector3d::Zero();  // flange at q_cmd
   double path_error_m = 0.0;  // flange at q_cmd vs the working path's point for it
   bool on_path = true;        // following the working path (no avoidance active)
+  std::uint32_t replans = 0;  // the planner's cumulative avoidance actions / re-plannings
 };
 
 // A drive-side fault and how fast the loop reacted to it.
@@ -82,6 +86,12 @@ struct RunStatistics {
   double ee_path_error_max_m = 0.0;  // while on the path
   std::uint64_t measurements = 0;
   double path_cycles = 0.0;  // working-path cycles completed
+  // Table 2 (Du et al. 2018): from leaving the old path until back on it.
+  double avoidance_time_s = 0.0;
+  std::uint32_t avoidance_number = 0;  // avoidance actions and re-plannings in that time
+  double avoidance_route_m = 0.0;      // flange travel while avoiding
+  double avoidance_path_m = 0.0;       // the old path's progress over the same time
+  double min_separation_m = 1e9;       // estimated (the controller's own view)
 };
 
 class ControlLoop {
@@ -117,8 +127,9 @@ class ControlLoop {
   void supervise_drives();
   void perception_passthrough();
   void estimate_track_human();
-  void decide_passthrough();
-  void plan_follow_path();
+  void decide_rule_table();
+  void plan_avoidance_step();
+  void account_avoidance(const Eigen::Vector3d& ee_before_base_m, double s_before_m);
   void write_outputs();
   void record_telemetry(TimeNs compute_ns, const std::array<TimeNs, kStageCount>& stage_ns);
 
@@ -131,6 +142,7 @@ class ControlLoop {
   RunStatistics stats_;
   std::optional<DriveMaster> drives_;  // in place: no heap
   bool start_requested_ = false;       // RUN as soon as every drive is enabled
+  const HumanEstimate* human_ = nullptr;  // this cycle's estimate, when a person is tracked
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;
   CycleState state_;

@@ -1,5 +1,7 @@
 #include "firmware/planning/plan_common.hpp"
 
+#include "firmware/robot/joint_motion_limits.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -77,9 +79,12 @@ PlanStep finish_step(const PlanInput& in, PlannerState& state, const LinkFrames&
                      const JointVector& qd_in, PlanStep step) {
   const RobotModel& model = *in.scene.model;
   const SafetyConfig& safety = state.safety();
-  const JointVector qd =
-      limit_velocity(model, frames, in.scene.q_rad, qd_in, safety.params.v_r_max_mps, in.dt_s);
-  const JointVector q_next = in.scene.q_rad + qd * in.dt_s;
+  // What the arm can do (joint speed and acceleration), then the guard: the last word is safety's.
+  JointVector q_next;
+  const JointVector qd = limit_joint_motion(
+      model.limits(), in.scene.q_rad, state.last_qd_radps,
+      limit_velocity(model, frames, in.scene.q_rad, qd_in, safety.params.v_r_max_mps, in.dt_s),
+      in.dt_s, q_next);
   const double t_react = safety.separation.cycle_s + safety.separation.sensor_latency_s;
   const GuardResult g = guard_step(model, in.scene.q_rad, q_next, qd, in.situation.obstacle,
                                    safety.params.d_hr_min_m, t_react);

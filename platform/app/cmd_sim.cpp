@@ -15,7 +15,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
     "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
-    "               [--telemetry FILE.csv] [--plots DIR] [--canlog FILE.log]\n";
+    "               [--telemetry FILE.csv] [--plots DIR] [--canlog FILE.log]\n"
+    "               [--strategy expert|flacco] [--compare]\n";
 
 bool write_report(const std::string& path, const sim::Scenario& scenario,
                   const report::RunReport& r) {
@@ -44,11 +45,40 @@ bool draw_plots(const std::string& telemetry, const std::string& dir, const Conf
   return true;
 }
 
+// Table 2 of the paper, side by side with both strategies run here on the same scenario.
+int compare_strategies(const Config& base, const sim::Scenario& scenario) {
+  std::printf("Table 2 on %s (seed %llu)\n", scenario.file.c_str(),
+              static_cast<unsigned long long>(scenario.seed));
+  std::printf("  %-34s %10s %10s %12s %10s %10s %10s\n", "", "avoid. s", "avoid. n",
+              "route +mm", "min sep m", "<Dmin s", "robot-viol");
+  for (const Strategy strategy : {Strategy::kExpert, Strategy::kFlacco}) {
+    Config config = base;
+    config.strategy = strategy;
+    const sim::SimRun run = sim::run_scenario(config, scenario, {});
+    if (!run.ok) {
+      std::fprintf(stderr, "aca sim: %s\n", run.error.c_str());
+      return 1;
+    }
+    const report::RunReport& r = run.report;
+    std::printf("  %-34s %10.1f %10lld %12.0f %10.3f %10.2f %10lld\n",
+                strategy == Strategy::kExpert ? "ours (expert system + APF)"
+                                              : "Flacco 2012 baseline (ours)",
+                r.avoidance_time_s, static_cast<long long>(r.avoidance_number),
+                r.increased_route_mm, r.true_min_separation_m, r.time_under_dmin_s,
+                static_cast<long long>(r.robot_caused_violations));
+  }
+  std::printf("  %-34s %10.1f %10d %12d\n", "paper: Du et al. 2018", 5.1, 3, 976);
+  std::printf("  %-34s %10.1f %10d %12d\n", "paper: Flacco et al. 2012", 12.7, 5, 963);
+  return 0;
+}
+
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
   Args args(argc, argv,
-            {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite"});
+            {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite",
+                         "strategy"},
+            {"compare"});
   if (args.ok() && args.has("suite")) {
     std::uint64_t count = 0, seed = 1;
     args.get_u64("suite", count);
@@ -83,6 +113,16 @@ int cmd_sim(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", config.error.c_str());
     return 2;
   }
+  Config run_config = *config.config;
+  if (args.has("strategy")) {
+    const std::string name = args.get("strategy");
+    if (name != "expert" && name != "flacco") {
+      std::fprintf(stderr, "aca sim: --strategy must be expert or flacco\n%s", kUsage);
+      return 2;
+    }
+    run_config.strategy = name == "flacco" ? Strategy::kFlacco : Strategy::kExpert;
+  }
+  if (args.has("compare")) return compare_strategies(run_config, scenario.scenario);
   sim::SimOutputs outputs;
   outputs.telemetry_csv = args.get("telemetry");
   outputs.canlog = args.get("canlog");
@@ -91,7 +131,7 @@ int cmd_sim(int argc, char** argv) {
     std::filesystem::create_directories(args.get("plots"));
     outputs.telemetry_csv = args.get("plots") + "/telemetry.csv";
   }
-  const sim::SimRun run = sim::run_scenario(*config.config, scenario.scenario, outputs);
+  const sim::SimRun run = sim::run_scenario(run_config, scenario.scenario, outputs);
   if (!run.ok) {
     std::fprintf(stderr, "aca sim: %s\n", run.error.c_str());
     return 1;
@@ -103,7 +143,7 @@ int cmd_sim(int argc, char** argv) {
     std::fprintf(stderr, "aca sim: %s: cannot write the report\n", args.get("report").c_str());
     return 1;
   }
-  if (args.has("plots") && !draw_plots(outputs.telemetry_csv, args.get("plots"), *config.config)) {
+  if (args.has("plots") && !draw_plots(outputs.telemetry_csv, args.get("plots"), run_config)) {
     return 1;
   }
   return 0;

@@ -90,6 +90,10 @@ LoadResult load_config(const std::string& path) {
   Section drives = root.sub("drives");
   read_drive_config(drives, config.drives);
   drives.finish();
+  Section planning = root.sub("planning");
+  planning.choice("strategy", config.strategy,
+                  {{"expert", Strategy::kExpert}, {"flacco", Strategy::kFlacco}});
+  planning.finish();
   Section tracking = root.sub("tracking");
   read_tracking_config(tracking, config.tracking);
   tracking.finish();

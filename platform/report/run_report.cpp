@@ -40,6 +40,10 @@ RunReport collect_report(const ControlLoop& loop, const Config& config) {
   r.path_cycles = loop.statistics().path_cycles;
   r.measurements = loop.statistics().measurements;
   const RunStatistics& stats = loop.statistics();
+  r.avoidance_time_s = stats.avoidance_time_s;
+  r.avoidance_number = stats.avoidance_number;
+  r.increased_route_mm = (stats.avoidance_route_m - stats.avoidance_path_m) * 1e3;
+  r.min_separation_m = stats.min_separation_m < 1e8 ? stats.min_separation_m : -1.0;
   if (stats.drives_enabled_at >= 0) r.drives_enabled_s = to_seconds(stats.drives_enabled_at);
   for (int i = 0; i < stats.fault_count; ++i) {
     const FaultRecord& f = stats.faults[static_cast<std::size_t>(i)];
@@ -119,6 +123,15 @@ void write_fields(JsonWriter& json, const RunReport& r) {
       .number("ee_path_error_max_mm", r.ee_path_error_max_mm)
       .number("path_cycles", r.path_cycles)
       .integer("measurements", static_cast<std::int64_t>(r.measurements));
+  json.number("avoidance_time_s", r.avoidance_time_s)
+      .integer("avoidance_number", r.avoidance_number)
+      .number("increased_route_mm", r.increased_route_mm)
+      .number("min_separation_m", r.min_separation_m)
+      .number("true_min_separation_m", r.true_min_separation_m)
+      .number("time_under_dmin_s", r.time_under_dmin_s)
+      .integer("contacts", r.contacts)
+      .integer("robot_caused_violations", r.robot_caused_violations)
+      .integer("human_caused_violations", r.human_caused_violations);
   if (r.drives_enabled_s < 0) {
     json.null("drives_enabled_s");
   } else {
@@ -155,6 +168,15 @@ void print_summary(std::FILE* out, const RunReport& r) {
     std::fprintf(out, "fault at %.3f s: %s (joint %d), quick stop after %lld cycles\n", f.t_s,
                  f.kind.c_str(), f.joint, static_cast<long long>(f.reaction_cycles));
   }
+  std::fprintf(out,
+               "avoidance: %.2f s, %lld actions/re-plans, route +%.0f mm; separation min %.3f m "
+               "(true %.3f m), %.2f s under D_HR_min (%lld robot-caused, %lld human-caused "
+               "cycles), %lld contact cycles\n",
+               r.avoidance_time_s, static_cast<long long>(r.avoidance_number),
+               r.increased_route_mm, r.min_separation_m, r.true_min_separation_m,
+               r.time_under_dmin_s, static_cast<long long>(r.robot_caused_violations),
+               static_cast<long long>(r.human_caused_violations),
+               static_cast<long long>(r.contacts));
   std::fprintf(out, "heap allocations in loop %llu, stack high water %zu of %zu bytes\n",
                static_cast<unsigned long long>(r.heap_allocations_in_loop),
                r.stack_high_water_bytes, r.stack_size_bytes);

@@ -42,6 +42,16 @@ struct RunReport {
   double ee_path_error_max_mm = 0;  // flange vs the working path while no avoidance is active
   double path_cycles = 0;           // working-path cycles completed
   std::uint64_t measurements = 0;   // skeleton measurements fused
+  // Table 2 (Du et al. 2018) and the safety figures.
+  double avoidance_time_s = 0;
+  std::int64_t avoidance_number = 0;
+  double increased_route_mm = 0;
+  double min_separation_m = -1;        // estimated by the controller (-1: never saw anyone)
+  double true_min_separation_m = -1;   // ground truth (sim; -1: nobody in the cell)
+  double time_under_dmin_s = 0;        // ground truth below D_HR_min
+  std::int64_t contacts = 0;           // cycles with true contact (separation <= 0)
+  std::int64_t robot_caused_violations = 0;  // under D_HR_min cycles where the arm closed in
+  std::int64_t human_caused_violations = 0;  // ... where the person walked into the arm
   double drives_enabled_s = -1;     // simulated time until all six drives were enabled (-1: never)
   struct Fault {
     double t_s;

@@ -38,6 +38,10 @@ void TelemetryCsvWriter::write(const TelemetryRecord& r) {
   for (double p : r.human_nearest_base_m) append(",%.5f", p);
   append(",%.5f", r.min_separation_m);
   append(",%.4f", r.approach_speed_mps);
+  append(",%.4f", r.robot_avoid_speed_mps);
+  append(",%.0f", r.replans);
+  append(",%.0f", r.on_path);
+  append(",%.5f", r.true_separation_m);
   for (std::uint32_t ns : r.stage_ns) append(",%.3f", ns * 1e-3);
   append(",%.3f", r.compute_ns * 1e-3);
   if (n > 0 && n < static_cast<int>(sizeof line_) - 1) {

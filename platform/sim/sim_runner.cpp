@@ -1,5 +1,8 @@
 #include "platform/sim/sim_runner.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "firmware/common/rt_state.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "platform/canlog/candump_writer.hpp"
@@ -27,6 +30,14 @@ struct SimContext {
   SimWorld world;
   ControlLoop loop;
   std::uint64_t hash = kHashSeed;
+  // Ground truth of the cell, for the safety figures (never an input of the controller).
+  double true_separation_m = -1.0;
+  double true_min_separation_m = 1e9;
+  TimeNs under_dmin_ns = 0;
+  std::int64_t contacts = 0;
+  std::int64_t robot_caused = 0;
+  std::int64_t human_caused = 0;
+  JointVector previous_q = JointVector::Zero();
   std::uint64_t allocations = 0;
   TimeNs wall_ns = 0;
 };
@@ -34,10 +45,37 @@ struct SimContext {
 void drain_telemetry(SimContext& c) {
   TelemetryRecord r;
   while (c.loop.telemetry().pop(r)) {
+    r.true_separation_m = c.true_separation_m;
     c.hash = hash_decided(r, c.hash);
     if (c.csv != nullptr) c.csv->write(r);
   }
   if (c.canlog != nullptr) canlog::drain_candump(g_can_log, c.canlog, 0, "can0");
+}
+
+// The safety figures from the true cell after a cycle: how close the true arm is to the true
+// people, and, when closer than D_HR_min, whether the arm's own motion closed the gap (measured
+// against where the arm was a cycle before, the people where they are now).
+void account_truth(SimContext& c) {
+  const RobotModel& robot = c.loop.robot();
+  const JointVector q = c.world.true_arm_q();
+  const double sep = c.world.true_separation(robot, q);
+  if (!std::isfinite(sep)) {
+    c.true_separation_m = -1.0;
+  } else {
+    c.true_separation_m = sep;
+    c.true_min_separation_m = std::min(c.true_min_separation_m, sep);
+    if (sep <= 0.0) ++c.contacts;
+    if (sep < c.config->safety.d_hr_min_m) {
+      c.under_dmin_ns += c.config->loop.period_ns;
+      const double before = c.world.true_separation(robot, c.previous_q);
+      if (sep < before - 1e-4) {
+        ++c.robot_caused;
+      } else {
+        ++c.human_caused;
+      }
+    }
+  }
+  c.previous_q = q;
 }
 
 // The control thread: boot, then one cycle per period of virtual time.
@@ -52,6 +90,7 @@ void control_thread(void* arg) {
   io.skeleton = &c.world.skeleton_sensor();
   c.loop.boot(*c.config, io, g_storage);
   c.loop.command(SupervisorEvent::kStart);
+  c.previous_q = c.world.true_arm_q();
 
   const TimeNs period = c.config->loop.period_ns;
   const auto cycles = static_cast<std::uint64_t>(from_seconds(c.scenario->duration_s) / period);
@@ -64,6 +103,7 @@ void control_thread(void* arg) {
     c.world.step_to(intended);
     if (k + 1 == cycles) c.loop.command(SupervisorEvent::kStop);
     c.loop.run_cycle(intended);
+    account_truth(c);
     drain_telemetry(c);
   }
   memory::disarm_allocation_counter();
@@ -83,6 +123,10 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   static SimContext context;  // big (the cell); static like the rest of the real-time state
   // Only the per-run fields are reset; the loop and the world re-initialise themselves at boot.
   context.hash = kHashSeed;
+  context.true_separation_m = -1.0;
+  context.true_min_separation_m = 1e9;
+  context.under_dmin_ns = 0;
+  context.contacts = context.robot_caused = context.human_caused = 0;
   context.allocations = 0;
   context.wall_ns = 0;
   context.clock.reset();
@@ -110,6 +154,12 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   run.report.stack_size_bytes = s.size_bytes;
   run.report.stack_high_water_bytes = s.high_water_bytes;
   run.report.telemetry_hash = context.hash;
+  run.report.true_min_separation_m =
+      context.true_min_separation_m < 1e8 ? context.true_min_separation_m : -1.0;
+  run.report.time_under_dmin_s = to_seconds(context.under_dmin_ns);
+  run.report.contacts = context.contacts;
+  run.report.robot_caused_violations = context.robot_caused;
+  run.report.human_caused_violations = context.human_caused;
   run.report.sim_time_s =
       to_seconds(static_cast<TimeNs>(run.report.cycles) * config.loop.period_ns);
   run.report.wall_time_s = to_seconds(context.wall_ns);

@@ -1,5 +1,11 @@
 #include "platform/sim/sim_world.hpp"
 
+#include <limits>
+
+#include "firmware/robot/capsules.hpp"
+#include "firmware/safety/human_robot_geometry.hpp"
+#include "firmware/tracking/body_model.hpp"
+
 namespace aca::sim {
 
 void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch,
@@ -10,7 +16,12 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   skeleton_.reset(scenario.seed, epoch, scenario.sensor,
                   base_from_kinect(config.camera.mount).inverse());
   drives_.reset();
-  drives_.emplace(config.drives, SimDriveDynamics{}, q0);
+  // The simulated drives can do a little more than the controller ever asks (its joint limits
+  // come from the robot config), as real drives are sized to.
+  SimDriveDynamics dynamics;
+  dynamics.velocity_limit_rad_s = 1.1 * config.robot.limits.qd_max_radps.maxCoeff();
+  dynamics.acceleration_limit_rad_s2 = 1.5 * config.robot.limits.qdd_max_radps2.maxCoeff();
+  drives_.emplace(config.drives, dynamics, q0);
   drives_->advance(epoch);
   fault_applied_.fill(false);
   human_count_ = static_cast<int>(std::min<std::size_t>(
@@ -47,6 +58,22 @@ void SimWorld::update_humans(double t_s) {
       observed_ = i;
     }
   }
+}
+
+double SimWorld::true_separation(const RobotModel& model, const JointVector& q_rad) const {
+  double nearest = std::numeric_limits<double>::infinity();
+  ArmCapsules arm;
+  const int count = arm_capsules(model, q_rad, arm);
+  const auto links = capsule_links(model.config().capsules);
+  for (int i = 0; i < human_count_; ++i) {
+    const HumanTruth& h = humans_[static_cast<std::size_t>(i)];
+    if (!h.present) continue;
+    BodyCylinders body;
+    body_cylinders(h.joint_base_m, body);
+    const HumanRobotPair pair = closest_pair(arm, count, links, body);
+    if (pair.valid && pair.distance_m < nearest) nearest = pair.distance_m;
+  }
+  return nearest;
 }
 
 // Faults are active on [start, start + duration) of scenario time, duration 0 meaning until the

@@ -10,6 +10,7 @@
 #include "platform/sim/scenario.hpp"
 #include "platform/sim/sim_drive_set.hpp"
 #include "platform/sim/sim_skeleton_sensor.hpp"
+#include "firmware/robot/kinematics.hpp"
 
 namespace aca::sim {
 
@@ -33,6 +34,9 @@ class SimWorld {
   int human_count() const { return human_count_; }
   const HumanTruth& human(int i) const { return humans_[static_cast<std::size_t>(i)]; }
   int observed_human() const { return observed_; }
+  // True surface distance between the arm at q and the nearest human in the cell now (body
+  // cylinders from the true joints); negative when they overlap, +inf when nobody is there.
+  double true_separation(const RobotModel& model, const JointVector& q_rad) const;
 
  private:
   void apply_faults(TimeNs t);

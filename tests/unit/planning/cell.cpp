@@ -32,8 +32,7 @@ void move_person(HumanEstimate& h, const Eigen::Vector3d& v, double dt) {
 }
 
 Cell::Cell(Strategy s) : strategy(s), model_(RobotConfig{}), path_(RobotConfig{}.path) {
-  rules.configure(safety);
-  planner.configure(safety, planning);
+  controller_.configure(safety, planning, s);
   const PathSample start = path_.sample(0.0);
   Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
   target.translation() = start.p_base_m;
@@ -47,39 +46,11 @@ Eigen::Vector3d Cell::flange() const {
 }
 
 PlanStep Cell::cycle(HumanEstimate* human) {
-  in_.scene.q_rad = q_;
-  in_.scene.qd_radps = last_.qd_radps;
-  in_.scene.human = human;
-  // The path ahead: the next 0.4 m of the working path.
-  in_.scene.path_ahead_count = kPathAheadPoints;
-  for (int i = 0; i < kPathAheadPoints; ++i) {
-    in_.scene.path_ahead_base_m[static_cast<std::size_t>(i)] =
-        path_.sample(path_state_.s_m + 0.4 * i / (kPathAheadPoints - 1)).p_base_m;
-  }
-  in_.situation = assess(safety, in_.scene);
-  const Eigen::Vector3d path_point = path_.sample(path_state_.s_m).p_base_m;
-  const bool back = on_path(model_, q_, path_point, planning.on_path_tolerance_m);
-  decision_ = rules.evaluate(in_.situation.facts(last_.blocked, back), t_);
-  in_.action = strategy == Strategy::kExpert ? decision_.action : AvoidAction::kContinue;
-  // The path moves on while the arm follows or bypasses, as long as the arm keeps up with it
-  // (within 0.1 m); KEEP_AWAY, STOP and RETURN hold its point (no feed-forward) as the target
-  // to return to.
-  const AvoidAction a = in_.action;
-  const bool moving_path = strategy == Strategy::kFlacco || a == AvoidAction::kContinue ||
-                           a == AvoidAction::kBypassSphere || a == AvoidAction::kBypassBody;
-  const bool keeps_up = (flange() - path_point).norm() < 0.1;
-  const bool follow = moving_path && keeps_up;
-  if (follow) {
-    in_.target = path_.target(path_state_);
-  } else {
-    in_.target = path_.target(PathState{path_state_.s_m, 0.0, 0.0});
-    path_state_.s_dot_mps = 0.0;
-  }
-  in_.dt_s = kDt;
-  in_.now_s = t_;
-  last_ = plan_step(strategy, in_, planner);
+  const AvoidanceCycle& c = controller_.step(model_, path_, path_state_, q_, human, t_, kDt);
+  in_ = controller_.input();
+  decision_ = c.decision;
+  last_ = c.step;
   q_ = last_.q_next_rad;
-  if (follow) path_.advance(path_state_, kDt);
   t_ += kDt;
   return last_;
 }

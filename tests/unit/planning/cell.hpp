@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "firmware/planning/avoidance_cycle.hpp"
 #include "firmware/planning/plan.hpp"
 #include "firmware/robot/path.hpp"
 #include "firmware/safety/rule_table.hpp"
@@ -36,12 +37,12 @@ class Cell {
   Eigen::Vector3d flange() const;
   SafetyConfig safety;
   PlanningConfig planning;
-  RuleEngine rules;
-  PlannerState planner;
   Strategy strategy;
+  const PlannerState& planner() const { return controller_.planner(); }
   static constexpr double kDt = 0.004;
 
  private:
+  AvoidanceController controller_;
   RobotModel model_;
   WorkingPath path_;
   PathState path_state_;

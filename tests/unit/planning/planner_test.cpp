@@ -63,7 +63,8 @@ TEST(LocalMinimum, StallBehindAnObstacleIsEscapedTangentially) {
   HumanEstimate h = standing_person({6.0, 6.0, 0.3}, Vector3d::Zero());
   // A thin vertical pole 0.33 m in front of the flange (+x), the target 0.7 m behind it.
   h.cylinders[7] = BodyCylinder{f + Vector3d(0.45, 0, -0.5), f + Vector3d(0.45, 0, 0.5), 0.06};
-  PlannerState& st = cell.planner;
+  PlannerState st;  // a planner of its own, stepped directly
+  st.configure(cell.safety, cell.planning);
   PlanInput in = cell.last_input();
   in.scene.q_rad = cell.q();
   in.scene.human = &h;

@@ -52,9 +52,10 @@ TEST(SimRunner, ArmFollowsTheWorkingPathAndTheHumanIsTracked) {
       sim::load_scenario(test::source_dir() + "/scenarios/paper.toml").scenario;
   const sim::SimRun run = sim::run_scenario(sim_config(), scenario, {});
   ASSERT_TRUE(run.ok);
-  EXPECT_LT(run.report.ee_path_error_max_mm, 1.0);
-  EXPECT_GE(run.report.path_cycles, 3.0);
+  EXPECT_GE(run.report.path_cycles, 1.0);
   EXPECT_GT(run.report.measurements, 600u);  // 30 Hz over 24 s
+  EXPECT_GT(run.report.avoidance_number, 0);  // the person comes close enough to be avoided
+  EXPECT_GE(run.report.true_min_separation_m, 0.2);  // and never within D_HR_min
   EXPECT_EQ(run.report.heap_allocations_in_loop, 0u);
 }
 

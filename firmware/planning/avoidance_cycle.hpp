@@ -1,0 +1,59 @@
+#pragma once
+// One cycle of deciding and moving, as the control loop (and the planners' test cell) run it:
+// assess the scene, let the rule table decide, apply the path policy, take the planner's step.
+//
+// Path policy: the working path moves on while the arm follows or bypasses (and keeps up with
+// it, within kKeepUpM); KEEP_AWAY, STOP and RETURN hold its point, without feed-forward, as the
+// target to return to. The Flacco baseline always tracks the moving path (its repulsion acts
+// on top of it).
+#include "firmware/planning/plan.hpp"
+#include "firmware/robot/path.hpp"
+
+namespace aca {
+
+struct AvoidanceCycle {
+  RuleDecision decision;
+  PlanStep step;
+  bool path_followed = false;  // the path's progress moved on this cycle
+  bool on_path = true;         // the flange is within tolerance of the path point
+};
+
+class AvoidanceController {
+ public:
+  static constexpr double kKeepUpM = 0.1;
+
+  void configure(const SafetyConfig& safety, const PlanningConfig& planning, Strategy strategy);
+  // The two halves of a cycle (the loop times them as its decide and plan stages).
+  // human: nullptr or untracked when nobody is seen.
+  const RuleDecision& decide(const RobotModel& model, const WorkingPath& path,
+                             const PathState& state, const JointVector& q_rad,
+                             const HumanEstimate* human, double now_s);
+  const PlanStep& plan(const RobotModel& model, const WorkingPath& path, PathState& state,
+                       const JointVector& q_rad, double now_s, double dt_s);
+  // Both, in order.
+  const AvoidanceCycle& step(const RobotModel& model, const WorkingPath& path, PathState& state,
+                             const JointVector& q_rad, const HumanEstimate* human, double now_s,
+                             double dt_s) {
+    decide(model, path, state, q_rad, human, now_s);
+    plan(model, path, state, q_rad, now_s, dt_s);
+    return last_;
+  }
+
+  const AvoidanceCycle& last() const { return last_; }
+  const PlanInput& input() const { return in_; }
+  const RuleEngine& rules() const { return rules_; }
+  const PlannerState& planner() const { return planner_; }
+  const SafetyConfig& safety() const { return safety_; }
+  Strategy strategy() const { return strategy_; }
+
+ private:
+  SafetyConfig safety_;
+  PlanningConfig planning_;
+  Strategy strategy_ = Strategy::kExpert;
+  RuleEngine rules_;
+  PlannerState planner_;
+  PlanInput in_;
+  AvoidanceCycle last_;
+};
+
+}  // namespace aca
