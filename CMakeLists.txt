@@ -91,7 +91,7 @@ if(ACA_DEV_EXCLUDE)
 endif()
 add_library(aca_platform STATIC ${PLATFORM_SOURCES})
 target_compile_options(aca_platform PRIVATE ${ACA_WARNINGS})
-target_link_libraries(aca_platform PUBLIC firmware_control firmware_robot firmware_drives
+target_link_libraries(aca_platform PUBLIC firmware_control firmware_perception firmware_robot firmware_drives
                       firmware_tracking aca_hal Threads::Threads)
 
 # The allocation counter interposes malloc/new: an OBJECT library so that its definitions are

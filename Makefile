@@ -34,8 +34,12 @@ test: test-release test-debug
 test-release: $(BUILD)/aca
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# The sanitizer build runs every suite too; see docs/ARCHITECTURE.md for what it skips.
-test-debug: debug
+# The sanitizer build runs the suites not labelled slow (the long simulations, the UKF's 10^6
+# steps, the fakenect replays at recorded pace: release-only, to keep CI well under 30 minutes).
+DEBUG_TESTS = aca test_config test_control test_memory test_drives test_sim_drives \
+  test_socketcan test_canlog test_robot test_safety
+test-debug: deps $(DEBUG_BUILD)/CMakeCache.txt
+	cmake --build $(DEBUG_BUILD) -j $(JOBS) --target $(DEBUG_TESTS)
 	cd $(DEBUG_BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow
 
 debug: deps $(DEBUG_BUILD)/CMakeCache.txt

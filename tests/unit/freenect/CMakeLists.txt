@@ -1,1 +1,1 @@
-aca_test_suite(freenect LIBS aca_hal)
+aca_test_suite(freenect LIBS aca_hal LABELS slow)

@@ -1,1 +1,1 @@
-aca_test_suite(kinect_sim LIBS aca_platform)
+aca_test_suite(kinect_sim LIBS aca_platform LABELS slow)

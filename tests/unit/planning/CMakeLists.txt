@@ -1,1 +1,1 @@
-aca_test_suite(planning LIBS firmware_safety firmware_planning firmware_robot firmware_tracking)
+aca_test_suite(planning LIBS firmware_safety firmware_planning firmware_robot firmware_tracking LABELS slow)

@@ -70,6 +70,9 @@ TEST(SimRunner, DifferentScenarioGivesDifferentTelemetry) {
 }
 
 TEST(SimRunner, RunsFarFasterThanRealTime) {
+#if defined(ACA_SANITIZE)
+  GTEST_SKIP() << "timing is not meaningful under AddressSanitizer";
+#endif
   const Config config = sim_config();
   const sim::SimRun run =
       sim::run_scenario(config, scenario_from("fast.toml", "duration_s = 60.0\n"), {});

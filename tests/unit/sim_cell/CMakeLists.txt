@@ -1,1 +1,1 @@
-aca_test_suite(sim_cell LIBS aca_platform)
+aca_test_suite(sim_cell LIBS aca_platform LABELS slow)

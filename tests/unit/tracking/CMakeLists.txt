@@ -1,1 +1,1 @@
-aca_test_suite(tracking LIBS firmware_tracking aca_reference)
+aca_test_suite(tracking LIBS firmware_tracking aca_reference LABELS slow)
