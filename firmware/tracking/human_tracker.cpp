@@ -22,8 +22,21 @@ tracking::JointObservation<kJointCount> HumanTracker::observation(const Skeleton
   return obs;
 }
 
+namespace {
+std::size_t skeleton_joint(std::size_t tracker_joint) {
+  return static_cast<std::size_t>(tracking::HipRootedTree::kSkeletonJoint[tracker_joint]);
+}
+}  // namespace
+
 void HumanTracker::update(const SkeletonMeasurement& m) {
-  tracker_.update(observation(m, min_confidence_));
+  const tracking::JointObservation<kJointCount> obs = observation(m, min_confidence_);
+  tracker_obs_.time_ns = obs.time_ns;
+  tracker_obs_.person_detected = obs.person_detected;
+  for (std::size_t k = 0; k < kJointCount; ++k) {
+    tracker_obs_.position_m[k] = obs.position_m[skeleton_joint(k)];
+    tracker_obs_.usable[k] = obs.usable[skeleton_joint(k)];
+  }
+  tracker_.update(tracker_obs_);
 }
 
 const HumanEstimate& HumanTracker::predict_to(TimeNs t) {
@@ -33,12 +46,13 @@ const HumanEstimate& HumanTracker::predict_to(TimeNs t) {
   estimate_.measurement_time_ns = tracker_.posterior_time();
   if (!tracker_.tracked()) return estimate_;
   const Eigen::Matrix3d rot = base_from_kinect_.linear();
-  for (std::size_t i = 0; i < kJointCount; ++i) {
-    estimate_.joint_base_m[i] = base_from_kinect_ * prediction_.position_m[i];
-    estimate_.velocity_base_mps[i] = rot * prediction_.velocity_mps[i];
-    estimate_.joint_cov_base_m2[i] = rot * prediction_.position_cov_m2[i] * rot.transpose();
+  for (std::size_t k = 0; k < kJointCount; ++k) {
+    const std::size_t i = skeleton_joint(k);
+    estimate_.joint_base_m[i] = base_from_kinect_ * prediction_.position_m[k];
+    estimate_.velocity_base_mps[i] = rot * prediction_.velocity_mps[k];
+    estimate_.joint_cov_base_m2[i] = rot * prediction_.position_cov_m2[k] * rot.transpose();
     estimate_.velocity_cov_base_m2ps2[i] =
-        rot * prediction_.velocity_cov_m2ps2[i] * rot.transpose();
+        rot * prediction_.velocity_cov_m2ps2[k] * rot.transpose();
   }
   body_cylinders(estimate_.joint_base_m, estimate_.cylinders);
   return estimate_;

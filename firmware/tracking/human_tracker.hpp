@@ -28,7 +28,9 @@ struct HumanEstimate {
   std::array<BodyCylinder, kBoneCount> cylinders{};
 };
 
-using SkeletonTracker15 = tracking::JointTracker<tracking::Skeleton15Tree>;
+// Tracker joint k is skeleton joint HipRootedTree::kSkeletonJoint[k] (the filter runs rooted at
+// the hip centre; inputs and outputs stay in skeleton.hpp order).
+using SkeletonTracker15 = tracking::JointTracker<tracking::HipRootedTree>;
 
 class HumanTracker {
  public:
@@ -48,6 +50,7 @@ class HumanTracker {
 
  private:
   SkeletonTracker15 tracker_;
+  tracking::JointObservation<kJointCount> tracker_obs_;
   tracking::JointPrediction<kJointCount> prediction_;
   HumanEstimate estimate_;
   Eigen::Isometry3d base_from_kinect_;

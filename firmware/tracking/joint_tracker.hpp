@@ -93,7 +93,8 @@ class JointTracker {
       initialize(obs_);
       return;
     }
-    predict_posterior(to_seconds(obs_.time_ns - t_post_));
+    last_dt_ = to_seconds(obs_.time_ns - t_post_);
+    predict_posterior(last_dt_);
     t_post_ = obs_.time_ns;
     fill_measurement(obs_);
     gate(obs_);
@@ -112,10 +113,10 @@ class JointTracker {
     const double tau = std::clamp(to_seconds(t - t_post_), 0.0, cfg_.max_predict_ahead_s);
     const State& x = ukf_.x();
     const Cov& p = ukf_.p();
-    propagate_steps(x, tau, pred_);
+    extrapolate(x, tau, pred_);
     constexpr double kH = 1e-3;  // velocity by central difference of the model itself
-    propagate_steps(x, tau + kH, pred_hi_);
-    propagate_steps(x, std::max(tau - kH, 0.0), pred_lo_);
+    extrapolate(x, tau + kH, pred_hi_);
+    extrapolate(x, std::max(tau - kH, 0.0), pred_lo_);
     const double span = tau + kH - std::max(tau - kH, 0.0);
     for (int i = 0; i < J; ++i) {
       const int row = Model::pos_row(i);
@@ -135,7 +136,7 @@ class JointTracker {
                    skew.transpose();
       }
       const int row = Model::pos_row(i);
-      const double q = i == 0 ? cfg_.q_root_pos_m2ps : cfg_.q_joint_pos_m2ps;
+      const double q = pos_q_density(i);
       out.velocity_cov_m2ps2[static_cast<std::size_t>(i)] = vel_cov;
       out.position_cov_m2[static_cast<std::size_t>(i)] = p.template block<3, 3>(row, row) +
                                                          tau * tau * vel_cov +
@@ -143,8 +144,22 @@ class JointTracker {
     }
   }
 
-  // The mean motion of eq. 15/20 over tau, in steps of at most max_step_s (shared by the filter's
-  // gap bridging and the predictions, so both extrapolate identically).
+  // The mean prediction tau ahead: eq. 15/20 with v1 and theta decaying as exp(-t / T), T =
+  // predict_decay_s. Along a constant direction the travelled distance (or turned angle) is then
+  // rate * T (1 - exp(-tau / T)): the same as constant rates over tau scaled by that / tau.
+  void extrapolate(const State& x, double tau, State& y) const {
+    const double t_decay = cfg_.predict_decay_s;
+    if (t_decay <= 0.0 || tau <= 0.0) {
+      propagate_steps(x, tau, y);
+      return;
+    }
+    const double scale = t_decay * -std::expm1(-tau / t_decay) / tau;
+    scaled_tmp_ = x;
+    for (int i = 0; i < J; ++i) scaled_tmp_.template segment<3>(Model::rate_row(i)) *= scale;
+    propagate_steps(scaled_tmp_, tau, y);
+  }
+
+  // The mean motion of eq. 15/20 over tau, in steps of at most max_step_s.
   void propagate_steps(const State& x, double tau, State& y) const {
     const int steps = std::max(1, static_cast<int>(std::ceil(tau / cfg_.max_step_s - 1e-9)));
     const double dt = tau / steps;
@@ -156,6 +171,11 @@ class JointTracker {
   }
 
  private:
+  double pos_q_density(int i) const {
+    return i == 0 ? cfg_.q_root_pos_m2ps
+                  : (Model::is_limb(i) ? cfg_.q_limb_pos_m2ps : cfg_.q_joint_pos_m2ps);
+  }
+
   static Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
     Eigen::Matrix3d m;
     m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
@@ -211,6 +231,10 @@ class JointTracker {
     initialized_ = true;
     divergence_run_ = 0;
     gate_run_.fill(0);
+    for (int i = 0; i < J; ++i) {
+      const double sd = Model::is_limb(i) ? cfg_.meas_sd_limb_m : cfg_.meas_sd_m;
+      jitter_var_[static_cast<std::size_t>(i)] = sd * sd;
+    }
     ++counters_.inits;
   }
 
@@ -220,9 +244,11 @@ class JointTracker {
     cov_tmp_.setZero();
     const Cov& p = ukf_.p();
     for (int i = 0; i < J; ++i) {
-      const double pos_q = i == 0 ? cfg_.q_root_pos_m2ps : cfg_.q_joint_pos_m2ps;
+      const double pos_q = pos_q_density(i);
       const double pos_sd = cfg_.init_unseen_pos_sd_m;
-      const double rate_q = i == 0 ? cfg_.q_root_vel_m2ps3 : cfg_.q_joint_rate_rad2ps3;
+      const double rate_q = i == 0              ? cfg_.q_root_vel_m2ps3
+                            : Model::is_limb(i) ? cfg_.q_limb_rate_rad2ps3
+                                                : cfg_.q_joint_rate_rad2ps3;
       const double rate_sd = i == 0 ? cfg_.init_vel_sd_mps : cfg_.init_rate_sd_radps;
       for (int c = 0; c < 3; ++c) {
         const int pr = Model::pos_row(i) + c, rr = Model::rate_row(i) + c;
@@ -248,7 +274,7 @@ class JointTracker {
     for (int i = 0; i < J; ++i) {
       const Eigen::Vector3d& p = obs.position_m[static_cast<std::size_t>(i)];
       const bool use = obs.usable[static_cast<std::size_t>(i)];
-      const double base = cfg_.meas_sd_m * cfg_.meas_sd_m;
+      const double base = jitter_var_[static_cast<std::size_t>(i)];
       double depth_var = 0.0;
       if (cfg_.depth_noise_model && use) {
         const double zr = p.z() - 0.4;
@@ -279,6 +305,7 @@ class JointTracker {
       auto& run = gate_run_[static_cast<std::size_t>(i)];
       if (d2 <= cfg_.gate_chi2) {
         run = 0;
+        adapt_jitter(i, innov, p.template block<3, 3>(row, row));
         continue;
       }
       ++counters_.gated_joints;
@@ -288,6 +315,19 @@ class JointTracker {
         run = 0;
       }
     }
+  }
+
+  // Sage-Husa estimate of the joint's lateral jitter from an accepted innovation e (before the
+  // update): E[e e^T] = P_prior + R, so R ~ mean(e_x^2 + e_y^2 - P_xx - P_yy) / 2. Depth keeps its
+  // range model on top. Clamped, so neither a lag burst nor a perfect fit can run away.
+  void adapt_jitter(int i, const Eigen::Vector3d& innov, const Eigen::Matrix3d& p_prior) {
+    if (cfg_.meas_adapt_s <= 0.0) return;
+    const double w = std::min(1.0, last_dt_ / cfg_.meas_adapt_s);
+    const double sample =
+        0.5 * (innov.x() * innov.x() + innov.y() * innov.y() - p_prior(0, 0) - p_prior(1, 1));
+    double& var = jitter_var_[static_cast<std::size_t>(i)];
+    var = std::clamp((1.0 - w) * var + w * sample, cfg_.meas_sd_min_m * cfg_.meas_sd_min_m,
+                     cfg_.meas_sd_max_m * cfg_.meas_sd_max_m);
   }
 
   // The joint really moved (or was mis-associated for long): restart its block from the
@@ -338,8 +378,10 @@ class JointTracker {
   typename Filter::MeasCov r_;
   typename Filter::MeasMask mask_;
   Cov cov_tmp_;
-  mutable State pred_, pred_hi_, pred_lo_, step_tmp_;
+  mutable State pred_, pred_hi_, pred_lo_, step_tmp_, scaled_tmp_;
   std::array<int, J> gate_run_;
+  std::array<double, J> jitter_var_;  // lateral measurement variance per joint (m^2)
+  double last_dt_;
   TrackerCounters counters_;
   TimeNs t_post_;
   TimeNs last_seen_;

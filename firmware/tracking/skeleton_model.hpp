@@ -20,10 +20,31 @@
 
 namespace aca::tracking {
 
-// The 15-joint tree of the paper's Fig. 2 (firmware/common/skeleton.hpp).
+// A joint tree: kParent (parents before children) and kLimb, the fast, badly measured ends of the
+// limbs (elbows, wrists, knees, feet), whose noise is configured apart (TrackingConfig).
+inline constexpr std::array<bool, kJointCount> kSkeletonLimb = {false, false, false, true,  true,
+                                                                false, true,  true,  false, false,
+                                                                true,  true,  false, true,  true};
+
+// The 15-joint tree of the paper's Fig. 2 (firmware/common/skeleton.hpp), rooted at the head.
 struct Skeleton15Tree {
   static constexpr int kJoints = kJointCount;
   static constexpr std::array<std::int8_t, kJointCount> kParent = kJointParent;
+  static constexpr std::array<bool, kJointCount> kLimb = kSkeletonLimb;
+};
+
+// The same bones rooted at the hip centre (the tracker's order; docs/tracking.md, "Root"): the
+// pelvis moves most smoothly, and a nodding head no longer drags the whole body's velocity.
+// kSkeletonJoint[k] is the skeleton.hpp index of tracker joint k.
+struct HipRootedTree {
+  static constexpr int kJoints = kJointCount;
+  static constexpr std::array<std::int8_t, kJointCount> kSkeletonJoint = {
+      8, 1, 0, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14};
+  static constexpr std::array<std::int8_t, kJointCount> kParent = {-1, 0, 1, 1,  3, 4,  1, 6,
+                                                                   7,  0, 9, 10, 0, 12, 13};
+  static constexpr std::array<bool, kJointCount> kLimb = {false, false, false, false, true,
+                                                          true,  false, true,  true,  false,
+                                                          true,  true,  false, true,  true};
 };
 
 template <typename Tree>
@@ -67,6 +88,7 @@ class SkeletonModel {
   static constexpr std::array<int, kMeasSize> kMeasuredRow = make_measured_rows();
 
   static constexpr int parent(int joint) { return Tree::kParent[static_cast<std::size_t>(joint)]; }
+  static constexpr bool is_limb(int joint) { return Tree::kLimb[static_cast<std::size_t>(joint)]; }
 
   void set_dt(double dt) { dt_ = dt; }
   double dt() const { return dt_; }

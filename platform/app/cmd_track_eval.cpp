@@ -1,6 +1,7 @@
 // aca track-eval --bvh FILE | --cad60 FILE | --utkinect FILE [--json OUT] [--set "KEY = VALUE"]...
 // Accuracy of the skeleton tracker on a recording (platform/recordings/track_eval.hpp).
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -20,7 +21,9 @@ int usage() {
 }
 
 void print_mocap(const recordings::MocapEval& e) {
-  std::printf("frames %d (30 Hz)\n%-16s %10s %10s\n", e.frames, "joint", "raw mm", "filtered mm");
+  std::printf(
+      "frames %d evaluated (30 Hz; every phase of the clip, 4 noise draws)\n%-16s %10s %10s\n",
+      e.frames, "joint", "raw mm", "filtered mm");
   for (std::size_t i = 0; i < kJointCount; ++i)
     std::printf("%-16s %10.1f %10.1f\n", kJointName[i], e.joint_rmse_raw_mm[i],
                 e.joint_rmse_filtered_mm[i]);
@@ -43,6 +46,7 @@ void print_skeleton(const recordings::SkeletonEval& e) {
 
 int cmd_track_eval(int argc, char** argv) {
   std::string kind, file, json_out, overrides;
+  recordings::MocapNoise noise;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (a + 1 >= argc) return usage();
@@ -51,6 +55,10 @@ int cmd_track_eval(int argc, char** argv) {
       file = argv[++a];
     } else if (arg == "--set") {
       overrides += std::string(argv[++a]) + "\n";  // [tracking] keys, TOML syntax
+    } else if (arg == "--lateral-px") {
+      noise.lateral_px = std::atof(argv[++a]);
+    } else if (arg == "--depth") {
+      noise.mid_depth_m = std::atof(argv[++a]);
     } else if (arg == "--json") {
       json_out = argv[++a];
     } else {
@@ -81,7 +89,7 @@ int cmd_track_eval(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", r.error.c_str());
       return 2;
     }
-    const recordings::MocapEval e = recordings::evaluate_mocap(r.motion, config);
+    const recordings::MocapEval e = recordings::evaluate_mocap(r.motion, config, noise);
     print_mocap(e);
     json = recordings::to_json(e);
   } else {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "firmware/common/rt_state.hpp"
 #include "firmware/tracking/human_tracker.hpp"
@@ -56,56 +57,89 @@ struct BoneStats {
 
 }  // namespace
 
-MocapEval evaluate_mocap(const BvhMotion& motion, const TrackingConfig& config,
-                         const MocapNoise& noise, double warmup_s) {
-  MocapEval e;
-  const auto truth = place_in_kinect_view(motion, noise.mid_depth_m);
-  const int stride = std::max(1, static_cast<int>(std::lround((1.0 / 30.0) / motion.frame_time_s)));
-  const int ahead = static_cast<int>(std::lround(0.1 / motion.frame_time_s));
-  g_tracker.configure(config, Eigen::Isometry3d::Identity());
-  std::mt19937 rng(noise.seed);
-  std::normal_distribution<double> n01;
+namespace {
+
+// Lateral (x, y) noise: lateral_px pixels of the 320x240 map the skeleton is inferred on
+// (57 deg horizontal field of view), so it grows linearly with depth.
+double kinect_lateral_sd(double z, double px) {
+  return px * z * 2.0 * std::tan(28.5 * M_PI / 180.0) / 320.0;
+}
+
+struct MocapAccum {
   Rms raw, filtered, predicted, hold;
   std::array<Rms, kJointCount> jraw, jfilt;
-  for (std::size_t f = 1; f < truth.size(); f += static_cast<std::size_t>(stride)) {
+  int frames = 0;
+};
+
+using Truth = std::vector<std::array<Eigen::Vector3d, kJointCount>>;
+
+// One 30 Hz pass over the clip, starting at 120 Hz frame `phase`, with its own noise draw.
+void mocap_pass(const Truth& truth, double frame_time_s, std::size_t phase, unsigned seed,
+                const TrackingConfig& config, const MocapNoise& noise, double warmup_s,
+                MocapAccum& a) {
+  const auto stride =
+      static_cast<std::size_t>(std::max(1L, std::lround((1.0 / 30.0) / frame_time_s)));
+  const auto ahead = static_cast<std::size_t>(std::lround(0.1 / frame_time_s));
+  g_tracker.configure(config, Eigen::Isometry3d::Identity());
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01;
+  for (std::size_t f = 1 + phase; f < truth.size(); f += stride) {
     SkeletonMeasurement m;
-    m.time_ns = from_seconds(static_cast<double>(f - 1) * motion.frame_time_s);
+    m.time_ns = from_seconds(static_cast<double>(f - 1 - phase) * frame_time_s);
     m.person_detected = true;
     for (std::size_t i = 0; i < kJointCount; ++i) {
       const Eigen::Vector3d& p = truth[f][i];
+      const double lat = kinect_lateral_sd(p.z(), noise.lateral_px);
       m.joint_kinect_m[i] =
-          p + Eigen::Vector3d(noise.lateral_sd_m * n01(rng), noise.lateral_sd_m * n01(rng),
-                              kinect_depth_sd(p.z()) * n01(rng));
+          p + Eigen::Vector3d(lat * n01(rng), lat * n01(rng), kinect_depth_sd(p.z()) * n01(rng));
       m.visible[i] = true;
       m.confidence[i] = 1.0f;
     }
     g_tracker.update(m);
-    ++e.frames;
     if (to_seconds(m.time_ns) < warmup_s) continue;
+    ++a.frames;
     const HumanEstimate now = g_tracker.predict_to(m.time_ns);
     for (std::size_t i = 0; i < kJointCount; ++i) {
       const double r2 = (m.joint_kinect_m[i] - truth[f][i]).squaredNorm();
       const double f2 = (now.joint_base_m[i] - truth[f][i]).squaredNorm();
-      raw.add(r2);
-      filtered.add(f2);
-      jraw[i].add(r2);
-      jfilt[i].add(f2);
+      a.raw.add(r2);
+      a.filtered.add(f2);
+      a.jraw[i].add(r2);
+      a.jfilt[i].add(f2);
     }
-    const std::size_t later = f + static_cast<std::size_t>(ahead);
+    const std::size_t later = f + ahead;
     if (later >= truth.size()) continue;
     const HumanEstimate& pred = g_tracker.predict_to(m.time_ns + 100 * kNsPerMs);
     for (std::size_t i = 0; i < kJointCount; ++i) {
-      predicted.add((pred.joint_base_m[i] - truth[later][i]).squaredNorm());
-      hold.add((m.joint_kinect_m[i] - truth[later][i]).squaredNorm());
+      a.predicted.add((pred.joint_base_m[i] - truth[later][i]).squaredNorm());
+      a.hold.add((m.joint_kinect_m[i] - truth[later][i]).squaredNorm());
     }
   }
-  e.rmse_raw_mm = raw.mm();
-  e.rmse_filtered_mm = filtered.mm();
-  e.predict_100ms_mm = predicted.mm();
-  e.hold_100ms_mm = hold.mm();
+}
+
+}  // namespace
+
+MocapEval evaluate_mocap(const BvhMotion& motion, const TrackingConfig& config,
+                         const MocapNoise& noise, double warmup_s) {
+  const Truth truth = place_in_kinect_view(motion, noise.mid_depth_m);
+  const auto stride = std::max(1L, std::lround((1.0 / 30.0) / motion.frame_time_s));
+  MocapAccum a;
+  // Every 30 Hz phase of the 120 Hz clip, each with `seeds` noise draws: a 3 s clip gives
+  // 4 x 90 frames per seed instead of 90.
+  for (long phase = 0; phase < stride; ++phase)
+    for (int s = 0; s < noise.seeds; ++s)
+      mocap_pass(truth, motion.frame_time_s, static_cast<std::size_t>(phase),
+                 noise.seed + static_cast<unsigned>(s * stride + phase), config, noise, warmup_s,
+                 a);
+  MocapEval e;
+  e.frames = a.frames;
+  e.rmse_raw_mm = a.raw.mm();
+  e.rmse_filtered_mm = a.filtered.mm();
+  e.predict_100ms_mm = a.predicted.mm();
+  e.hold_100ms_mm = a.hold.mm();
   for (std::size_t i = 0; i < kJointCount; ++i) {
-    e.joint_rmse_raw_mm[i] = jraw[i].mm();
-    e.joint_rmse_filtered_mm[i] = jfilt[i].mm();
+    e.joint_rmse_raw_mm[i] = a.jraw[i].mm();
+    e.joint_rmse_filtered_mm[i] = a.jfilt[i].mm();
   }
   return e;
 }
@@ -117,8 +151,6 @@ SkeletonEval evaluate_skeleton(const SkeletonSequence& seq, const TrackingConfig
   std::array<Rms, 3> hold, filt;
   BoneStats bones_raw, bones_filt;
   const auto& frames = seq.frames;
-  std::array<bool, kJointCount> all{};
-  all.fill(true);
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const SkeletonMeasurement& m = frames[f];
     g_tracker.update(m);
@@ -126,8 +158,10 @@ SkeletonEval evaluate_skeleton(const SkeletonSequence& seq, const TrackingConfig
     if (to_seconds(m.time_ns - frames.front().time_ns) < warmup_s) continue;
     const HumanEstimate& now = g_tracker.predict_to(m.time_ns);
     if (!now.tracked) continue;
-    bones_raw.add(m.joint_kinect_m, m.visible);
-    bones_filt.add(now.joint_base_m, all);
+    // Like with like: the same bones of the same frames, those whose two ends the filter used.
+    const auto used = HumanTracker::observation(m, config.min_confidence).usable;
+    bones_raw.add(m.joint_kinect_m, used);
+    bones_filt.add(now.joint_base_m, used);
     for (std::size_t h = 0; h < kHorizons.size(); ++h) {
       // The k-th next frame of the recording (UTKinect skips frames: its time stamp, not k/30 s,
       // is what the prediction is made for).

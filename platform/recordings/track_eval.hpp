@@ -3,12 +3,13 @@
 //
 // Mocap (BVH): the truth is known. Sampled at 30 Hz, Kinect depth noise added (design brief
 // section 8: sigma_z = 1.2 mm + 1.9 mm (z - 0.4 m)^2 / m^2 along the optical axis, plus
-// lateral_sd_m in x and y), then: RMSE of raw and filtered joints against the truth, and of the
-// 100 ms-ahead prediction (and of holding the last measurement, for scale).
-// Real skeletons (CAD-60, UTKinect): no truth. Prediction k = 1, 3, 10 frames ahead against the
-// measurement that arrives then, versus holding the last measurement; bone-length standard
-// deviation of raw and filtered skeletons (a rigid body has constant bones).
-// The first warmup_s of every run is left out of the statistics.
+// lateral_px pixels in x and y), every 30 Hz phase of the 120 Hz clip, several noise draws, then:
+// RMSE of raw and filtered joints against the truth, and of the 100 ms-ahead prediction (and of
+// holding the last measurement, for scale). Real skeletons (CAD-60, UTKinect): no truth. Prediction
+// k = 1, 3, 10 frames ahead against the measurement that arrives then, versus holding the last
+// measurement; bone-length standard deviation of raw and filtered skeletons (a rigid body has
+// constant bones). The first warmup_s of every run is left out of the statistics (0.3 s for mocap:
+// 35_23 lasts only 1.36 s; the filter has converged after ~5 frames).
 #include <array>
 #include <string>
 
@@ -25,13 +26,16 @@ struct MocapEval {
 };
 
 struct MocapNoise {
-  double lateral_sd_m = 0.003;  // about half a depth pixel at 2 m (320x240, 57 deg)
+  // Lateral sd in pixels of the 320x240 map the skeleton is inferred on (57 deg): 1 px is
+  // 6.8 mm at 2 m, the body-part classifier's resolution.
+  double lateral_px = 1.0;
   unsigned seed = 1;
+  int seeds = 4;  // noise draws per 30 Hz phase of the clip
   double mid_depth_m = 2.0;
 };
 
 MocapEval evaluate_mocap(const BvhMotion& motion, const TrackingConfig& config,
-                         const MocapNoise& noise = {}, double warmup_s = 1.0);
+                         const MocapNoise& noise = {}, double warmup_s = 0.3);
 
 inline constexpr std::array<int, 3> kHorizons = {1, 3, 10};
 

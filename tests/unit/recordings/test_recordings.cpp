@@ -1,6 +1,9 @@
 // Loaders of the shared recordings and the tracker evaluation on real files.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "platform/recordings/track_eval.hpp"
 #include "tests/support/paths.hpp"
 
@@ -53,24 +56,74 @@ TEST(Recordings, BvhWalkPlacedInView) {
   EXPECT_LT(placed[1][8].x() + 2.0, placed.back()[8].x());  // walks across the view
 }
 
-TEST(TrackEval, MocapFilterBeatsRawAndHold) {
-  const BvhResult r = load_bvh(data("mocap/cmu/35_01.bvh"));
-  ASSERT_TRUE(r.error.empty()) << r.error;
-  const MocapEval e = evaluate_mocap(r.motion, TrackingConfig{});
-  EXPECT_GT(e.frames, 80);
-  EXPECT_LT(e.rmse_filtered_mm, e.rmse_raw_mm);
-  EXPECT_LT(e.predict_100ms_mm, 0.5 * e.hold_100ms_mm);
+const std::vector<std::string> kMocap = {"mocap/cmu/35_01.bvh", "mocap/cmu/35_23.bvh"};
+const std::vector<std::string> kCad60 = {"0510165514", "0512172825", "0512174930", "0512175502"};
+
+MocapEval mocap(const std::string& rel) {
+  const BvhResult r = load_bvh(data(rel));
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  return evaluate_mocap(r.motion, TrackingConfig{});
 }
 
-// The issue's targets, not met yet (docs/tracking.md, "Accuracy"): kept visible, disabled.
+SkeletonEval cad60(const std::string& name) {
+  const LoadResult r = load_cad60(data("skeleton/cad60/" + name + ".txt"));
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  return evaluate_skeleton(r.sequence, TrackingConfig{});
+}
+
+SkeletonEval utkinect() {
+  const LoadResult r = load_utkinect(data("skeleton/utkinect/joints_s01_e01.txt"));
+  EXPECT_TRUE(r.error.empty()) << r.error;
+  return evaluate_skeleton(r.sequence, TrackingConfig{});
+}
+
+// The issue's targets that hold (docs/tracking.md, "Accuracy"); they fail if the tracker regresses.
+TEST(TrackEval, MocapFilterBeatsRawAndHold) {
+  for (const std::string& clip : kMocap) {
+    const MocapEval e = mocap(clip);
+    EXPECT_GT(e.frames, 400) << clip;  // every 30 Hz phase, several noise draws
+    EXPECT_LT(e.rmse_filtered_mm, 0.85 * e.rmse_raw_mm) << clip;
+    EXPECT_LT(e.predict_100ms_mm, 0.5 * e.hold_100ms_mm) << clip;
+  }
+}
+
+TEST(TrackEval, FilteredBonesSteadierThanRaw) {
+  for (const std::string& name : kCad60) {
+    const SkeletonEval e = cad60(name);
+    EXPECT_LT(e.bone_sd_filtered_mm, e.bone_sd_raw_mm) << name;
+  }
+  const SkeletonEval u = utkinect();
+  EXPECT_LT(u.bone_sd_filtered_mm, u.bone_sd_raw_mm);
+}
+
+TEST(TrackEval, PredictionBeatsHoldWhenThePersonMoves) {
+  // Every horizon: CAD-60 0510165514 and UTKinect s01_e01; CAD-60 0512174930: 3 and 10 frames.
+  const SkeletonEval c = cad60("0510165514");
+  const SkeletonEval u = utkinect();
+  for (std::size_t h = 0; h < kHorizons.size(); ++h) {
+    EXPECT_LT(c.filter_err_mm[h], c.hold_err_mm[h]) << kHorizons[h];
+    EXPECT_LT(u.filter_err_mm[h], u.hold_err_mm[h]) << kHorizons[h];
+  }
+  const SkeletonEval d = cad60("0512174930");
+  for (std::size_t h = 1; h < kHorizons.size(); ++h)
+    EXPECT_LT(d.filter_err_mm[h], d.hold_err_mm[h]) << kHorizons[h];
+}
+
+// The issue's full targets, NOT met yet (docs/tracking.md, "Accuracy"): filtered RMSE <= 60 % of
+// raw on both clips (74 %, 79 %), prediction better than hold at every horizon on every file
+// (not on CAD-60 0512172825 and 0512175502 at 1-3 frames, nor 0512174930 at 1 frame).
 TEST(TrackEval, DISABLED_IssueTargets) {
-  const BvhResult r = load_bvh(data("mocap/cmu/35_01.bvh"));
-  const MocapEval e = evaluate_mocap(r.motion, TrackingConfig{});
-  EXPECT_LE(e.rmse_filtered_mm, 0.6 * e.rmse_raw_mm);
-  const LoadResult c = load_cad60(data("skeleton/cad60/0512175502.txt"));
-  const SkeletonEval s = evaluate_skeleton(c.sequence, TrackingConfig{});
-  for (std::size_t h = 0; h < kHorizons.size(); ++h)
-    EXPECT_LT(s.filter_err_mm[h], s.hold_err_mm[h]);
+  for (const std::string& clip : kMocap) {
+    const MocapEval e = mocap(clip);
+    EXPECT_LE(e.rmse_filtered_mm, 0.6 * e.rmse_raw_mm) << clip;
+  }
+  std::vector<SkeletonEval> all;
+  for (const std::string& name : kCad60) all.push_back(cad60(name));
+  all.push_back(utkinect());
+  for (const SkeletonEval& e : all) {
+    for (std::size_t h = 0; h < kHorizons.size(); ++h)
+      EXPECT_LT(e.filter_err_mm[h], e.hold_err_mm[h]) << kHorizons[h];
+  }
 }
 
 }  // namespace

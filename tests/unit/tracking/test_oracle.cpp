@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "firmware/common/rt_state.hpp"
@@ -19,20 +20,27 @@ using Model = SkeletonModel<Skeleton15Tree>;
 using Filter = Ukf<Model>;
 constexpr int N = Model::kStateSize;
 
-ACA_RT_STATE Filter g_filter;
-ACA_RT_STATE Filter::Cov g_cov;
-
-std::vector<int> parents() {
-  return {kJointParent.begin(), kJointParent.end()};
+// Skeleton joint of tree joint i (the head-rooted tree is the skeleton.hpp order itself).
+template <typename Tree>
+std::size_t skeleton_joint(int i) {
+  if constexpr (std::is_same_v<Tree, HipRootedTree>)
+    return static_cast<std::size_t>(HipRootedTree::kSkeletonJoint[static_cast<std::size_t>(i)]);
+  return static_cast<std::size_t>(i);
 }
 
-// A plausible state: walker positions, head velocity, bone rates of a few rad/s.
-Filter::State random_state(std::mt19937& rng) {
+template <typename Tree>
+std::vector<int> parents() {
+  return {Tree::kParent.begin(), Tree::kParent.end()};
+}
+
+// A plausible state: walker positions, root velocity, bone rates of a few rad/s.
+template <typename Tree>
+typename Ukf<SkeletonModel<Tree>>::State random_state(std::mt19937& rng) {
   std::normal_distribution<double> n01;
   const auto pose = test::walker_pose(0.3);
-  Filter::State x;
+  typename Ukf<SkeletonModel<Tree>>::State x;
   for (int i = 0; i < kJointCount; ++i) {
-    x.segment<3>(6 * i) = pose[static_cast<std::size_t>(i)];
+    x.template segment<3>(6 * i) = pose[skeleton_joint<Tree>(i)];
     for (int c = 0; c < 3; ++c) x(6 * i + 3 + c) = (i == 0 ? 0.5 : 2.0) * n01(rng);
   }
   return x;
@@ -56,14 +64,19 @@ TEST(EulerRotation, Eq17To19EqualsZyxComposition) {
   EXPECT_NEAR(quaternion_from_half_angles(half_angles(theta)).norm(), 1.0, 1e-15);  // eq. 18
 }
 
-TEST(Oracle, PredictAndUpdateMatchTextbookTo1e9) {
-  std::mt19937 rng(7);
+// The firmware filter on `Tree` against the textbook UKF with the same parent list.
+template <typename Tree>
+void expect_matches_textbook(unsigned seed) {
+  using TFilter = Ukf<SkeletonModel<Tree>>;
+  static TFilter g_filter;  // static: ~0.3 MB
+  static typename TFilter::Cov g_cov;
+  std::mt19937 rng(seed);
   const UkfParams params;
   reference::TextbookUkf oracle(N, params.alpha, params.beta, params.kappa);
   g_filter.set_params(params, 1e-9);
   const double dt = 1.0 / 30;
   g_filter.model().set_dt(dt);
-  const Filter::State x = random_state(rng);
+  const typename TFilter::State x = random_state<Tree>(rng);
   const Eigen::MatrixXd p = random_spd(rng, N, 1e-3);
   g_cov = p;
   g_filter.reset(x, g_cov);
@@ -73,7 +86,7 @@ TEST(Oracle, PredictAndUpdateMatchTextbookTo1e9) {
   const Eigen::MatrixXd q = random_spd(rng, N, 1e-5);
   g_cov = q;
   g_filter.predict(g_cov);
-  const std::vector<int> tree = parents();
+  const std::vector<int> tree = parents<Tree>();
   oracle.predict([&](const Eigen::VectorXd& s) { return reference::skeleton_process(s, dt, tree); },
                  q);
   EXPECT_LT((g_filter.x() - oracle.x).cwiseAbs().maxCoeff(), 1e-9);
@@ -81,9 +94,9 @@ TEST(Oracle, PredictAndUpdateMatchTextbookTo1e9) {
   EXPECT_GT(oracle.p.cwiseAbs().maxCoeff(), 1e-4);  // the comparison is not between zeros
 
   // Masked update: joints 4, 7 and 11 unseen.
-  Filter::Meas z;
-  Filter::MeasCov r = Filter::MeasCov::Zero();
-  Filter::MeasMask mask;
+  typename TFilter::Meas z;
+  typename TFilter::MeasCov r = TFilter::MeasCov::Zero();
+  typename TFilter::MeasMask mask;
   std::vector<int> seen;
   std::normal_distribution<double> n01;
   for (int i = 0; i < kJointCount; ++i) {
@@ -98,12 +111,12 @@ TEST(Oracle, PredictAndUpdateMatchTextbookTo1e9) {
   Eigen::VectorXd z_seen(3 * static_cast<int>(seen.size()));
   Eigen::MatrixXd r_seen = Eigen::MatrixXd::Zero(z_seen.size(), z_seen.size());
   for (std::size_t k = 0; k < seen.size(); ++k) {
-    z_seen.segment<3>(3 * static_cast<int>(k)) = z.segment<3>(3 * seen[k]);
+    z_seen.segment<3>(3 * static_cast<int>(k)) = z.template segment<3>(3 * seen[k]);
     r_seen.block<3, 3>(3 * static_cast<int>(k), 3 * static_cast<int>(k)) =
-        r.block<3, 3>(3 * seen[k], 3 * seen[k]);
+        r.template block<3, 3>(3 * seen[k], 3 * seen[k]);
   }
   // The sigma-point form of the firmware filter on a copy, the exact linear form on the original.
-  static Filter sigma_copy;
+  static TFilter sigma_copy;
   sigma_copy = g_filter;
   sigma_copy.update_sigma(z, r, mask);
   g_filter.update_linear(z, r, mask);
@@ -115,10 +128,19 @@ TEST(Oracle, PredictAndUpdateMatchTextbookTo1e9) {
   EXPECT_LT((sigma_copy.p() - oracle.p).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+TEST(Oracle, PredictAndUpdateMatchTextbookTo1e9) {
+  expect_matches_textbook<Skeleton15Tree>(7);
+}
+
+// The tracker's own tree (rooted at the hip centre, HumanTracker): same equality.
+TEST(Oracle, HipRootedTreeMatchesTextbookTo1e9) {
+  expect_matches_textbook<HipRootedTree>(11);
+}
+
 TEST(Oracle, AffineRowsReallyAreAffine) {
   // The time update neglects the even part of the rows the model declares affine (root, rates).
   std::mt19937 rng(3);
-  const Filter::State x = random_state(rng);
+  const Filter::State x = random_state<Skeleton15Tree>(rng);
   Filter::State d = Filter::State::Random();
   Filter::State y0, yp, ym;
   Model::propagate(x, 0.05, y0);

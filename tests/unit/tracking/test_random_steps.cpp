@@ -14,6 +14,7 @@ namespace {
 struct Chain3Tree {
   static constexpr int kJoints = 3;
   static constexpr std::array<std::int8_t, 3> kParent = {-1, 0, 1};
+  static constexpr std::array<bool, 3> kLimb = {false, false, true};
 };
 using Tracker = JointTracker<Chain3Tree>;
 ACA_RT_STATE Tracker g_tracker;

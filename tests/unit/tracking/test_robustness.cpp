@@ -133,7 +133,11 @@ TEST_F(Robustness, PredictionWithinHalfSecondIsBounded) {
     const TimeNs t = t0 + from_seconds(ahead);
     const HumanEstimate& e = g_tracker.predict_to(t);
     EXPECT_TRUE(e.tracked);
-    EXPECT_LT(test::joint_error(e, pose_, 0, t), 0.05 + 0.2 * ahead) << ahead;  // the head
+    // The head; predictions damp the rates (predict_decay_s = T): behind a steady walker by
+    // v (tau - T (1 - exp(-tau / T))) by design (docs/tracking.md).
+    const double decay = TrackingConfig{}.predict_decay_s;
+    const double lag = decay > 0 ? 0.8 * (ahead - decay * -std::expm1(-ahead / decay)) : 0.0;
+    EXPECT_LT(test::joint_error(e, pose_, 0, t), 0.05 + 0.2 * ahead + lag) << ahead;
     for (const auto& c : e.joint_cov_base_m2) EXPECT_GT(c.trace(), 0.0);
     for (const BodyCylinder& cyl : e.cylinders) {
       EXPECT_GT(cyl.radius_m, 0.03);
