@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -135,7 +136,11 @@ TEST(SimRunner, WritesTelemetryCsvWithOneRowPerCycle) {
   std::getline(in, header);
   EXPECT_EQ(header.rfind("cycle,t_s,state", 0), 0u);
   int rows = 0;
-  while (std::getline(in, line)) ++rows;
+  const auto columns = [](const std::string& l) { return std::count(l.begin(), l.end(), ','); };
+  while (std::getline(in, line)) {
+    ++rows;
+    ASSERT_EQ(columns(line), columns(header)) << "row " << rows << ": " << line;
+  }
   EXPECT_EQ(rows, 250);
 }
 
