@@ -54,6 +54,8 @@ class SkeletonModel {
   static constexpr int kStateSize = 6 * kJoints;
   static constexpr int kMeasSize = 3 * kJoints;
   static constexpr int kNonlinearRows = 3 * (kJoints - 1);
+  // Joint i's rows of f depend only on joint i and its ancestors, all listed before it.
+  static constexpr int kDependencyBlock = 6;
   using State = Eigen::Matrix<double, kStateSize, 1>;
   using Meas = Eigen::Matrix<double, kMeasSize, 1>;
 
@@ -117,7 +119,7 @@ class SkeletonModel {
   // f(x + delta) and f(x - delta) where delta is zero above first_row. Joints whose rows all lie
   // above first_row (and so all their ancestors) are unchanged: copied from y0. The rotations of
   // the pair share sin/cos of dt*delta/2 through the angle-sum formulas, so a pair costs three
-  // sincos per changed joint instead of twelve.
+  // (mostly small-angle) sincos per changed joint instead of twelve.
   void propagate_pair(const State& x, const State& delta, int first_row, const State& y0,
                       State& y_plus, State& y_minus) const {
     const int first_joint = first_row / 6;
@@ -142,7 +144,8 @@ class SkeletonModel {
       HalfAngles hp, hm;
       for (int k = 0; k < 3; ++k) {
         const double b = 0.5 * dt_ * delta(rate_row(i) + k);
-        const double sb = std::sin(b), cb = std::cos(b);
+        double sb, cb;
+        small_angle_sincos(b, sb, cb);
         hp.s[k] = a.s[k] * cb + a.c[k] * sb;
         hp.c[k] = a.c[k] * cb - a.s[k] * sb;
         hm.s[k] = a.s[k] * cb - a.c[k] * sb;

@@ -3,6 +3,9 @@
 //
 // Model requirements (see skeleton_model.hpp for the real one):
 //   static constexpr int kStateSize, kMeasSize, kNonlinearRows;
+//   static constexpr int kDependencyBlock;  // B: rows of f in block k = row / B depend only on
+//       state rows in blocks <= k (a tree model whose parents precede their children; checked by
+//       the oracle test). B = kStateSize declares no structure.
 //   static constexpr std::array<int, kNonlinearRows> kNonlinearRow;  // rows of f that are not
 //       affine; every other row of f must be affine in the state (checked by the oracle test)
 //   void propagate_mean(const State& x, State& y0);                  // y0 = f(x); may cache
@@ -20,15 +23,20 @@
 // and the pair (j+, j-) split into odd A_j = D_j+ - D_j- and even S_j = D_j+ + D_j- parts:
 //   sum D D^T = (A A^T + S S^T) / 2,  S_j = 0 on affine rows.
 // So only the non-linear rows need the even part, and P is PSD by construction when beta >=
-// alpha^2. Every product is done in column panels of kPanel so that Eigen's fixed-size blocking
-// buffers stay small on the stack (docs/tracking.md has the measured stack use).
+// alpha^2. Since sigma point j perturbs the state only at rows >= j (a column of the lower
+// Cholesky factor), A and S are zero above the block of column j: both are block-lower-
+// triangular, and their products skip the known zeros (a third of the full product's work).
+// Every product is done in column panels of kPanel so that Eigen's fixed-size blocking buffers
+// stay small on the stack (docs/tracking.md has the measured stack use).
 //
 // No heap: every matrix is a member; the filter object must be static (ACA_RT_STATE).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "firmware/tracking/tracking_config.hpp"
 
@@ -63,6 +71,11 @@ class Ukf {
   static constexpr int M = Model::kMeasSize;
   static constexpr int NL = Model::kNonlinearRows;
   static constexpr int kPanel = 16;  // columns per product panel: bounds Eigen's stack buffers
+  static constexpr int kBlock = Model::kDependencyBlock;
+#ifndef ACA_UKF_SPANEL
+#define ACA_UKF_SPANEL 12
+#endif
+  static constexpr int kStructuredPanel = ACA_UKF_SPANEL;
   using State = Eigen::Matrix<double, N, 1>;
   using Cov = Eigen::Matrix<double, N, N>;
   using Meas = Eigen::Matrix<double, M, 1>;
@@ -78,21 +91,41 @@ class Ukf {
     dd_coef_ = p.beta - p.alpha * p.alpha;
     jitter_ = spd_jitter;
   }
-  double wm0() const { return wm0_; }
-  double wc0() const { return wc0_; }
-  double wi() const { return w_; }
-  double scale() const { return scale_; }
+  double wm0() const {
+    return wm0_;
+  }
+  double wc0() const {
+    return wc0_;
+  }
+  double wi() const {
+    return w_;
+  }
+  double scale() const {
+    return scale_;
+  }
 
   void reset(const State& x, const Cov& p) {
     x_ = x;
     p_ = p;
   }
-  State& x() { return x_; }
-  Cov& p() { return p_; }
-  const State& x() const { return x_; }
-  const Cov& p() const { return p_; }
-  Model& model() { return model_; }
-  const UkfCounters& counters() const { return counters_; }
+  State& x() {
+    return x_;
+  }
+  Cov& p() {
+    return p_;
+  }
+  const State& x() const {
+    return x_;
+  }
+  const Cov& p() const {
+    return p_;
+  }
+  Model& model() {
+    return model_;
+  }
+  const UkfCounters& counters() const {
+    return counters_;
+  }
 
   // Time update (eq. 9-11). The model must already know dt; q is the process noise Q_k.
   void predict(const Cov& q) {
@@ -113,9 +146,9 @@ class Ukf {
     for (int r = 0; r < NL; ++r) x_(Model::kNonlinearRow[static_cast<std::size_t>(r)]) += d_nl_(r);
     // P = W/2 (A A^T + S S^T) + (beta - alpha^2) d d^T + Q, lower triangle then mirrored.
     p_ = q;
-    rank_update_lower(p_, a_, 0.5 * w_);
+    structured_rank_update_lower<state_row_end>(p_, a_, 0.5 * w_);
     snl_cov_.setZero();
-    rank_update_lower(snl_cov_, s_, 0.5 * w_);
+    structured_rank_update_lower<nonlinear_row_end>(snl_cov_, s_, 0.5 * w_);
     snl_cov_.template triangularView<Eigen::Lower>() += dd_coef_ * d_nl_ * d_nl_.transpose();
     for (int c = 0; c < NL; ++c) {
       for (int r = c; r < NL; ++r) {
@@ -207,6 +240,40 @@ class Ukf {
   const Cov& finish_factor() {
     l_.template triangularView<Eigen::StrictlyUpper>().setZero();
     return l_;
+  }
+
+  // End (exclusive) of the columns of A (resp. S) that can be non-zero in row r: sigma column j
+  // leaves every block before j's block unchanged.
+  static constexpr int block_end(int state_row) {
+    return std::min(N, (state_row / kBlock + 1) * kBlock);
+  }
+  static constexpr int state_row_end(int r) {
+    return block_end(r);
+  }
+  static constexpr int nonlinear_row_end(int r) {
+    return block_end(Model::kNonlinearRow[static_cast<std::size_t>(r)]);
+  }
+
+  // Lower triangle of out += coef * m m^T where row r of m is zero from column RowEnd(r) on
+  // (non-decreasing in r). Panel [c0, c1) of output columns needs rows >= c0 of m and only its
+  // first RowEnd(c1 - 1) columns; the diagonal block's upper part is written too (mirrored later).
+  template <auto RowEnd, int R, int C>
+  static void structured_rank_update_lower(Eigen::Matrix<double, R, R>& out,
+                                           const Eigen::Matrix<double, R, C>& m, double coef) {
+    [&]<int... P>(std::integer_sequence<int, P...>) {
+      (structured_panel<P * kStructuredPanel, std::min(R, (P + 1) * kStructuredPanel),
+                        RowEnd(std::min(R, (P + 1) * kStructuredPanel) - 1)>(out, m, coef),
+       ...);
+    }
+    (std::make_integer_sequence<int, (R + kStructuredPanel - 1) / kStructuredPanel>{});
+  }
+  template <int C0, int C1, int K, int R, int C>
+  static void structured_panel(Eigen::Matrix<double, R, R>& out,
+                               const Eigen::Matrix<double, R, C>& m, double coef) {
+    constexpr int kRows = R - C0;
+    constexpr int kCols = C1 - C0;
+    out.template block<kRows, kCols>(C0, C0).noalias() +=
+        coef * (m.template block<kRows, K>(C0, 0) * m.template block<kCols, K>(C0, 0).transpose());
   }
 
   // Lower triangle of out += coef * m m^T, in panels of kPanel columns.

@@ -64,6 +64,16 @@ TEST(EulerRotation, Eq17To19EqualsZyxComposition) {
   EXPECT_NEAR(quaternion_from_half_angles(half_angles(theta)).norm(), 1.0, 1e-15);  // eq. 18
 }
 
+TEST(EulerRotation, SmallAngleSinCosEqualsTheLibraryToRounding) {
+  for (int k = -3000; k <= 3000; ++k) {
+    const double b = k * 1e-4;  // -0.3 .. 0.3 rad: both sides of kSmallAngle
+    double s = 0.0, c = 0.0;
+    small_angle_sincos(b, s, c);
+    ASSERT_NEAR(s, std::sin(b), 1e-16) << b;
+    ASSERT_NEAR(c, std::cos(b), 2.3e-16) << b;
+  }
+}
+
 // The firmware filter on `Tree` against the textbook UKF with the same parent list.
 template <typename Tree>
 void expect_matches_textbook(unsigned seed) {
@@ -135,6 +145,25 @@ TEST(Oracle, PredictAndUpdateMatchTextbookTo1e9) {
 // The tracker's own tree (rooted at the hip centre, HumanTracker): same equality.
 TEST(Oracle, HipRootedTreeMatchesTextbookTo1e9) {
   expect_matches_textbook<HipRootedTree>(11);
+}
+
+TEST(Oracle, ProcessRowsDependOnlyOnTheirBlockAndEarlierOnes) {
+  // The time update skips the products' zeros on this promise (Model::kDependencyBlock).
+  std::mt19937 rng(5);
+  const Filter::State x = random_state<Skeleton15Tree>(rng);
+  constexpr int kB = Model::kDependencyBlock;
+  Filter::State y0, y;
+  Model::propagate(x, 0.05, y0);
+  for (int row = 0; row < N; ++row) {
+    Filter::State xp = x;
+    xp(row) += 0.3;
+    Model::propagate(xp, 0.05, y);
+    const int unchanged = (row / kB) * kB;
+    if (unchanged > 0) {
+      EXPECT_EQ((y - y0).head(unchanged).cwiseAbs().maxCoeff(), 0.0) << row;
+    }
+    EXPECT_GT((y - y0).segment<kB>(unchanged).cwiseAbs().maxCoeff(), 0.0) << row;
+  }
 }
 
 TEST(Oracle, AffineRowsReallyAreAffine) {
