@@ -51,6 +51,23 @@ struct Config {
   DriveConfig drives;
   TrackingConfig tracking;
   Strategy strategy = Strategy::kExpert;  // [planning] strategy: expert (the paper) | flacco
+  // The avoidance module's tuning (docs/avoidance.md): [safety.rules], [safety.separation],
+  // [safety.speed_filter] and [planning.apf], [planning.flacco]. The paper's three numbers stay
+  // in `safety`.
+  RuleTableConfig rules;
+  SeparationConfig separation;
+  SpeedFilterConfig speed_filter;
+  PlanningConfig planning;
 };
+
+// The safety module's configuration assembled from the controller's.
+inline SafetyConfig safety_config(const Config& config) {
+  SafetyConfig s;
+  s.params = config.safety;
+  s.rules = config.rules;
+  s.separation = config.separation;
+  s.speed_filter = config.speed_filter;
+  return s;
+}
 
 }  // namespace aca

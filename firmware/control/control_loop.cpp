@@ -38,9 +38,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_.q_meas_rad = start_q_;
   storage_->tracker.configure(config.tracking, base_from_kinect(config.camera.mount));
   drives_.emplace(config.drives, *io_.can);
-  SafetyConfig safety;
-  safety.params = config.safety;  // the paper's parameters come from [safety]
-  storage_->avoidance.configure(safety, PlanningConfig{}, config.strategy);
+  storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
   last_input_time_ = io_.clock->now();
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
@@ -220,7 +218,7 @@ void ControlLoop::decide_rule_table() {
   if (s.present) {
     state_.human.nearest_base_m = s.pair.p_human_base_m;
     state_.human.min_separation_m = s.separation_m;
-    state_.human.approach_speed_mps = s.approach_speed_mps;
+    state_.human.approach_speed_mps = s.decision_approach_speed_mps;
     state_.human.robot_avoid_speed_mps = -s.robot_speed_towards_mps;
     if (s.separation_m < stats_.min_separation_m) stats_.min_separation_m = s.separation_m;
   }

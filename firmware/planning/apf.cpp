@@ -137,14 +137,15 @@ Obstacles active_obstacles(const PlanInput& in, const ApfConfig& cfg, bool spher
   if (h == nullptr || !h->tracked) return Obstacles{};
   if (sphere && in.situation.pair.valid) {
     return sphere_obstacle(human_bounding_sphere(*h, in.situation.pair.bone,
-                                                 cfg.sphere_min_speed_mps, cfg.sphere_horizon_s));
+                                                 cfg.sphere_min_speed_mps, cfg.sphere_horizon_s,
+                                                 in.scene.decision_velocity_base_mps));
   }
   return body_obstacles(*h);
 }
 
 // APF towards the target around `obs`, with local-minimum escape; sets step flags.
 JointVector bypass(const PlanInput& in, PlannerState& st, const LinkFrames& frames,
-                   const Obstacles& obs, double v_cap, PlanStep& step) {
+                   const Obstacles& obs, double v_cap, double k_p, PlanStep& step) {
   const ApfConfig& cfg = st.planning().apf;
   const Eigen::Isometry3d& flange = frames[kFlangeLink];
   const Eigen::Vector3d goal = in.target.p_base_m - flange.translation();
@@ -168,7 +169,7 @@ JointVector bypass(const PlanInput& in, PlannerState& st, const LinkFrames& fram
     st.best_goal_distance_m = g;  // judge progress afresh after the escape
     st.best_goal_time_s = in.now_s;
   }
-  Twist x = attraction(flange, in.target, cfg.attract_gain_per_s, cfg.orient_gain_per_s, v_cap);
+  Twist x = attraction(flange, in.target, k_p, cfg.orient_gain_per_s, v_cap);
   if (st.escaping) x.head<3>() += cfg.tangential_speed_mps * st.escape_direction_base;
   const ApfOutcome o = apf_velocity(*in.scene.model, frames, obs, x, cfg, goal_dir);
   if (o.repulsion) st.last_normal_base = o.nearest_n;
@@ -233,13 +234,16 @@ PlanStep apf_step(const PlanInput& in, PlannerState& st) {
       qd = keep_away(in, st, frames);
       break;
     case AvoidAction::kBypassSphere:
-      qd = bypass(in, st, frames, active_obstacles(in, cfg, true), v_max, step);
+      qd = bypass(in, st, frames, active_obstacles(in, cfg, true), v_max, cfg.attract_gain_per_s,
+                  step);
       break;
     case AvoidAction::kBypassBody:
-      qd = bypass(in, st, frames, active_obstacles(in, cfg, false), v_max, step);
+      qd = bypass(in, st, frames, active_obstacles(in, cfg, false), v_max, cfg.attract_gain_per_s,
+                  step);
       break;
     case AvoidAction::kReturn:
-      qd = bypass(in, st, frames, active_obstacles(in, cfg, false), cfg.return_speed_mps, step);
+      qd = bypass(in, st, frames, active_obstacles(in, cfg, false), cfg.return_speed_mps,
+                  cfg.return_gain_per_s, step);
       break;
     case AvoidAction::kStop: {
       // Probe the bypass around the body (no local-minimum clock: the arm stands still) to learn

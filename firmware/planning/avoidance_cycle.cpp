@@ -8,19 +8,22 @@ void AvoidanceController::configure(const SafetyConfig& safety, const PlanningCo
   planning_ = planning;
   strategy_ = strategy;
   rules_.configure(safety);
+  speed_filter_.configure(safety.speed_filter);
   planner_.configure(safety, planning);
   in_ = PlanInput{};
   last_ = AvoidanceCycle{};
 }
 
-const RuleDecision& AvoidanceController::decide(const RobotModel& model,
-                                                const WorkingPath& path, const PathState& state,
-                                                const JointVector& q_rad,
+const RuleDecision& AvoidanceController::decide(const RobotModel& model, const WorkingPath& path,
+                                                const PathState& state, const JointVector& q_rad,
                                                 const HumanEstimate* human, double now_s) {
   in_.scene.model = &model;
   in_.scene.q_rad = q_rad;
   in_.scene.qd_radps = last_.step.qd_radps;
   in_.scene.human = human;
+  speed_filter_.update(human, now_s);
+  in_.scene.decision_velocity_base_mps =
+      speed_filter_.valid() ? &speed_filter_.velocity_base_mps() : nullptr;
   // The path ahead: the next 0.4 m of the working path ("does the human impede it?").
   in_.scene.path_ahead_count = kPathAheadPoints;
   for (int i = 0; i < kPathAheadPoints; ++i) {
@@ -36,8 +39,8 @@ const RuleDecision& AvoidanceController::decide(const RobotModel& model,
 }
 
 const PlanStep& AvoidanceController::plan(const RobotModel& model, const WorkingPath& path,
-                                          PathState& state, const JointVector& q_rad,
-                                          double now_s, double dt_s) {
+                                          PathState& state, const JointVector& q_rad, double now_s,
+                                          double dt_s) {
   const Eigen::Vector3d path_point = path.sample(state.s_m).p_base_m;
   const AvoidAction a = in_.action;
   const bool moving_path = strategy_ == Strategy::kFlacco || a == AvoidAction::kContinue ||

@@ -8,6 +8,7 @@
 // on top of it).
 #include "firmware/planning/plan.hpp"
 #include "firmware/robot/path.hpp"
+#include "firmware/safety/approach_speed.hpp"
 
 namespace aca {
 
@@ -42,6 +43,7 @@ class AvoidanceController {
   const AvoidanceCycle& last() const { return last_; }
   const PlanInput& input() const { return in_; }
   const RuleEngine& rules() const { return rules_; }
+  const HumanSpeedFilter& speed_filter() const { return speed_filter_; }
   const PlannerState& planner() const { return planner_; }
   const SafetyConfig& safety() const { return safety_; }
   Strategy strategy() const { return strategy_; }
@@ -51,6 +53,7 @@ class AvoidanceController {
   PlanningConfig planning_;
   Strategy strategy_ = Strategy::kExpert;
   RuleEngine rules_;
+  HumanSpeedFilter speed_filter_;  // the rule table's speed signals
   PlannerState planner_;
   PlanInput in_;
   AvoidanceCycle last_;

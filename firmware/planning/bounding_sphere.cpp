@@ -5,15 +5,15 @@
 namespace aca {
 
 BoundingSphere human_bounding_sphere(const HumanEstimate& h, int bone, double min_speed_mps,
-                                     double horizon_s) {
+                                     double horizon_s, const JointPositions* velocity_base_mps) {
   const auto child = static_cast<std::size_t>(bone + 1);
   const auto parent = static_cast<std::size_t>(kJointParent[child]);
   const BodyCylinder& c = h.cylinders[static_cast<std::size_t>(bone)];
+  const JointPositions& v = velocity_base_mps != nullptr ? *velocity_base_mps : h.velocity_base_mps;
   BoundingSphere s;
   s.centre_base_m = 0.5 * (c.a_base_m + c.b_base_m);
-  s.velocity_base_mps = 0.5 * (h.velocity_base_mps[parent] + h.velocity_base_mps[child]);
-  const double v_b = std::max(
-      {min_speed_mps, h.velocity_base_mps[parent].norm(), h.velocity_base_mps[child].norm()});
+  s.velocity_base_mps = 0.5 * (v[parent] + v[child]);
+  const double v_b = std::max({min_speed_mps, v[parent].norm(), v[child].norm()});
   s.radius_m = 0.5 * (c.b_base_m - c.a_base_m).norm() + c.radius_m + v_b * horizon_s;
   return s;
 }

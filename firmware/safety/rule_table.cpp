@@ -91,9 +91,10 @@ std::uint16_t RuleEngine::latch(const SituationFacts& f) const {
   const double d_obs = std::max(r.d_obs_m, f.protective_distance_m);
   std::uint16_t c = 0;
   c |= bit_if(f.human_present, kPresent);
-  c |= bit_if(hysteresis_above(was(kFast), f.approach_speed_mps, p.v_h_danger_mps,
-                               p.v_h_danger_mps - r.speed_band_mps),
-              kFast);
+  c |= bit_if(
+      hysteresis_above(was(kFast), f.approach_speed_mps, p.v_h_danger_mps + r.fast_on_margin_mps,
+                       p.v_h_danger_mps - r.speed_band_mps),
+      kFast);
   c |= bit_if(hysteresis_above(was(kApproaching), f.approach_speed_mps, r.approaching_mps, 0.0),
               kApproaching);
   c |= bit_if(hysteresis_below(was(kStatic), f.human_speed_mps, r.static_speed_mps,

@@ -2,15 +2,18 @@
 // Configuration of the safety module: the rule table's thresholds, hysteresis and dwell times,
 // and the ISO/TS 15066 protective-separation constants. The paper's three numbers come from
 // SafetyParams (firmware/common/safety_params.hpp); everything else here is an ASSUMPTION,
-// documented in docs/avoidance.md. Not yet read from the TOML config (the lead wires it).
+// documented in docs/avoidance.md. Read from [safety.rules], [safety.separation] and
+// [safety.speed_filter] (platform/config).
 
 #include "firmware/common/safety_params.hpp"
 
 namespace aca {
 
 struct RuleTableConfig {
-  // Case 1 is entered above v_h_danger + band and left below v_h_danger - band.
+  // Case 1 ("fast") is entered above v_h_danger + fast_on_margin and left below
+  // v_h_danger - speed_band.
   double speed_band_mps = 0.03;
+  double fast_on_margin_mps = 0.0;
   // "Static human" (case 3): the fastest joint slower than this (on), faster than +band (off).
   double static_speed_mps = 0.05;
   double static_band_mps = 0.02;
@@ -41,10 +44,18 @@ struct SeparationConfig {
   double z_r_m = 0.01;                   // Z_r: encoder + model (D-H, capsule) uncertainty
 };
 
+// The rule table's speed signals (firmware/safety/approach_speed.hpp): the tracked joint
+// velocities low-passed, the approach component blended over the bones near the arm.
+struct SpeedFilterConfig {
+  double time_constant_s = 0.15;  // first-order low-pass of every joint velocity
+  double blend_m = 0.05;          // soft-minimum length over the bones' distances
+};
+
 struct SafetyConfig {
   SafetyParams params;
   RuleTableConfig rules;
   SeparationConfig separation;
+  SpeedFilterConfig speed_filter;
 };
 
 }  // namespace aca

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "firmware/safety/approach_speed.hpp"
 #include "firmware/safety/segment_distance.hpp"
 
 namespace aca {
@@ -24,8 +25,8 @@ double path_clearance(const SceneInput& in, const BodyCylinders& body, double ee
 SituationFacts Situation::facts(bool all_blocked, bool on_path) const {
   SituationFacts f;
   f.human_present = present;
-  f.approach_speed_mps = approach_speed_mps;
-  f.human_speed_mps = human_speed_mps;
+  f.approach_speed_mps = decision_approach_speed_mps;
+  f.human_speed_mps = decision_human_speed_mps;
   f.separation_m = separation_m;
   f.protective_distance_m = protective.total_m;
   f.impedes_path = impedes_path;
@@ -52,6 +53,12 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
     s.approach_speed_mps =
         approach_speed(s.pair, human_point_velocity(s.pair, h.velocity_base_mps));
     s.human_speed_mps = max_joint_speed(h.velocity_base_mps);
+    const JointPositions& v_decide = in.decision_velocity_base_mps != nullptr
+                                         ? *in.decision_velocity_base_mps
+                                         : h.velocity_base_mps;
+    s.decision_approach_speed_mps =
+        blended_approach_speed(caps, n, h.cylinders, v_decide, config.speed_filter.blend_m);
+    s.decision_human_speed_mps = max_joint_speed(v_decide);
     sigma = max_joint_sigma(h.joint_cov_base_m2);
     Jacobian6 j;
     point_jacobian(frames, s.pair.link, s.pair.p_robot_base_m, j);

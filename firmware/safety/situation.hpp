@@ -27,15 +27,22 @@ struct SceneInput {
   // target (WorkingPath::sample at increasing progress); the "impedes" test sweeps them.
   std::array<Eigen::Vector3d, kPathAheadPoints> path_ahead_base_m{};
   int path_ahead_count = 0;
+  // The tracked joint velocities low-passed (HumanSpeedFilter) for the rule table's speed tests;
+  // nullptr: the raw estimate's.
+  const JointPositions* decision_velocity_base_mps = nullptr;
 };
 
 struct Situation {
   bool present = false;
-  HumanRobotPair pair;        // skeleton closest pair (valid when tracked)
-  DepthPointPair depth;       // depth-point distance (valid when given)
-  double separation_m = 1e9;  // governing: min(pair, depth)
-  double approach_speed_mps = 0.0;
-  double human_speed_mps = 0.0;          // fastest tracked joint
+  HumanRobotPair pair;              // skeleton closest pair (valid when tracked)
+  DepthPointPair depth;             // depth-point distance (valid when given)
+  double separation_m = 1e9;        // governing: min(pair, depth)
+  double approach_speed_mps = 0.0;  // raw: closest pair, UKF velocities (worst case)
+  double human_speed_mps = 0.0;     // raw: fastest tracked joint (the guard's growth)
+  // What the rule table decides on (approach_speed.hpp): the approach component blended over
+  // the bones near the arm, and the fastest joint, both from the low-passed velocities.
+  double decision_approach_speed_mps = 0.0;
+  double decision_human_speed_mps = 0.0;
   double robot_speed_towards_mps = 0.0;  // closest robot point's speed towards the human
   double time_to_contact_s = 1e9;
   double path_clearance_m = 1e9;  // body cylinders to the path ahead (EE capsule)

@@ -14,9 +14,10 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
-    "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
     "               [--telemetry FILE.csv] [--plots DIR] [--canlog FILE.log]\n"
-    "               [--strategy expert|flacco] [--compare]\n";
+    "               [--strategy expert|flacco] [--compare]\n"
+    "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
+    "               [--strategy expert|flacco]\n";
 
 bool write_report(const std::string& path, const sim::Scenario& scenario,
                   const report::RunReport& r) {
@@ -28,6 +29,18 @@ bool write_report(const std::string& path, const sim::Scenario& scenario,
   std::ofstream out(path);
   out << json.str() << "\n";
   return static_cast<bool>(out);
+}
+
+// --strategy overrides the config's [planning] strategy; false (and a message) on a bad name.
+bool apply_strategy(const Args& args, Config& config) {
+  if (!args.has("strategy")) return true;
+  const std::string name = args.get("strategy");
+  if (name != "expert" && name != "flacco") {
+    std::fprintf(stderr, "aca sim: --strategy must be expert or flacco\n%s", kUsage);
+    return false;
+  }
+  config.strategy = name == "flacco" ? Strategy::kFlacco : Strategy::kExpert;
+  return true;
 }
 
 // The plots are matplotlib's (tools/plot_run.py): Debian's python3-matplotlib.
@@ -49,8 +62,8 @@ bool draw_plots(const std::string& telemetry, const std::string& dir, const Conf
 int compare_strategies(const Config& base, const sim::Scenario& scenario) {
   std::printf("Table 2 on %s (seed %llu)\n", scenario.file.c_str(),
               static_cast<unsigned long long>(scenario.seed));
-  std::printf("  %-34s %10s %10s %12s %10s %10s %10s\n", "", "avoid. s", "avoid. n",
-              "route +mm", "min sep m", "<Dmin s", "robot-viol");
+  std::printf("  %-34s %10s %10s %12s %10s %10s %10s\n", "", "avoid. s", "avoid. n", "route +mm",
+              "min sep m", "<Dmin s", "robot-viol");
   for (const Strategy strategy : {Strategy::kExpert, Strategy::kFlacco}) {
     Config config = base;
     config.strategy = strategy;
@@ -75,10 +88,10 @@ int compare_strategies(const Config& base, const sim::Scenario& scenario) {
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  Args args(argc, argv,
-            {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite",
-                         "strategy"},
-            {"compare"});
+  Args args(
+      argc, argv,
+      {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite", "strategy"},
+      {"compare"});
   if (args.ok() && args.has("suite")) {
     std::uint64_t count = 0, seed = 1;
     args.get_u64("suite", count);
@@ -88,7 +101,9 @@ int cmd_sim(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", args.ok() ? config.error.c_str() : args.error().c_str());
       return 2;
     }
-    return run_suite(*config.config, count, seed, args.get("report"));
+    Config suite_config = *config.config;
+    if (!apply_strategy(args, suite_config)) return 2;
+    return run_suite(suite_config, count, seed, args.get("report"));
   }
   if (args.ok() && !args.has("scenario")) {
     std::fprintf(stderr, "aca sim: --scenario or --suite is required\n%s", kUsage);
@@ -114,14 +129,7 @@ int cmd_sim(int argc, char** argv) {
     return 2;
   }
   Config run_config = *config.config;
-  if (args.has("strategy")) {
-    const std::string name = args.get("strategy");
-    if (name != "expert" && name != "flacco") {
-      std::fprintf(stderr, "aca sim: --strategy must be expert or flacco\n%s", kUsage);
-      return 2;
-    }
-    run_config.strategy = name == "flacco" ? Strategy::kFlacco : Strategy::kExpert;
-  }
+  if (!apply_strategy(args, run_config)) return 2;
   if (args.has("compare")) return compare_strategies(run_config, scenario.scenario);
   sim::SimOutputs outputs;
   outputs.telemetry_csv = args.get("telemetry");

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "firmware/drives/bus_load.hpp"
+#include "platform/config/avoidance_config_reader.hpp"
 #include "platform/config/drive_config_reader.hpp"
 #include "platform/config/robot_config_reader.hpp"
 #include "platform/config/toml_section.hpp"
@@ -51,7 +52,6 @@ void read_safety(Section& s, SafetyParams& out) {
   s.real("v_h_danger_mps", out.v_h_danger_mps, 0.01, 2.0);
   s.real("v_r_max_mps", out.v_r_max_mps, 0.01, 5.0);
   s.real("d_hr_min_m", out.d_hr_min_m, 0.05, 2.0);
-  s.finish();
 }
 
 // Checks that span sections.
@@ -84,6 +84,8 @@ LoadResult load_config(const std::string& path) {
   read_camera(camera, config.camera);
   Section safety = root.sub("safety");
   read_safety(safety, config.safety);
+  read_safety_tuning(safety, config.safety, config.rules, config.separation, config.speed_filter);
+  safety.finish();
   Section robot = root.sub("robot");
   read_robot_config(robot, config.robot);
   robot.finish();
@@ -93,6 +95,7 @@ LoadResult load_config(const std::string& path) {
   Section planning = root.sub("planning");
   planning.choice("strategy", config.strategy,
                   {{"expert", Strategy::kExpert}, {"flacco", Strategy::kFlacco}});
+  read_planning_config(planning, config.safety, config.planning);
   planning.finish();
   Section tracking = root.sub("tracking");
   read_tracking_config(tracking, config.tracking);

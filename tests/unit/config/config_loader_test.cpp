@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "firmware/drives/bus_load.hpp"
 #include "tests/support/bad_input_cases.hpp"
@@ -29,6 +30,38 @@ TEST(ConfigLoader, ReadsValuesIntoTheStruct) {
   EXPECT_DOUBLE_EQ(c.safety.v_h_danger_mps, 0.2);
   EXPECT_DOUBLE_EQ(c.safety.v_r_max_mps, 2.0);
   EXPECT_DOUBLE_EQ(c.safety.d_hr_min_m, 0.2);
+}
+
+// [safety.*] and [planning.*] tuning keys land in the structs the avoidance module is configured
+// with; absent keys keep their defaults.
+TEST(ConfigLoader, ReadsTheAvoidanceTuning) {
+  const std::string path = testing::TempDir() + "/aca_avoidance_tuning.toml";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(
+        "[safety.rules]\nmin_dwell_s = 0.7\n[safety.separation]\nuse_tracked_human_speed = "
+        "true\n[safety.speed_filter]\ntime_constant_s = 0.25\n[planning]\nstrategy = "
+        "\"flacco\"\non_path_tolerance_m = 0.02\n[planning.apf]\nprojection_sweeps = 9\n"
+        "[planning.flacco]\nrho_m = 0.5\n",
+        f);
+    std::fclose(f);
+  }
+  const auto result = config::load_config(path);
+  ASSERT_TRUE(result.config.has_value()) << result.error;
+  const Config& c = *result.config;
+  EXPECT_DOUBLE_EQ(c.rules.min_dwell_s, 0.7);
+  EXPECT_TRUE(c.separation.use_tracked_human_speed);
+  EXPECT_DOUBLE_EQ(c.speed_filter.time_constant_s, 0.25);
+  EXPECT_EQ(c.strategy, Strategy::kFlacco);
+  EXPECT_DOUBLE_EQ(c.planning.on_path_tolerance_m, 0.02);
+  EXPECT_EQ(c.planning.apf.projection_sweeps, 9);
+  EXPECT_DOUBLE_EQ(c.planning.flacco.rho_m, 0.5);
+  EXPECT_DOUBLE_EQ(c.planning.apf.d_obs_m, ApfConfig{}.d_obs_m);  // absent: the default
+  const SafetyConfig s = safety_config(c);
+  EXPECT_DOUBLE_EQ(s.rules.min_dwell_s, 0.7);
+  EXPECT_DOUBLE_EQ(s.params.d_hr_min_m, c.safety.d_hr_min_m);
+  std::remove(path.c_str());
 }
 
 TEST(ConfigLoader, MissingFileIsAnError) {
