@@ -1,6 +1,7 @@
 #include "firmware/control/control_loop.hpp"
 
 #include "firmware/common/rt_state.hpp"
+#include "firmware/common/section_timer.hpp"
 #include "firmware/robot/path_check.hpp"
 
 namespace aca {
@@ -40,6 +41,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   drives_.emplace(config.drives, *io_.can);
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
+  ik_section_timer().install(io_.stopwatch);
   last_input_time_ = io_.clock->now();
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
 }
@@ -51,21 +53,32 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   apply_command();
 
   std::array<TimeNs, kStageCount> stage_ns{};
+  auto record = [&](Stage stage, TimeNs ns) {
+    stage_ns[static_cast<std::size_t>(index(stage))] = ns;
+    storage_->timing.stage[static_cast<std::size_t>(index(stage))].add(ns);
+  };
   const TimeNs start = io_.stopwatch->ticks_ns();
   TimeNs mark = start;
   auto timed = [&](Stage stage, auto&& body) {
     body();
     const TimeNs t = io_.stopwatch->ticks_ns();
-    stage_ns[static_cast<std::size_t>(index(stage))] = t - mark;
-    storage_->timing.stage[static_cast<std::size_t>(index(stage))].add(t - mark);
+    record(stage, t - mark);
     mark = t;
   };
-  timed(Stage::kReadInputs, [&] { read_inputs(); });
+  timed(Stage::kCanDecode, [&] { receive_drives(); });
+  timed(Stage::kSensors, [&] { read_sensors(); });
   timed(Stage::kPerception, [&] { perception_passthrough(); });
-  timed(Stage::kEstimate, [&] { estimate_track_human(); });
-  timed(Stage::kDecide, [&] { decide_rule_table(); });
-  timed(Stage::kPlan, [&] { plan_avoidance_step(); });
-  timed(Stage::kWriteOutputs, [&] { write_outputs(); });
+  timed(Stage::kUkf, [&] { estimate_track_human(); });
+  timed(Stage::kRules, [&] { decide_rule_table(); });
+  // The planner's IK solves are summed by their section timer; the rest of the step is the APF.
+  ik_section_timer().take();
+  plan_avoidance_step();
+  const TimeNs planned = io_.stopwatch->ticks_ns();
+  const TimeNs ik_ns = ik_section_timer().take();
+  record(Stage::kApf, planned - mark - ik_ns);
+  record(Stage::kIk, ik_ns);
+  mark = planned;
+  timed(Stage::kCanEncode, [&] { write_outputs(); });
   // Telemetry records the compute time up to here; its own time shows in the next histograms.
   const TimeNs compute = mark - start;
   timed(Stage::kTelemetry, [&] { record_telemetry(compute, stage_ns); });
@@ -107,7 +120,7 @@ void ControlLoop::apply_command() {
   }
 }
 
-void ControlLoop::read_inputs() {
+void ControlLoop::receive_drives() {
   drives_->receive(state_.now);
   const DriveFeedback& feedback = drives_->feedback();
   if (feedback.booted) state_.q_meas_rad = feedback.q_actual_rad;
@@ -115,6 +128,9 @@ void ControlLoop::read_inputs() {
     stats_.drives_enabled_at = feedback.all_enabled_at;
   }
   supervise_drives();
+}
+
+void ControlLoop::read_sensors() {
   state_.new_measurement = false;
   if (io_.skeleton != nullptr) {
     state_.camera_status = hal::CameraStatus::kStreaming;

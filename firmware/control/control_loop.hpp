@@ -1,8 +1,8 @@
 #pragma once
-// The control cycle: read inputs -> perception -> estimate -> decide -> plan -> write outputs ->
-// telemetry, once per period, on whatever platform calls run_cycle(). The loop owns no OS
-// resource: time, CAN and the camera come through hal interfaces, and its big state lives in a
-// ControlStorage the platform allocates statically (ACA_RT_STATE).
+// The control cycle: CAN decode -> sensors -> perception -> UKF -> rules -> APF (+ IK) -> CAN
+// encode -> telemetry (firmware/control/stage.hpp), once per period, on whatever platform calls
+// run_cycle(). The loop owns no OS resource: time, CAN and the camera come through hal interfaces,
+// and its big state lives in a ControlStorage the platform allocates statically (ACA_RT_STATE).
 //
 // Stages that later work fills start as explicit pass-throughs (see the *_passthrough methods):
 // the cycle's structure, timing and supervision are real from the start.
@@ -40,7 +40,7 @@ struct ControlIo {
 struct ControlStorage {
   CycleTiming timing;
   TelemetryRing telemetry;
-  HumanTracker tracker;  // the 90-state UKF and its workspaces (~0.5 MB)
+  HumanTracker tracker;           // the 90-state UKF and its workspaces (~0.5 MB)
   AvoidanceController avoidance;  // rule table, APF / Flacco planner, separation guard
 };
 
@@ -49,7 +49,7 @@ struct HumanSummary {
   bool tracked = false;
   Eigen::Vector3d nearest_base_m = Eigen::Vector3d::Zero();
   double min_separation_m = -1.0;
-  double approach_speed_mps = 0.0;  // along the closest human-robot line, + = approaching
+  double approach_speed_mps = 0.0;     // along the closest human-robot line, + = approaching
   double robot_avoid_speed_mps = 0.0;  // the arm's closest point, away from the human
 };
 
@@ -121,7 +121,8 @@ class ControlLoop {
   const JointVector& start_q() const { return start_q_; }
 
  private:
-  void read_inputs();
+  void receive_drives();
+  void read_sensors();
   void apply_command();
   void supervise_camera();
   void supervise_drives();
@@ -140,8 +141,8 @@ class ControlLoop {
   PathState path_state_;
   JointVector start_q_ = JointVector::Zero();
   RunStatistics stats_;
-  std::optional<DriveMaster> drives_;  // in place: no heap
-  bool start_requested_ = false;       // RUN as soon as every drive is enabled
+  std::optional<DriveMaster> drives_;     // in place: no heap
+  bool start_requested_ = false;          // RUN as soon as every drive is enabled
   const HumanEstimate* human_ = nullptr;  // this cycle's estimate, when a person is tracked
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;

@@ -6,20 +6,22 @@
 namespace aca {
 
 enum class Stage : std::uint8_t {
-  kReadInputs,    // drain CAN, poll the camera / skeleton sensor
-  kPerception,    // depth frame -> skeleton measurement
-  kEstimate,      // UKF update / prediction of the human
-  kDecide,        // rule table
-  kPlan,          // APF step + IK -> joint set-points
-  kWriteOutputs,  // CANopen master: SYNC, RPDOs
-  kTelemetry,     // record the cycle
+  kCanDecode,   // drain the CAN port: PDOs, EMCY, heartbeats -> drive feedback and faults
+  kSensors,     // poll the camera / skeleton sensor, supervise the streams
+  kPerception,  // depth frame -> skeleton measurement
+  kUkf,         // UKF update when a measurement arrived, prediction to now otherwise
+  kRules,       // situation assessment and the rule table
+  kApf,         // the planner's step (APF or Flacco) except its IK solves, limiter, guard
+  kIk,          // the damped-least-squares / CLIK solves inside the planner (SectionTimer)
+  kCanEncode,   // CANopen master: SYNC, RPDOs
+  kTelemetry,   // record the cycle
   kCount,
 };
 
 inline constexpr int kStageCount = static_cast<int>(Stage::kCount);
 
 inline constexpr std::array<const char*, kStageCount> kStageName = {
-    "read_inputs", "perception", "estimate", "decide", "plan", "write_outputs", "telemetry",
+    "can_decode", "sensors", "perception", "ukf", "rules", "apf", "ik", "can_encode", "telemetry",
 };
 
 constexpr int index(Stage s) {

@@ -4,6 +4,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
+#include "firmware/common/section_timer.hpp"
 #include "firmware/planning/plan.hpp"
 
 namespace aca::planning {
@@ -12,6 +13,7 @@ namespace aca::planning {
 template <int K>
 JointVector dls(const Eigen::Matrix<double, K, kArmJoints>& j, const Eigen::Matrix<double, K, 1>& v,
                 double lambda) {
+  const SectionTimer::Scope timed(ik_section_timer());
   Eigen::Matrix<double, K, K> a = j * j.transpose();
   a.diagonal().array() += lambda * lambda;
   return j.transpose() * a.ldlt().solve(v);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/common/section_timer.hpp"
 #include "firmware/robot/pose_error.hpp"
 
 namespace aca {
@@ -129,6 +130,7 @@ FlangeState flange_state(const RobotModel& model, const JointVector& q, const Ei
 
 IkStepResult ik_step(const RobotModel& model, const JointVector& q, const PoseTarget& target,
                      double dt_s) {
+  const SectionTimer::Scope timed(ik_section_timer());
   const IkParams& p = model.config().ik;
   const FlangeState s = flange_state(model, q, target.p_base_m, target.r_base);
   const JointVector& cap = model.limits().qd_max_radps;
