@@ -2,9 +2,22 @@
 
 #include "firmware/common/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
+#include "firmware/robot/capsules.hpp"
 #include "firmware/robot/path_check.hpp"
 
 namespace aca {
+
+namespace {
+
+// Perception's tunables are its defaults (docs/perception.md) but for the up direction, which
+// comes from the Kinect's mount: base +z seen in the Kinect frame.
+perception::PerceptionConfig perception_config(const Eigen::Isometry3d& base_from_kinect) {
+  perception::PerceptionConfig c;
+  c.up_kinect = (base_from_kinect.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();
+  return c;
+}
+
+}  // namespace
 
 JointVector ControlLoop::path_start(const Config& config) {
   const RobotModel robot(config.robot);
@@ -37,7 +50,11 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   start_q_ = check.q_start;
   state_.q_cmd_rad = start_q_;
   state_.q_meas_rad = start_q_;
-  storage_->tracker.configure(config.tracking, base_from_kinect(config.camera.mount));
+  base_from_kinect_ = base_from_kinect(config.camera.mount);
+  storage_->tracker.configure(config.tracking, base_from_kinect_);
+  storage_->perception.configure(perception_config(base_from_kinect_));
+  new_frame_ = nullptr;
+  state_.depth.learning = io_.camera != nullptr;
   drives_.emplace(config.drives, *io_.can);
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
@@ -67,7 +84,7 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   };
   timed(Stage::kCanDecode, [&] { receive_drives(); });
   timed(Stage::kSensors, [&] { read_sensors(); });
-  timed(Stage::kPerception, [&] { perception_passthrough(); });
+  timed(Stage::kPerception, [&] { perceive_depth(); });
   timed(Stage::kUkf, [&] { estimate_track_human(); });
   timed(Stage::kRules, [&] { decide_rule_table(); });
   // The planner's IK solves are summed by their section timer; the rest of the step is the APF.
@@ -112,12 +129,18 @@ void ControlLoop::apply_command() {
     }
   }
   if (start_requested_ && supervisor_.state() == SupervisorState::kReady &&
-      drives_->feedback().all_enabled) {
+      drives_->feedback().all_enabled && may_start()) {
     // The path starts where the arm is, never where it was told to be.
     state_.q_cmd_rad = state_.q_meas_rad;
     supervisor_.handle(SupervisorEvent::kStart, state_.now, cycle_);
     start_requested_ = false;
   }
+}
+
+// While perception learns the background it cannot see anybody: the arm starts then only when
+// the operator declared the scene empty (camera.empty_at_start).
+bool ControlLoop::may_start() const {
+  return !state_.depth.learning || config_->camera.empty_at_start;
 }
 
 void ControlLoop::receive_drives() {
@@ -132,6 +155,7 @@ void ControlLoop::receive_drives() {
 
 void ControlLoop::read_sensors() {
   state_.new_measurement = false;
+  new_frame_ = nullptr;
   if (io_.skeleton != nullptr) {
     state_.camera_status = hal::CameraStatus::kStreaming;
     if (io_.skeleton->latest(state_.measurement) &&
@@ -146,6 +170,7 @@ void ControlLoop::read_sensors() {
     if (frame != nullptr && frame->sequence != last_frame_seq_) {
       last_frame_seq_ = frame->sequence;
       last_input_time_ = state_.now;
+      new_frame_ = frame;
     }
   } else {
     state_.camera_status = hal::CameraStatus::kNoDevice;
@@ -205,16 +230,58 @@ void ControlLoop::supervise_drives() {
   supervisor_.handle(supervisor_event(fault.kind), state_.now, cycle_);
 }
 
-// Pass-through until perception lands: depth frames are watched for liveness only.
-void ControlLoop::perception_passthrough() {}
+// Each new depth frame goes through perception with the arm's capsules from the forward
+// kinematics of this cycle's measured joints. They stand for the arm at the frame's capture
+// time: in the simulated cell the frame is rendered in this cycle's step (the feedback is at
+// most one period older); a real Kinect's frame is some tens of ms old when it arrives, which
+// at the arm's speed stays within the self-filter's margin only for slow motion (a recorded
+// joint history would remove that lag; docs/perception.md).
+void ControlLoop::perceive_depth() {
+  if (new_frame_ == nullptr) return;
+  ArmCapsules capsules;
+  const int n = arm_capsules(robot_, state_.q_meas_rad, capsules);
+  take_perception(storage_->perception.process(
+      *new_frame_, std::span<const Capsule>(capsules.data(), static_cast<std::size_t>(n)),
+      base_from_kinect_));
+}
+
+// The verdict's reaction. Learning: nothing can be detected yet (may_start() holds the start
+// unless the scene was declared empty). A frame without a single reading says nothing about the
+// cell (a covered lens, a dead emitter): a camera fault, the same SAFE_STOP as a stalled
+// stream. A processed frame feeds the UKF exactly as a skeleton sensor's measurement (detected
+// or not), and its nearest depth point is the safety assessment's skeleton-free distance until
+// the next frame.
+void ControlLoop::take_perception(const perception::PerceptionResult& r) {
+  DepthView& depth = state_.depth;
+  depth.has_point = false;
+  depth.learning = r.verdict == perception::FrameVerdict::kLearning;
+  if (r.verdict == perception::FrameVerdict::kNoReadings) {
+    state_.camera_status = hal::CameraStatus::kStalled;
+    supervisor_.handle(SupervisorEvent::kCameraStalled, state_.now, cycle_);
+    return;
+  }
+  if (r.verdict != perception::FrameVerdict::kProcessed) return;
+  state_.measurement = r.skeleton;
+  state_.new_measurement = true;
+  last_skeleton_seq_ = r.skeleton.sequence;
+  depth.has_point = r.has_nearest;
+  if (r.has_nearest) {
+    depth.point_base_m = base_from_kinect_ * r.nearest_kinect_m;
+    depth.point_distance_m = r.nearest_m;
+  }
+}
 
 // The UKF fuses each new measurement at its capture time; every cycle reads the estimate
-// extrapolated to the cycle's time.
+// extrapolated to the cycle's time. One filter step is spread over two cycles (time update in
+// the frame's cycle, measurement update in the next) so that no cycle pays for a whole step:
+// the fusion waits one period (4 ms of the 33 ms between frames).
 void ControlLoop::estimate_track_human() {
   HumanTracker& tracker = storage_->tracker;
   if (state_.new_measurement) {
-    tracker.update(state_.measurement);
+    tracker.begin_update(state_.measurement);
     ++stats_.measurements;
+  } else {
+    tracker.finish_update();
   }
   const HumanEstimate& h = tracker.predict_to(state_.now);
   human_ = h.tracked ? &h : nullptr;
@@ -224,6 +291,7 @@ void ControlLoop::estimate_track_human() {
 // distance, does the human impede the path), then the rule table's decision.
 void ControlLoop::decide_rule_table() {
   AvoidanceController& avoidance = storage_->avoidance;
+  avoidance.set_depth_point(state_.depth.has_point, state_.depth.point_base_m);
   const RuleDecision& d = avoidance.decide(robot_, path_, path_state_, state_.q_cmd_rad, human_,
                                            to_seconds(state_.now));
   state_.action = static_cast<std::uint8_t>(avoidance.input().action);

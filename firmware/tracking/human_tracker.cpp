@@ -29,6 +29,11 @@ std::size_t skeleton_joint(std::size_t tracker_joint) {
 }  // namespace
 
 void HumanTracker::update(const SkeletonMeasurement& m) {
+  begin_update(m);
+  finish_update();
+}
+
+void HumanTracker::begin_update(const SkeletonMeasurement& m) {
   const tracking::JointObservation<kJointCount> obs = observation(m, min_confidence_);
   tracker_obs_.time_ns = obs.time_ns;
   tracker_obs_.person_detected = obs.person_detected;
@@ -36,7 +41,7 @@ void HumanTracker::update(const SkeletonMeasurement& m) {
     tracker_obs_.position_m[k] = obs.position_m[skeleton_joint(k)];
     tracker_obs_.usable[k] = obs.usable[skeleton_joint(k)];
   }
-  tracker_.update(tracker_obs_);
+  tracker_.begin_update(tracker_obs_);
 }
 
 const HumanEstimate& HumanTracker::predict_to(TimeNs t) {

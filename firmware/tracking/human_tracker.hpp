@@ -6,6 +6,7 @@
 //   tracker.configure(config.tracking, base_from_kinect(config.camera.mount));   // boot
 //   every cycle:  if (new measurement) tracker.update(measurement);
 //                 const HumanEstimate& h = tracker.predict_to(now);
+//   (the loop spreads update() over two cycles: begin_update(), then finish_update())
 #include <Eigen/Geometry>
 #include <array>
 
@@ -38,6 +39,10 @@ class HumanTracker {
   // Fuses a new measurement (joints with visible == false or confidence < min_confidence are
   // left out). Runs one UKF predict + update.
   void update(const SkeletonMeasurement& m);
+  // update() in two halves for the control loop (JointTracker::begin_update): the time update
+  // now, the measurement update at the next finish_update() (a no-op when nothing is pending).
+  void begin_update(const SkeletonMeasurement& m);
+  void finish_update() { tracker_.finish_update(); }
   // Estimate at time t (at most max_predict_ahead_s past the last measurement); cheap: no
   // filter step, one mean extrapolation.
   const HumanEstimate& predict_to(TimeNs t);

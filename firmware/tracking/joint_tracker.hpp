@@ -67,17 +67,30 @@ class JointTracker {
     cfg_ = config;
     ukf_.set_params(cfg_.ukf, cfg_.spd_jitter);
     initialized_ = false;
+    update_pending_ = false;
     counters_ = TrackerCounters{};
   }
 
   bool tracked() const { return initialized_; }
+  bool update_pending() const { return update_pending_; }
   TimeNs posterior_time() const { return t_post_; }
   const Filter& filter() const { return ukf_; }
   Filter& filter() { return ukf_; }
   const TrackerCounters& counters() const { return counters_; }
   const UkfCounters& ukf_counters() const { return ukf_.counters(); }
 
+  // Fuses a measurement: time update to its capture time, then the measurement update.
   void update(const JointObservation<J>& obs_in) {
+    begin_update(obs_in);
+    finish_update();
+  }
+
+  // The two halves of update(), for a control loop that spreads one filter step over two cycles
+  // so that no cycle pays for a whole step. Between them the filter holds the prior at the
+  // capture time (a consistent state: predict_to extrapolates it). A new measurement first
+  // finishes the pending one.
+  void begin_update(const JointObservation<J>& obs_in) {
+    finish_update();
     obs_ = obs_in;
     reject_nonfinite(obs_);
     const int usable = count_usable(obs_);
@@ -96,6 +109,12 @@ class JointTracker {
     last_dt_ = to_seconds(obs_.time_ns - t_post_);
     predict_posterior(last_dt_);
     t_post_ = obs_.time_ns;
+    update_pending_ = true;
+  }
+
+  void finish_update() {
+    if (!update_pending_) return;
+    update_pending_ = false;
     fill_measurement(obs_);
     gate(obs_);
     const double nis = ukf_.update_linear(z_, r_, mask_);
@@ -387,6 +406,7 @@ class JointTracker {
   TimeNs last_seen_;
   int divergence_run_;
   bool initialized_;
+  bool update_pending_;  // begin_update() done, finish_update() not yet
 };
 
 }  // namespace aca::tracking

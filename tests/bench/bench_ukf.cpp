@@ -3,6 +3,7 @@
 // textbook dynamic-size oracle (BM_UkfTextbook). Same -O2 release flags for all (CMake).
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <random>
 #include <vector>
 
@@ -72,6 +73,28 @@ void BM_UkfStep(benchmark::State& state) {
     state.SkipWithError("heap allocation in a step");
 }
 BENCHMARK(BM_UkfStep)->Unit(benchmark::kMicrosecond);
+
+// The same step with the caches flushed before each: what the control loop sees, since the
+// seven cycles between two frames evict the filter's ~0.4 MB of workspaces.
+ACA_RT_STATE std::array<char, 8 << 20> g_cache_flush;
+
+void BM_UkfStepColdCache(benchmark::State& state) {
+  const Inputs in = make_inputs();
+  aca::UkfParams params;
+  g_filter.set_params(params, 1e-9);
+  g_filter.model().set_dt(kDt);
+  for (auto _ : state) {
+    state.PauseTiming();
+    g_filter.reset(in.x, g_p0);
+    for (std::size_t i = 0; i < g_cache_flush.size(); i += 64) g_cache_flush[i] += 1;
+    benchmark::ClobberMemory();
+    state.ResumeTiming();
+    g_filter.predict(g_q);
+    g_filter.update_linear(in.z, in.r, in.mask);
+    benchmark::DoNotOptimize(g_filter.x().data());
+  }
+}
+BENCHMARK(BM_UkfStepColdCache)->Unit(benchmark::kMicrosecond);
 
 void BM_UkfKernels(benchmark::State& state) {
   g_dev.setRandom();

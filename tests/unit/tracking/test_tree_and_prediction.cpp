@@ -10,6 +10,7 @@
 #include "firmware/common/rt_state.hpp"
 #include "firmware/tracking/human_tracker.hpp"
 #include "tests/unit/tracking/synthetic_skeleton.hpp"
+#include "tests/unit/tracking/tracker_fixture.hpp"
 
 namespace aca::tracking {
 namespace {
@@ -75,6 +76,42 @@ TEST(Prediction, VelocityDecaysWithTheConfiguredTimeConstant) {
   const double decay = 0.2;
   EXPECT_NEAR(predicted_advance(decay, 0.3), decay * (1 - std::exp(-0.3 / decay)), 0.01);
   EXPECT_NEAR(g_tracker.estimate().velocity_base_mps[0].x(), std::exp(-0.3 / decay), 0.02);
+}
+
+// The loop's two-cycle update ends in exactly the state of update(); in between, the estimate is
+// the prior extrapolated (finite, tracked, at most one frame's motion from the final one).
+ACA_RT_STATE HumanTracker g_split;
+
+TEST(SplitUpdate, BeginThenFinishEqualsUpdate) {
+  const TrackingConfig config;
+  g_tracker.configure(config, Eigen::Isometry3d::Identity());
+  g_split.configure(config, Eigen::Isometry3d::Identity());
+  std::mt19937 rng_a(9), rng_b(9);
+  for (int f = 0; f < 60; ++f) {
+    const SkeletonMeasurement m = test::walker_measurement(f, rng_a);
+    g_tracker.update(m);
+    g_split.begin_update(test::walker_measurement(f, rng_b));
+    const HumanEstimate& prior = g_split.predict_to(m.time_ns + 4'000'000);
+    ASSERT_TRUE(prior.tracked);
+    const Eigen::Vector3d prior_hip = prior.joint_base_m[8];
+    ASSERT_TRUE(prior_hip.allFinite());
+    EXPECT_EQ(g_split.tracker().update_pending(), f > 0) << f;  // frame 0 initialises at once
+    g_split.finish_update();
+    EXPECT_FALSE(g_split.tracker().update_pending());
+    if (f > 0) {
+      const Eigen::Vector3d post_hip = g_split.predict_to(m.time_ns + 4'000'000).joint_base_m[8];
+      EXPECT_LT((post_hip - prior_hip).norm(), 0.05) << f;
+    }
+    ASSERT_EQ(g_split.tracker().filter().x(), g_tracker.tracker().filter().x()) << f;
+    ASSERT_EQ(g_split.tracker().filter().p(), g_tracker.tracker().filter().p()) << f;
+  }
+  // A measurement that arrives while one is pending finishes it first.
+  g_split.begin_update(test::walker_measurement(60, rng_b));
+  g_split.begin_update(test::walker_measurement(61, rng_b));
+  g_split.finish_update();
+  g_tracker.update(test::walker_measurement(60, rng_a));
+  g_tracker.update(test::walker_measurement(61, rng_a));
+  EXPECT_EQ(g_split.tracker().filter().x(), g_tracker.tracker().filter().x());
 }
 
 }  // namespace
