@@ -17,6 +17,21 @@ TEST(Scenario, PaperScenarioLoads) {
   EXPECT_GT(s.scenario.duration_s, 0.0);
 }
 
+// The recorded-people example replays real recordings from ../shared/data and keeps the person
+// it tracks outside D_HR_min (none of them walks into the arm).
+TEST(SimCommand, RecordedPeopleScenarioRuns) {
+  const std::string report = test::binary_dir() + "/recorded_report.json";
+  ASSERT_EQ(test::run_command(test::aca_binary() + " sim --scenario " + test::source_dir() +
+                                  "/scenarios/recorded.toml --report " + report,
+                              nullptr),
+            0);
+  std::ifstream in(report);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"heap_allocations_in_loop\": 0"), std::string::npos);
+  EXPECT_NE(json.find("\"robot_caused_violations\": 0"), std::string::npos) << json;
+  EXPECT_EQ(json.find("\"measurements\": 0,"), std::string::npos) << "nobody was tracked";
+}
+
 TEST(Scenario, RejectsEachMalformedExampleAtTheRightLine) {
   const auto cases = test::bad_input_cases("bad_scenarios");
   ASSERT_GE(cases.size(), 6u);
