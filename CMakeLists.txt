@@ -70,7 +70,7 @@ aca_firmware_module(perception DEPS firmware_common firmware_robot)
 aca_firmware_module(safety DEPS firmware_common firmware_robot firmware_tracking)
 aca_firmware_module(planning DEPS firmware_common firmware_robot firmware_safety)
 aca_firmware_module(control DEPS firmware_common firmware_robot firmware_tracking firmware_drives
-                    firmware_safety firmware_planning)
+                    firmware_perception firmware_safety firmware_planning)
 
 # --- hal: real drivers (interfaces are header-only) --------------------------------------------
 file(GLOB_RECURSE HAL_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/hal/*.cpp)

@@ -40,6 +40,10 @@ struct CameraConfig {
   int device_index = 0;
   CameraMount mount;
   double stall_timeout_s = 0.5;  // no new frame for this long -> camera stalled
+  // Depth cameras: the operator declares that nobody is in view while perception learns the
+  // background (its first frames). Then the arm may run during learning with no person assumed;
+  // otherwise it does not start until the background is learned (docs/perception.md).
+  bool empty_at_start = false;
 };
 
 struct Config {

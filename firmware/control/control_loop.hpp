@@ -4,8 +4,9 @@
 // run_cycle(). The loop owns no OS resource: time, CAN and the camera come through hal interfaces,
 // and its big state lives in a ControlStorage the platform allocates statically (ACA_RT_STATE).
 //
-// Stages that later work fills start as explicit pass-throughs (see the *_passthrough methods):
-// the cycle's structure, timing and supervision are real from the start.
+// With a depth camera the perception stage turns each new frame into a skeleton measurement
+// (the UKF's input, as a skeleton sensor's) and a nearest depth point (the safety assessment's
+// skeleton-free distance); with a skeleton sensor it has nothing to do.
 #include <cstdint>
 #include <optional>
 
@@ -16,6 +17,7 @@
 #include "firmware/control/supervisor.hpp"
 #include "firmware/control/telemetry.hpp"
 #include "firmware/drives/drive_master.hpp"
+#include "firmware/perception/perception.hpp"
 #include "firmware/planning/avoidance_cycle.hpp"
 #include "firmware/robot/kinematics.hpp"
 #include "firmware/robot/path.hpp"
@@ -40,8 +42,17 @@ struct ControlIo {
 struct ControlStorage {
   CycleTiming timing;
   TelemetryRing telemetry;
-  HumanTracker tracker;           // the 90-state UKF and its workspaces (~0.5 MB)
-  AvoidanceController avoidance;  // rule table, APF / Flacco planner, separation guard
+  HumanTracker tracker;               // the 90-state UKF and its workspaces (~0.5 MB)
+  AvoidanceController avoidance;      // rule table, APF / Flacco planner, separation guard
+  perception::Perception perception;  // depth frame -> skeleton + nearest point (~3.4 MB)
+};
+
+// What depth perception told the loop about the newest frame (depth cameras only).
+struct DepthView {
+  bool learning = false;   // the background is still being learned
+  bool has_point = false;  // a person's nearest depth point to the arm, from the last frame
+  Eigen::Vector3d point_base_m = Eigen::Vector3d::Zero();
+  double point_distance_m = 0.0;  // that point to the arm's surface (perception's figure)
 };
 
 // What the estimator tells the rest of the cycle about the human.
@@ -60,6 +71,7 @@ struct CycleState {
   bool new_measurement = false;
   SkeletonMeasurement measurement;
   JointVector q_meas_rad = JointVector::Zero();
+  DepthView depth;
   HumanSummary human;
   std::uint8_t action = 0;
   std::uint16_t rule = 0;
@@ -126,7 +138,9 @@ class ControlLoop {
   void apply_command();
   void supervise_camera();
   void supervise_drives();
-  void perception_passthrough();
+  void perceive_depth();
+  void take_perception(const perception::PerceptionResult& r);
+  bool may_start() const;
   void estimate_track_human();
   void decide_rule_table();
   void plan_avoidance_step();
@@ -150,6 +164,8 @@ class ControlLoop {
   std::uint64_t cycle_ = 0;
   std::uint32_t last_skeleton_seq_ = 0;
   std::uint32_t last_frame_seq_ = 0;
+  const hal::DepthFrame* new_frame_ = nullptr;  // this cycle's new depth frame, if any
+  Eigen::Isometry3d base_from_kinect_ = Eigen::Isometry3d::Identity();
   TimeNs last_input_time_ = 0;  // newest camera frame or skeleton measurement
   int consecutive_overruns_ = 0;
   bool has_pending_command_ = false;

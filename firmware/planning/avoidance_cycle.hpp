@@ -40,6 +40,13 @@ class AvoidanceController {
     return last_;
   }
 
+  // The nearest depth point of any person (skeleton-free, from perception), held for decide();
+  // has = false: none. The safety assessment governs by the smaller of it and the skeleton's.
+  void set_depth_point(bool has, const Eigen::Vector3d& p_base_m) {
+    in_.scene.has_depth_point = has;
+    in_.scene.depth_point_base_m = p_base_m;
+  }
+
   const AvoidanceCycle& last() const { return last_; }
   const PlanInput& input() const { return in_; }
   const RuleEngine& rules() const { return rules_; }

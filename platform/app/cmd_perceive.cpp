@@ -14,13 +14,13 @@
 #include <thread>
 #include <vector>
 
-#include "firmware/common/rt_state.hpp"
 #include "firmware/perception/perception.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
 #include "hal/freenect/freenect_camera.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "platform/app/args.hpp"
 #include "platform/app/commands.hpp"
+#include "platform/storage/control_storage.hpp"
 
 namespace aca::app {
 namespace {
@@ -30,8 +30,6 @@ constexpr const char* kUsage =
     "                    [--learn-frames N]\n";
 constexpr const char* kFakenectLibDir = "/usr/lib/x86_64-linux-gnu/fakenect";
 constexpr double kGiveUpStalledS = 3.0;  // a recording that stops without ending
-
-ACA_RT_STATE perception::Perception g_perception;
 
 struct FrameRecord {
   std::uint32_t index = 0;
@@ -151,7 +149,8 @@ int cmd_perceive(int argc, char** argv) {
 
   perception::PerceptionConfig config;
   config.learn_frames = static_cast<int>(learn_frames);
-  g_perception.configure(config);
+  perception::Perception& perceiver = platform::control_storage().perception;
+  perceiver.configure(config);
   hal::MonotonicClock clock;
   hal::FreenectCamera camera(clock);
   if (!camera.open({})) {
@@ -170,7 +169,7 @@ int cmd_perceive(int argc, char** argv) {
       last_new = std::chrono::steady_clock::now();
       const auto t0 = std::chrono::steady_clock::now();
       const perception::PerceptionResult& r =
-          g_perception.process(*frame, {}, Eigen::Isometry3d::Identity());
+          perceiver.process(*frame, {}, Eigen::Isometry3d::Identity());
       const auto t1 = std::chrono::steady_clock::now();
       FrameRecord record{frame->sequence - 1, r,
                          std::chrono::duration<double, std::micro>(t1 - t0).count()};

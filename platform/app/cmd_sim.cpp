@@ -15,7 +15,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
     "               [--telemetry FILE.csv] [--plots DIR] [--canlog FILE.log]\n"
-    "               [--strategy expert|flacco] [--compare]\n"
+    "               [--strategy expert|flacco] [--compare] [--record DIR]\n"
     "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
     "               [--strategy expert|flacco]\n";
 
@@ -88,10 +88,10 @@ int compare_strategies(const Config& base, const sim::Scenario& scenario) {
 }  // namespace
 
 int cmd_sim(int argc, char** argv) {
-  Args args(
-      argc, argv,
-      {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite", "strategy"},
-      {"compare"});
+  Args args(argc, argv,
+            {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite",
+             "strategy", "record"},
+            {"compare"});
   if (args.ok() && args.has("suite")) {
     std::uint64_t count = 0, seed = 1;
     args.get_u64("suite", count);
@@ -134,6 +134,7 @@ int cmd_sim(int argc, char** argv) {
   sim::SimOutputs outputs;
   outputs.telemetry_csv = args.get("telemetry");
   outputs.canlog = args.get("canlog");
+  outputs.record_dir = args.get("record");  // depth camera runs: a fakenect recording
   // The plots are drawn from the telemetry: write it into the plot folder when not asked for.
   if (args.has("plots") && outputs.telemetry_csv.empty()) {
     std::filesystem::create_directories(args.get("plots"));

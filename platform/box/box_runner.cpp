@@ -4,18 +4,17 @@
 #include <csignal>
 #include <thread>
 
-#include "firmware/common/rt_state.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
 #include "platform/report/telemetry_csv.hpp"
 #include "platform/sim/sim_world.hpp"
+#include "platform/storage/control_storage.hpp"
 
 namespace aca::box {
 namespace {
 
-ACA_RT_STATE ControlStorage g_storage;
 std::atomic<bool> g_stop_requested{false};
 
 void on_signal(int) {
@@ -71,7 +70,7 @@ void control_thread(void* arg) {
     c.loop_done = true;
     return;
   }
-  c.loop.boot(*c.config, io, g_storage);
+  c.loop.boot(*c.config, io, platform::control_storage());
   if (!c.options->dry_run) c.loop.command(SupervisorEvent::kStart);
 
   const TimeNs period = c.config->loop.period_ns;

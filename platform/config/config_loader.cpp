@@ -36,6 +36,7 @@ void read_camera(Section& s, CameraConfig& out) {
             {"freenect", CameraBackend::kFreenect}});
   s.integer_as("device_index", out.device_index, 0, 16);
   s.real("stall_timeout_s", out.stall_timeout_s, 0.05, 5.0);
+  s.boolean("empty_at_start", out.empty_at_start);
   Section mount = s.sub("mount");
   mount.vec3("position_base_m", out.mount.position_base_m, -10.0, 10.0);
   double rpy_deg[3] = {out.mount.roll_rad * 180.0 / M_PI, out.mount.pitch_rad * 180.0 / M_PI,

@@ -132,6 +132,20 @@ void write_fields(JsonWriter& json, const RunReport& r) {
       .integer("contacts", r.contacts)
       .integer("robot_caused_violations", r.robot_caused_violations)
       .integer("human_caused_violations", r.human_caused_violations);
+  json.text("camera", r.camera);
+  if (r.camera != "sim_skeleton") {
+    json.integer("person_frames", r.person_frames)
+        .integer("person_frames_detected", r.person_frames_detected);
+    json.begin_object("skeleton_error_mm");
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      if (r.skeleton_error_mm[j] < 0) {
+        json.null(kJointName[j]);
+      } else {
+        json.number(kJointName[j], r.skeleton_error_mm[j]);
+      }
+    }
+    json.end_object();
+  }
   if (r.drives_enabled_s < 0) {
     json.null("drives_enabled_s");
   } else {
@@ -172,11 +186,20 @@ void print_summary(std::FILE* out, const RunReport& r) {
                "avoidance: %.2f s, %lld actions/re-plans, route +%.0f mm; separation min %.3f m "
                "(true %.3f m), %.2f s under D_HR_min (%lld robot-caused, %lld human-caused "
                "cycles), %lld contact cycles\n",
-               r.avoidance_time_s, static_cast<long long>(r.avoidance_number),
-               r.increased_route_mm, r.min_separation_m, r.true_min_separation_m,
-               r.time_under_dmin_s, static_cast<long long>(r.robot_caused_violations),
+               r.avoidance_time_s, static_cast<long long>(r.avoidance_number), r.increased_route_mm,
+               r.min_separation_m, r.true_min_separation_m, r.time_under_dmin_s,
+               static_cast<long long>(r.robot_caused_violations),
                static_cast<long long>(r.human_caused_violations),
                static_cast<long long>(r.contacts));
+  if (r.camera != "sim_skeleton") {
+    std::fprintf(
+        out, "camera %s: person detected in %lld of %lld frames; joint error mm:", r.camera.c_str(),
+        static_cast<long long>(r.person_frames_detected), static_cast<long long>(r.person_frames));
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      std::fprintf(out, " %s %.0f", kJointName[j], r.skeleton_error_mm[j]);
+    }
+    std::fprintf(out, "\n");
+  }
   std::fprintf(out, "heap allocations in loop %llu, stack high water %zu of %zu bytes\n",
                static_cast<unsigned long long>(r.heap_allocations_in_loop),
                r.stack_high_water_bytes, r.stack_size_bytes);

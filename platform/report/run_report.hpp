@@ -46,13 +46,20 @@ struct RunReport {
   double avoidance_time_s = 0;
   std::int64_t avoidance_number = 0;
   double increased_route_mm = 0;
-  double min_separation_m = -1;        // estimated by the controller (-1: never saw anyone)
-  double true_min_separation_m = -1;   // ground truth (sim; -1: nobody in the cell)
-  double time_under_dmin_s = 0;        // ground truth below D_HR_min
-  std::int64_t contacts = 0;           // cycles with true contact (separation <= 0)
+  double min_separation_m = -1;              // estimated by the controller (-1: never saw anyone)
+  double true_min_separation_m = -1;         // ground truth (sim; -1: nobody in the cell)
+  double time_under_dmin_s = 0;              // ground truth below D_HR_min
+  std::int64_t contacts = 0;                 // cycles with true contact (separation <= 0)
   std::int64_t robot_caused_violations = 0;  // under D_HR_min cycles where the arm closed in
   std::int64_t human_caused_violations = 0;  // ... where the person walked into the arm
-  double drives_enabled_s = -1;     // simulated time until all six drives were enabled (-1: never)
+  // The camera path ("sim_skeleton", "sim_depth 640x480", ...) and, for depth runs, perception
+  // against the cell's ground truth: frames processed while a person was in the cell, those
+  // with a detection, and the mean error of each fused joint (mm; -1: never seen).
+  std::string camera = "sim_skeleton";
+  std::int64_t person_frames = 0;
+  std::int64_t person_frames_detected = 0;
+  std::array<double, kJointCount> skeleton_error_mm{};
+  double drives_enabled_s = -1;  // simulated time until all six drives were enabled (-1: never)
   struct Fault {
     double t_s;
     std::string kind;

@@ -105,6 +105,10 @@ void read_human(config::Section& s, Scenario& scenario) {
 }
 
 void read_sensor(config::Section& s, SensorSpec& out) {
+  s.choice("camera", out.camera,
+           {{"skeleton", SimCamera::kSkeleton}, {"depth", SimCamera::kDepth}});
+  s.choice("resolution", out.resolution,
+           {{"640x480", KinectResolution::k640x480}, {"320x240", KinectResolution::k320x240}});
   s.real("joint_noise_m", out.joint_noise_m, 0.0, 0.2);
   s.real("frame_dropout_probability", out.frame_dropout_probability, 0.0, 1.0);
   s.real("joint_dropout_probability", out.joint_dropout_probability, 0.0, 1.0);

@@ -7,6 +7,7 @@
 
 #include "platform/sim/human/recorded_human.hpp"
 #include "platform/sim/human/scripted_human.hpp"
+#include "platform/sim/kinect/intrinsics.hpp"
 
 namespace aca::sim {
 
@@ -29,9 +30,15 @@ struct FaultSpec {
   int target = 0;           // joint (NaN) or drive (0..5) the fault hits
 };
 
+// Which simulated camera serves the controller: the config's [camera] backend (sim_skeleton or
+// sim_depth) unless the scenario names one.
+enum class SimCamera : std::uint8_t { kFromConfig, kSkeleton, kDepth };
+
 // The simulated skeleton sensor's imperfections (the depth-noise model of the Kinect is always
-// applied along the optical axis on top of these).
+// applied along the optical axis on top of these), and the camera choice.
 struct SensorSpec {
+  SimCamera camera = SimCamera::kFromConfig;
+  KinectResolution resolution = KinectResolution::k640x480;  // the depth camera's rendering
   double joint_noise_m = 0.015;            // isotropic skeleton-fit jitter per joint (1 sigma)
   double frame_dropout_probability = 0.0;  // a whole frame lost
   double joint_dropout_probability = 0.0;  // one joint unseen in a frame

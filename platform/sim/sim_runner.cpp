@@ -10,14 +10,15 @@
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
 #include "platform/report/telemetry_csv.hpp"
+#include "platform/sim/kinect/fakenect_writer.hpp"
 #include "platform/sim/sim_world.hpp"
 #include "platform/sim/virtual_clock.hpp"
+#include "platform/storage/control_storage.hpp"
 
 namespace aca::sim {
 namespace {
 
 // The firmware's big state and the simulated cell: static, one per process, like on the box.
-ACA_RT_STATE ControlStorage g_storage;
 ACA_RT_STATE canlog::CanLogRing g_can_log;
 
 struct SimContext {
@@ -38,6 +39,12 @@ struct SimContext {
   std::int64_t robot_caused = 0;
   std::int64_t human_caused = 0;
   JointVector previous_q = JointVector::Zero();
+  FakenectWriter* recorder = nullptr;
+  // Depth runs: the fused skeletons against the true joints at their capture time.
+  std::array<double, kJointCount> joint_error_sum_m{};
+  std::array<std::int64_t, kJointCount> joint_error_count{};
+  std::int64_t frames_with_person = 0;  // processed frames with a person in the cell
+  std::int64_t frames_detected = 0;     // ... in which perception found one
   std::uint64_t allocations = 0;
   TimeNs wall_ns = 0;
 };
@@ -78,6 +85,31 @@ void account_truth(SimContext& c) {
   c.previous_q = q;
 }
 
+// Depth runs: each new skeleton measurement against the truth of the human the sensor would
+// track (the frame was rendered in this cycle's step, so the truth is at its capture time).
+void account_skeleton(SimContext& c, const Eigen::Isometry3d& base_from_kinect) {
+  const CycleState& s = c.loop.last_cycle();
+  if (!s.new_measurement || c.world.observed_human() < 0) return;
+  ++c.frames_with_person;
+  if (!s.measurement.person_detected) return;
+  ++c.frames_detected;
+  const HumanTruth& truth = c.world.human(c.world.observed_human());
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    if (!s.measurement.visible[j]) continue;
+    const Eigen::Vector3d p_base_m = base_from_kinect * s.measurement.joint_kinect_m[j];
+    c.joint_error_sum_m[j] += (p_base_m - truth.joint_base_m[j]).norm();
+    ++c.joint_error_count[j];
+  }
+}
+
+// The world's step outside the allocation count while recording: the recording is the test
+// bench's file output, not the controller's.
+void step_world(SimContext& c, TimeNs t) {
+  if (c.recorder != nullptr) memory::disarm_allocation_counter();
+  c.world.step_to(t);
+  if (c.recorder != nullptr) memory::arm_allocation_counter();
+}
+
 // The control thread: boot, then one cycle per period of virtual time.
 void control_thread(void* arg) {
   auto& c = *static_cast<SimContext*>(arg);
@@ -87,8 +119,15 @@ void control_thread(void* arg) {
   io.stopwatch = &c.stopwatch;
   canlog::LoggingCanPort logged(c.world.can_port(), c.clock, g_can_log);
   io.can = c.canlog != nullptr ? static_cast<hal::CanPort*>(&logged) : &c.world.can_port();
-  io.skeleton = &c.world.skeleton_sensor();
-  c.loop.boot(*c.config, io, g_storage);
+  SimDepthCamera* depth = c.world.depth_camera();
+  if (depth != nullptr) {
+    io.camera = depth;
+    depth->set_recorder(c.recorder);
+  } else {
+    io.skeleton = &c.world.skeleton_sensor();
+  }
+  const Eigen::Isometry3d base_from_camera = base_from_kinect(c.config->camera.mount);
+  c.loop.boot(*c.config, io, platform::control_storage());
   c.loop.command(SupervisorEvent::kStart);
   c.previous_q = c.world.true_arm_q();
 
@@ -100,10 +139,11 @@ void control_thread(void* arg) {
   for (std::uint64_t k = 0; k < cycles; ++k) {
     const TimeNs intended = static_cast<TimeNs>(k) * period;
     c.clock.sleep_until(intended);
-    c.world.step_to(intended);
+    step_world(c, intended);
     if (k + 1 == cycles) c.loop.command(SupervisorEvent::kStop);
     c.loop.run_cycle(intended);
     account_truth(c);
+    if (depth != nullptr) account_skeleton(c, base_from_camera);
     drain_telemetry(c);
   }
   memory::disarm_allocation_counter();
@@ -128,6 +168,23 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   context.under_dmin_ns = 0;
   context.contacts = context.robot_caused = context.human_caused = 0;
   context.allocations = 0;
+  context.joint_error_sum_m.fill(0.0);
+  context.joint_error_count.fill(0);
+  context.frames_with_person = context.frames_detected = 0;
+  context.recorder = nullptr;
+  std::optional<FakenectWriter> recorder;
+  if (!outputs.record_dir.empty()) {
+    if (!uses_depth_camera(config, scenario)) {
+      run.error = "--record needs the depth camera (the scenario's [sensor] camera = \"depth\")";
+      return run;
+    }
+    recorder.emplace(outputs.record_dir);
+    if (!recorder->ok()) {
+      run.error = recorder->error();
+      return run;
+    }
+    context.recorder = &*recorder;
+  }
   context.wall_ns = 0;
   context.clock.reset();
   context.config = &config;
@@ -165,6 +222,21 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   run.report.wall_time_s = to_seconds(context.wall_ns);
   run.report.realtime_factor =
       context.wall_ns > 0 ? run.report.sim_time_s / run.report.wall_time_s : 0.0;
+  if (uses_depth_camera(config, scenario)) {
+    run.report.camera = scenario.sensor.resolution == KinectResolution::k320x240
+                            ? "sim_depth 320x240"
+                            : "sim_depth 640x480";
+    run.report.person_frames = context.frames_with_person;
+    run.report.person_frames_detected = context.frames_detected;
+    for (std::size_t j = 0; j < kJointCount; ++j) {
+      const std::int64_t n = context.joint_error_count[j];
+      run.report.skeleton_error_mm[j] = n > 0 ? 1e3 * context.joint_error_sum_m[j] / n : -1.0;
+    }
+    if (recorder && !recorder->ok()) {
+      run.error = recorder->error();
+      return run;
+    }
+  }
   run.ok = true;
   return run;
 }

@@ -13,6 +13,7 @@ namespace aca::sim {
 struct SimOutputs {
   std::string telemetry_csv;  // empty: none
   std::string canlog;         // candump -l log of every CAN frame; empty: none
+  std::string record_dir;     // depth runs: every frame as a fakenect recording; empty: none
 };
 
 struct SimRun {

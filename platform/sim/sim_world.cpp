@@ -8,6 +8,13 @@
 
 namespace aca::sim {
 
+bool uses_depth_camera(const Config& config, const Scenario& scenario) {
+  if (scenario.sensor.camera != SimCamera::kFromConfig) {
+    return scenario.sensor.camera == SimCamera::kDepth;
+  }
+  return config.camera.backend == CameraBackend::kSimDepth;
+}
+
 void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch,
                     const JointVector& q0) {
   config_ = &config;
@@ -27,6 +34,13 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   human_count_ = static_cast<int>(std::min<std::size_t>(
       kMaxHumans, scenario.scripted_humans.size() + scenario.recorded_humans.size()));
   observed_ = -1;
+  robot_ = RobotModel(config.robot);
+  depth_.reset();
+  if (uses_depth_camera(config, scenario)) {
+    // Its own noise stream, apart from the skeleton sensor's.
+    depth_.emplace(default_cell_background(), base_from_kinect(config.camera.mount),
+                   scenario.seed ^ 0x6b696e656374ull, scenario.sensor.resolution);
+  }
 }
 
 void SimWorld::step_to(TimeNs t) {
@@ -34,6 +48,30 @@ void SimWorld::step_to(TimeNs t) {
   drives_->advance(t);
   update_humans(to_seconds(t - epoch_));
   skeleton_.step_to(t, observed_ >= 0 ? &humans_[static_cast<std::size_t>(observed_)] : nullptr);
+  if (depth_) render_depth(t);
+}
+
+// The scene the Kinect sees now: the true arm and every human present (the renderer decides
+// whether a frame is due).
+void SimWorld::render_depth(TimeNs t) {
+  ArmCapsules arm;
+  const int n = arm_capsules(robot_, true_arm_q(), arm);
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    scene_capsules_[k] = Capsule{arm[k].a_base_m, arm[k].b_base_m, arm[k].radius_m};
+  }
+  std::size_t m = 0;
+  for (int i = 0; i < human_count_; ++i) {
+    const HumanTruth& h = humans_[static_cast<std::size_t>(i)];
+    if (!h.present) continue;
+    std::array<BodyCylinder, kBoneCount> body;
+    body_cylinders(h.joint_base_m, body);
+    for (const BodyCylinder& b : body)
+      scene_cylinders_[m++] = Cylinder{b.a_base_m, b.b_base_m, b.radius_m};
+  }
+  depth_->render_if_due(
+      t, KinectScene{std::span<const Capsule>(scene_capsules_.data(), static_cast<std::size_t>(n)),
+                     std::span<const Cylinder>(scene_cylinders_.data(), m)});
 }
 
 // The skeleton sensor reports one person: the one nearest the robot base (the one that matters
@@ -118,6 +156,11 @@ void SimWorld::apply_faults(TimeNs t) {
         }
         break;
     }
+  }
+  if (depth_) {
+    // The depth camera knows dropout and frozen frames; a NaN joint has no depth equivalent.
+    depth_->set_fault(dropout ? CameraFault::kDropout
+                              : (frozen ? CameraFault::kFrozen : CameraFault::kNone));
   }
   skeleton_.set_dropout(dropout);
   skeleton_.set_frozen(frozen);

@@ -6,16 +6,22 @@
 #include <vector>
 
 #include "firmware/control/config.hpp"
+#include "firmware/robot/kinematics.hpp"
+#include "firmware/tracking/body_model.hpp"
 #include "platform/sim/human/human_truth.hpp"
+#include "platform/sim/kinect/sim_depth_camera.hpp"
 #include "platform/sim/scenario.hpp"
 #include "platform/sim/sim_drive_set.hpp"
 #include "platform/sim/sim_skeleton_sensor.hpp"
-#include "firmware/robot/kinematics.hpp"
 
 namespace aca::sim {
 
 inline constexpr int kMaxHumans = 4;
 inline constexpr int kMaxFaultsApplied = 32;  // one-shot faults (drive faults) are remembered
+
+// Whether the run's camera is the simulated depth camera (renderer -> perception) rather than the
+// skeleton sensor: the scenario's [sensor] camera, else the config's [camera] backend.
+bool uses_depth_camera(const Config& config, const Scenario& scenario);
 
 class SimWorld {
  public:
@@ -27,6 +33,9 @@ class SimWorld {
   void step_to(TimeNs t);
 
   hal::SkeletonSensor& skeleton_sensor() { return skeleton_; }
+  // The simulated Kinect (uses_depth_camera() runs only; nullptr otherwise): it renders the arm's
+  // capsules at the true joint angles, the humans' body cylinders and the default background.
+  SimDepthCamera* depth_camera() { return depth_ ? &*depth_ : nullptr; }
   hal::CanPort& can_port() { return drives_->port(); }
   JointVector true_arm_q() const { return drives_->true_q_rad(); }
 
@@ -41,6 +50,7 @@ class SimWorld {
  private:
   void apply_faults(TimeNs t);
   void update_humans(double t_s);
+  void render_depth(TimeNs t);
 
   const Config* config_ = nullptr;
   const Scenario* scenario_ = nullptr;
@@ -51,6 +61,10 @@ class SimWorld {
   std::array<HumanTruth, kMaxHumans> humans_{};
   int human_count_ = 0;
   int observed_ = -1;
+  RobotModel robot_{RobotConfig{}};
+  std::optional<SimDepthCamera> depth_;  // in place: no heap
+  std::array<Capsule, kMaxArmCapsules> scene_capsules_{};
+  std::array<Cylinder, kMaxHumans * kBoneCount> scene_cylinders_{};
 };
 
 }  // namespace aca::sim

@@ -5,8 +5,27 @@
 namespace aca::sim {
 
 SimDepthCamera::SimDepthCamera(const KinectBackground& background,
-                               const Eigen::Isometry3d& base_from_kinect, std::uint64_t seed)
-    : renderer_(KinectResolution::k640x480, background, base_from_kinect, seed) {}
+                               const Eigen::Isometry3d& base_from_kinect, std::uint64_t seed,
+                               KinectResolution resolution)
+    : renderer_(resolution, background, base_from_kinect, seed) {}
+
+void SimDepthCamera::render_into(const KinectScene& scene, hal::DepthFrame& frame) {
+  const int w = renderer_.intrinsics().width;
+  if (w == hal::kDepthWidth) {
+    renderer_.render(scene, frame.depth_mm);
+    return;
+  }
+  renderer_.render(scene, low_mm_);
+  const int h = renderer_.intrinsics().height;
+  for (int row = 0; row < h; ++row) {
+    const std::uint16_t* in = &low_mm_[static_cast<std::size_t>(row * w)];
+    std::uint16_t* out0 = &frame.depth_mm[static_cast<std::size_t>(2 * row * hal::kDepthWidth)];
+    std::uint16_t* out1 = out0 + hal::kDepthWidth;
+    for (int col = 0; col < w; ++col) {
+      out0[2 * col] = out0[2 * col + 1] = out1[2 * col] = out1[2 * col + 1] = in[col];
+    }
+  }
+}
 
 bool SimDepthCamera::render_if_due(TimeNs now, const KinectScene& scene) {
   now_ = now;
@@ -26,7 +45,7 @@ bool SimDepthCamera::render_if_due(TimeNs now, const KinectScene& scene) {
   if (fault_ == CameraFault::kFrozen && any_frame_) {
     back.depth_mm = frames_[back_ready_ ? 1 - front_ : front_].depth_mm;
   } else {
-    renderer_.render(scene, back.depth_mm);
+    render_into(scene, back);
   }
   publish_to_back(now);
   return true;

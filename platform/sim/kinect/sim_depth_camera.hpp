@@ -13,7 +13,11 @@
 //   kNoDevice the camera is gone: no new frames, status() is kNoDevice at once.
 // Clearing the fault resumes rendering at the next due time.
 // Optionally every published frame is also written to a fakenect recording (set_recorder).
+// At 320x240 the renderer draws a quarter of the rays and each reading fills its 2x2 block of the
+// 640x480 frame (the frame format the firmware and fakenect know); the block's centre lies half a
+// 640 pixel off the pixel that stands for it, 1-4 mm at 0.8-4 m.
 // All buffers are members (about 4.5 MB): create it once at boot.
+#include <array>
 #include <cstdint>
 
 #include "hal/depth_camera.hpp"
@@ -31,7 +35,7 @@ class SimDepthCamera final : public hal::DepthCamera {
   static constexpr TimeNs kStallAfter = 3 * kFramePeriod;     // three missed frames
 
   SimDepthCamera(const KinectBackground& background, const Eigen::Isometry3d& base_from_kinect,
-                 std::uint64_t seed);
+                 std::uint64_t seed, KinectResolution resolution = KinectResolution::k640x480);
 
   // Renders a frame when one is due at `now` (the first call renders at once). Returns whether a
   // new frame was produced.
@@ -47,11 +51,13 @@ class SimDepthCamera final : public hal::DepthCamera {
 
  private:
   void publish_to_back(TimeNs now);
+  void render_into(const KinectScene& scene, hal::DepthFrame& frame);
 
   KinectRenderer renderer_;
   CameraFault fault_ = CameraFault::kNone;
   FakenectWriter* recorder_ = nullptr;
   hal::DepthFrame frames_[2]{};
+  std::array<std::uint16_t, hal::kDepthPixels / 4> low_mm_{};  // a 320x240 rendering
   int front_ = 0;            // index of the frame latest() hands out
   bool back_ready_ = false;  // frames_[1 - front_] holds a newer frame
   bool any_frame_ = false;
