@@ -7,14 +7,6 @@ namespace aca::canopen {
 
 namespace {
 
-constexpr std::uint16_t kDeviceType = 0x1000;
-constexpr std::uint16_t kHeartbeatProducer = 0x1017;
-constexpr std::uint16_t kRpdo1Comm = 0x1400;
-constexpr std::uint16_t kRpdo1Map = 0x1600;
-constexpr std::uint16_t kTpdo1Comm = 0x1800;
-constexpr std::uint16_t kTpdo1Map = 0x1A00;
-constexpr std::uint8_t kTransmissionSyncEvery1 = 1;  // synchronous, every SYNC
-
 BootStep write(std::uint16_t index, std::uint8_t sub, std::uint8_t size, std::uint32_t value) {
   BootStep s;
   s.request = {false, index, sub, size, value};

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/drives/object_dictionary.hpp"
 #include "firmware/drives/sdo.hpp"
 
 namespace aca::canopen {
@@ -24,11 +25,5 @@ using BootPlan = std::array<BootStep, kBootSteps>;
 // heartbeat_ms: producer time for 0x1017; following_error_counts: window for 0x6065.
 BootPlan make_boot_plan(std::uint8_t node, std::uint16_t heartbeat_ms,
                         std::uint32_t following_error_counts);
-
-// Mapping entry: index << 16 | sub << 8 | bit length (CiA 301 7.4.8.2).
-constexpr std::uint32_t pdo_map_entry(std::uint16_t index, std::uint8_t sub, std::uint8_t bits) {
-  return static_cast<std::uint32_t>(index) << 16 | static_cast<std::uint32_t>(sub) << 8 | bits;
-}
-inline constexpr std::uint32_t kPdoCobIdInvalid = 0x80000000u;
 
 }  // namespace aca::canopen

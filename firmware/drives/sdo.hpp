@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "firmware/common/time.hpp"
+#include "firmware/drives/object_dictionary.hpp"
 #include "hal/can_port.hpp"
 
 namespace aca::canopen {
@@ -20,9 +21,6 @@ struct SdoRequest {
 hal::CanFrame sdo_request_frame(std::uint8_t node, const SdoRequest& request);
 hal::CanFrame sdo_abort_frame(std::uint32_t cob_id, std::uint16_t index, std::uint8_t sub,
                               std::uint32_t abort_code);
-
-inline constexpr std::uint32_t kSdoAbortTimeout = 0x05040000;
-inline constexpr std::uint32_t kSdoAbortBadCommand = 0x05040001;
 
 // A server response (id 0x580 + node) as the client sees it.
 enum class SdoReply : std::uint8_t {

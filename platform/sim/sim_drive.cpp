@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "firmware/drives/canopen.hpp"
+#include "firmware/drives/cia402.hpp"
+#include "firmware/drives/object_dictionary.hpp"
 #include "firmware/drives/sdo.hpp"
 
 namespace aca::sim {
@@ -13,25 +15,16 @@ namespace {
 using cia402::State;
 using namespace canopen;
 
-constexpr std::uint32_t kAbortBadCommand = 0x05040001;
-constexpr std::uint32_t kAbortReadOnly = 0x06010002;
-constexpr std::uint32_t kAbortNoObject = 0x06020000;
-constexpr std::uint32_t kAbortCannotMap = 0x06040041;
-constexpr std::uint32_t kAbortPdoTooLong = 0x06040042;
-constexpr std::uint32_t kAbortLength = 0x06070010;
-constexpr std::uint32_t kAbortNoSub = 0x06090011;
-constexpr std::uint32_t kAbortInvalidValue = 0x06090030;
-constexpr std::uint32_t kAbortDeviceState = 0x08000022;
-constexpr std::uint32_t kPdoInvalid = 0x80000000u;
-
-constexpr std::uint16_t kEmcyFollowing = 0x8611;
 constexpr std::uint8_t kErrorRegisterGeneric = 0x01;
 
 bool mappable_rx(std::uint32_t entry) {
-  return entry == 0x60400010 || entry == 0x607A0020;
+  return entry == pdo_map_entry(cia402::kControlword, 0, 16) ||
+         entry == pdo_map_entry(cia402::kTargetPosition, 0, 32);
 }
 bool mappable_tx(std::uint32_t entry) {
-  return entry == 0x60410010 || entry == 0x60640020 || entry == 0x606C0020;
+  return entry == pdo_map_entry(cia402::kStatusword, 0, 16) ||
+         entry == pdo_map_entry(cia402::kPositionActual, 0, 32) ||
+         entry == pdo_map_entry(cia402::kVelocityActual, 0, 32);
 }
 
 int mapped_bytes(const std::uint32_t* map, std::uint32_t count) {
@@ -60,14 +53,14 @@ void SimDrive::reset_communication() {
   // configure both before CSP can work.
   heartbeat_ms_ = 0;
   rpdo_cob_ = kRpdo1Base + node_;
-  rpdo_type_ = 255;
+  rpdo_type_ = kTransmissionEventDriven;
   rpdo_count_ = 1;
-  rpdo_map_[0] = 0x60400010;
+  rpdo_map_[0] = pdo_map_entry(cia402::kControlword, 0, 16);
   rpdo_map_[1] = 0;
   tpdo_cob_ = kTpdo1Base + node_;
-  tpdo_type_ = 255;
+  tpdo_type_ = kTransmissionEventDriven;
   tpdo_count_ = 1;
-  tpdo_map_[0] = 0x60410010;
+  tpdo_map_[0] = pdo_map_entry(cia402::kStatusword, 0, 16);
   tpdo_map_[1] = 0;
   nmt_ = Nmt::kPreOperational;
   rpdo_pending_ = false;
@@ -89,7 +82,7 @@ void SimDrive::on_frame(const hal::CanFrame& frame, TimeNs now) {
     on_sync(now);
   } else if (frame.id == kSdoRxBase + node_) {
     on_sdo(frame);
-  } else if (frame.id == (rpdo_cob_ & 0x7FF) && (rpdo_cob_ & kPdoInvalid) == 0 &&
+  } else if (frame.id == (rpdo_cob_ & 0x7FF) && (rpdo_cob_ & kPdoCobIdInvalid) == 0 &&
              nmt_ == Nmt::kOperational) {
     if (frame.dlc != mapped_bytes(rpdo_map_, rpdo_count_)) return;  // PDO length error
     int offset = 0;
@@ -145,7 +138,7 @@ void SimDrive::on_sync(TimeNs now) {
       ref_start_ = now;
     }
   }
-  if ((tpdo_cob_ & kPdoInvalid) != 0) return;
+  if ((tpdo_cob_ & kPdoCobIdInvalid) != 0) return;
   status_value_ = statusword();
   position_value_ = static_cast<std::uint32_t>(units_.counts_from_rad(q_rad_));
   hal::CanFrame f;
@@ -178,27 +171,27 @@ bool SimDrive::lookup(std::uint16_t index, std::uint8_t sub, Entry& out, std::ui
     Entry entry;
   };
   const Row rows[] = {
-      {0x1000, 0, {&device_type_, 4, false}},
-      {0x1017, 0, {&heartbeat_ms_, 2, true}},
-      {0x1400, 0, {&two, 1, false}},
-      {0x1400, 1, {&rpdo_cob_, 4, true}},
-      {0x1400, 2, {&rpdo_type_, 1, true}},
-      {0x1600, 0, {&rpdo_count_, 1, true}},
-      {0x1600, 1, {&rpdo_map_[0], 4, true}},
-      {0x1600, 2, {&rpdo_map_[1], 4, true}},
-      {0x1800, 0, {&two, 1, false}},
-      {0x1800, 1, {&tpdo_cob_, 4, true}},
-      {0x1800, 2, {&tpdo_type_, 1, true}},
-      {0x1A00, 0, {&tpdo_count_, 1, true}},
-      {0x1A00, 1, {&tpdo_map_[0], 4, true}},
-      {0x1A00, 2, {&tpdo_map_[1], 4, true}},
-      {0x6040, 0, {&controlword_, 2, true}},
-      {0x6041, 0, {&status_value_, 2, false}},
-      {0x6060, 0, {&mode_, 1, true}},
-      {0x6061, 0, {&mode_, 1, false}},
-      {0x6064, 0, {&position_value_, 4, false}},
-      {0x6065, 0, {&following_window_counts_, 4, true}},
-      {0x607A, 0, {&target_counts_, 4, true}},
+      {kDeviceType, 0, {&device_type_, 4, false}},
+      {kHeartbeatProducer, 0, {&heartbeat_ms_, 2, true}},
+      {kRpdo1Comm, 0, {&two, 1, false}},
+      {kRpdo1Comm, 1, {&rpdo_cob_, 4, true}},
+      {kRpdo1Comm, 2, {&rpdo_type_, 1, true}},
+      {kRpdo1Map, 0, {&rpdo_count_, 1, true}},
+      {kRpdo1Map, 1, {&rpdo_map_[0], 4, true}},
+      {kRpdo1Map, 2, {&rpdo_map_[1], 4, true}},
+      {kTpdo1Comm, 0, {&two, 1, false}},
+      {kTpdo1Comm, 1, {&tpdo_cob_, 4, true}},
+      {kTpdo1Comm, 2, {&tpdo_type_, 1, true}},
+      {kTpdo1Map, 0, {&tpdo_count_, 1, true}},
+      {kTpdo1Map, 1, {&tpdo_map_[0], 4, true}},
+      {kTpdo1Map, 2, {&tpdo_map_[1], 4, true}},
+      {cia402::kControlword, 0, {&controlword_, 2, true}},
+      {cia402::kStatusword, 0, {&status_value_, 2, false}},
+      {cia402::kModesOfOperation, 0, {&mode_, 1, true}},
+      {cia402::kModesOfOperationDisplay, 0, {&mode_, 1, false}},
+      {cia402::kPositionActual, 0, {&position_value_, 4, false}},
+      {cia402::kFollowingErrorWindow, 0, {&following_window_counts_, 4, true}},
+      {cia402::kTargetPosition, 0, {&target_counts_, 4, true}},
   };
   bool index_found = false;
   for (const Row& r : rows) {
@@ -209,25 +202,26 @@ bool SimDrive::lookup(std::uint16_t index, std::uint8_t sub, Entry& out, std::ui
       return true;
     }
   }
-  abort = index_found ? kAbortNoSub : kAbortNoObject;
+  abort = index_found ? kSdoAbortNoSub : kSdoAbortNoObject;
   return false;
 }
 
 std::uint32_t SimDrive::check_write(std::uint16_t index, std::uint8_t sub,
                                     std::uint32_t value) const {
-  const bool rx = index == 0x1600;
-  if (rx || index == 0x1A00) {
+  const bool rx = index == kRpdo1Map;
+  if (rx || index == kTpdo1Map) {
     const std::uint32_t cob = rx ? rpdo_cob_ : tpdo_cob_;
-    if ((cob & kPdoInvalid) == 0) return kAbortDeviceState;  // mapping only while invalid
+    if ((cob & kPdoCobIdInvalid) == 0) return kSdoAbortDeviceState;  // mapping only while invalid
     if (sub == 0) {
       const std::uint32_t* map = rx ? rpdo_map_ : tpdo_map_;
-      if (value > 2 || mapped_bytes(map, value) > 8) return kAbortPdoTooLong;
+      if (value > 2 || mapped_bytes(map, value) > 8) return kSdoAbortPdoTooLong;
       return 0;
     }
-    return (rx ? mappable_rx(value) : mappable_tx(value)) ? 0 : kAbortCannotMap;
+    return (rx ? mappable_rx(value) : mappable_tx(value)) ? 0 : kSdoAbortCannotMap;
   }
-  if (index == 0x6060 && value != 0 && value != static_cast<std::uint8_t>(cia402::kModeCsp))
-    return kAbortInvalidValue;
+  if (index == cia402::kModesOfOperation && value != 0 &&
+      value != static_cast<std::uint8_t>(cia402::kModeCsp))
+    return kSdoAbortInvalidValue;
   return 0;
 }
 
@@ -242,7 +236,7 @@ void SimDrive::on_sdo(const hal::CanFrame& frame) {
   };
   const int ccs = cmd >> 5;
   if (ccs == 4) return;  // the client aborted: nothing to answer
-  if (ccs != 1 && ccs != 2) return abort(kAbortBadCommand);
+  if (ccs != 1 && ccs != 2) return abort(kSdoAbortBadCommand);
   Entry e{};
   std::uint32_t code = 0;
   if (!lookup(index, sub, e, code)) return abort(code);
@@ -257,16 +251,16 @@ void SimDrive::on_sdo(const hal::CanFrame& frame) {
     bus_.node_send(reply);
     return;
   }
-  if ((cmd & 0x02) == 0) return abort(kAbortBadCommand);  // segmented download: not supported
+  if ((cmd & 0x02) == 0) return abort(kSdoAbortBadCommand);  // segmented download: not supported
   const int size = (cmd & 0x01) != 0 ? 4 - ((cmd >> 2) & 0x3) : e.size;
-  if (!e.writable) return abort(kAbortReadOnly);
-  if (size != e.size) return abort(kAbortLength);
+  if (!e.writable) return abort(kSdoAbortReadOnly);
+  if (size != e.size) return abort(kSdoAbortLength);
   const std::uint32_t value = get_le(frame, 4, size);
   code = check_write(index, sub, value);
   if (code != 0) return abort(code);
   *e.value = value;
-  if (index == 0x1017) next_heartbeat_ = now_ + static_cast<TimeNs>(value) * kNsPerMs;
-  if (index == 0x6040) apply_controlword(static_cast<std::uint16_t>(value));
+  if (index == kHeartbeatProducer) next_heartbeat_ = now_ + static_cast<TimeNs>(value) * kNsPerMs;
+  if (index == cia402::kControlword) apply_controlword(static_cast<std::uint16_t>(value));
   reply.data[0] = 0x60;
   bus_.node_send(reply);
 }
@@ -279,7 +273,7 @@ void SimDrive::apply_controlword(std::uint16_t cw) {
   if (reset_edge && state_ == State::kFault) {
     state_ = State::kSwitchOnDisabled;
     following_error_ = false;
-    bus_.node_send(emcy_frame(node_, 0x0000, 0));
+    bus_.node_send(emcy_frame(node_, kEmcyNoError, 0));
     return;
   }
   const bool shutdown = (cw & 0x87) == 0x06;
@@ -378,7 +372,7 @@ void SimDrive::step_motion(double dt) {
     over_window_s_ = over ? over_window_s_ + dt : 0.0;
     if (over_window_s_ >= dyn_.following_error_time_s) {
       following_error_ = true;
-      enter_fault(kEmcyFollowing);
+      enter_fault(kEmcyFollowingError);
     }
     return;
   }
