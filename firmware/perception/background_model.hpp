@@ -3,7 +3,9 @@
 // empty scene, then updated slowly (exponential forgetting) wherever no person was found, so
 // that slow scene changes (a chair moved, a door) fade into the background. Zero-initialisable;
 // a static member of Perception.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "firmware/perception/perception_config.hpp"
@@ -11,8 +13,17 @@
 
 namespace aca::perception {
 
+// The per-cell tests and updates are inline: perception calls them once per cell per frame.
 class BackgroundModel {
  public:
+  static constexpr std::uint16_t kValidCap = 60000;
+  // A cell with valid readings in fewer than half of the learning frames has no background: any
+  // reading there is something new.
+  static constexpr float kMinValidFraction = 0.5f;
+  // Variance floor: a cell that read the same raw value in every learning frame still has the
+  // disparity quantisation as its noise.
+  static constexpr float kMinSigmaMm = 2.0f;
+
   void reset();
   // Learning phase: one empty-scene frame (cell depths in mm, 0 = no reading).
   void learn(const std::array<std::uint16_t, kGridCells>& depth_mm);
@@ -21,12 +32,35 @@ class BackgroundModel {
   // True when the reading z_mm of a cell is in front of its background: valid and nearer than
   // the background by the largest of the configured margins, or valid where the background
   // (almost) never had a reading.
-  bool is_foreground(int cell, std::uint16_t z_mm, const PerceptionConfig& config) const;
+  bool is_foreground(int cell, std::uint16_t z_mm, const PerceptionConfig& config) const {
+    if (z_mm == hal::kNoDepth) return false;
+    if (valid_[cell] < kMinValidFraction * std::min<int>(frames_, kValidCap)) return true;
+    // Nearer than every margin: the cheap fixed one first (most cells are background), the
+    // square root only for the cells that pass it.
+    const float mean = mean_mm_[cell];
+    const float nearer = mean - z_mm;
+    return nearer > config.min_margin_mm &&
+           nearer > config.quantisation_factor * disparity_step_mm(mean) &&
+           nearer > config.sigma_factor * std::sqrt(var_mm2_[cell]);
+  }
   // Update of a background cell (mean and variance, weight alpha).
-  void update(int cell, std::uint16_t z_mm, float alpha);
+  void update(int cell, std::uint16_t z_mm, float alpha) {
+    if (z_mm == hal::kNoDepth) return;
+    if (valid_[cell] == 0) mean_mm_[cell] = z_mm;  // a cell that never had a reading adopts one
+    if (valid_[cell] < kValidCap) ++valid_[cell];
+    const float delta = z_mm - mean_mm_[cell];
+    mean_mm_[cell] += alpha * delta;
+    var_mm2_[cell] = std::max((1.0f - alpha) * (var_mm2_[cell] + alpha * delta * delta),
+                              kMinSigmaMm * kMinSigmaMm);
+  }
   // Slow absorption of a foreground cell that is not a person (an object put down): the mean
   // only, so the variance, and with it the foreground margin, is not inflated by the jump.
-  void absorb(int cell, std::uint16_t z_mm, float alpha);
+  void absorb(int cell, std::uint16_t z_mm, float alpha) {
+    if (z_mm == hal::kNoDepth) return;
+    if (valid_[cell] == 0) mean_mm_[cell] = z_mm;
+    if (valid_[cell] < kValidCap) ++valid_[cell];
+    mean_mm_[cell] += alpha * (z_mm - mean_mm_[cell]);
+  }
   int frames_learned() const { return frames_; }
   float mean_mm(int cell) const { return mean_mm_[cell]; }
 

@@ -38,7 +38,9 @@ enum class SimCamera : std::uint8_t { kFromConfig, kSkeleton, kDepth };
 // applied along the optical axis on top of these), and the camera choice.
 struct SensorSpec {
   SimCamera camera = SimCamera::kFromConfig;
-  KinectResolution resolution = KinectResolution::k640x480;  // the depth camera's rendering
+  // The depth camera's rendering: 320x240 by default (docs/scenarios.md: perception reads every
+  // second pixel of every second row, and 640x480 runs the paper scenario below 20x real time).
+  KinectResolution resolution = KinectResolution::k320x240;
   double joint_noise_m = 0.015;            // isotropic skeleton-fit jitter per joint (1 sigma)
   double frame_dropout_probability = 0.0;  // a whole frame lost
   double joint_dropout_probability = 0.0;  // one joint unseen in a frame

@@ -1,5 +1,7 @@
 #include "platform/sim/kinect/sim_depth_camera.hpp"
 
+#include <algorithm>
+
 #include "platform/sim/kinect/fakenect_writer.hpp"
 
 namespace aca::sim {
@@ -20,10 +22,8 @@ void SimDepthCamera::render_into(const KinectScene& scene, hal::DepthFrame& fram
   for (int row = 0; row < h; ++row) {
     const std::uint16_t* in = &low_mm_[static_cast<std::size_t>(row * w)];
     std::uint16_t* out0 = &frame.depth_mm[static_cast<std::size_t>(2 * row * hal::kDepthWidth)];
-    std::uint16_t* out1 = out0 + hal::kDepthWidth;
-    for (int col = 0; col < w; ++col) {
-      out0[2 * col] = out0[2 * col + 1] = out1[2 * col] = out1[2 * col + 1] = in[col];
-    }
+    for (int col = 0; col < w; ++col) out0[2 * col] = out0[2 * col + 1] = in[col];
+    std::copy_n(out0, hal::kDepthWidth, out0 + hal::kDepthWidth);
   }
 }
 
