@@ -19,7 +19,8 @@ void read_fault(config::Section& s, Scenario& scenario) {
             {"drive_fault", FaultKind::kDriveFault},
             {"heartbeat_loss", FaultKind::kHeartbeatLoss},
             {"bus_off", FaultKind::kBusOff},
-            {"drive_refuses_enable", FaultKind::kDriveRefusesEnable}});
+            {"drive_refuses_enable", FaultKind::kDriveRefusesEnable},
+            {"blank_frames", FaultKind::kBlankFrames}});
   if (!s.has("kind")) s.error_here("kind is required");
   s.real("start_s", f.start_s, 0.0, 1e6, true);
   s.real("duration_s", f.duration_s, 0.0, 1e6);
@@ -133,6 +134,8 @@ const char* to_string(FaultKind kind) {
       return "bus_off";
     case FaultKind::kDriveRefusesEnable:
       return "drive_refuses_enable";
+    case FaultKind::kBlankFrames:
+      return "blank_frames";
   }
   return "?";
 }

@@ -19,6 +19,7 @@ enum class FaultKind : std::uint8_t {
   kHeartbeatLoss,
   kBusOff,
   kDriveRefusesEnable,  // a drive that never leaves "switch on disabled"
+  kBlankFrames,         // depth camera: frames arrive with every reading missing (covered lens)
 };
 
 const char* to_string(FaultKind kind);

@@ -119,6 +119,7 @@ double SimWorld::true_separation(const RobotModel& model, const JointVector& q_r
 void SimWorld::apply_faults(TimeNs t) {
   bool dropout = false;
   bool frozen = false;
+  bool blank = false;
   bool bus_off = false;
   int nan_joint = -1;
   std::array<bool, kArmJoints> heartbeat_lost{};
@@ -146,6 +147,9 @@ void SimWorld::apply_faults(TimeNs t) {
       case FaultKind::kBusOff:
         bus_off = true;
         break;
+      case FaultKind::kBlankFrames:
+        blank = true;
+        break;
       case FaultKind::kDriveRefusesEnable:
         refuses_enable[drive] = true;
         break;
@@ -158,9 +162,13 @@ void SimWorld::apply_faults(TimeNs t) {
     }
   }
   if (depth_) {
-    // The depth camera knows dropout and frozen frames; a NaN joint has no depth equivalent.
-    depth_->set_fault(dropout ? CameraFault::kDropout
-                              : (frozen ? CameraFault::kFrozen : CameraFault::kNone));
+    // The depth camera knows dropout, frozen and blank frames; a NaN joint has no depth
+    // counterpart, and the skeleton sensor ignores blank frames.
+    CameraFault fault = CameraFault::kNone;
+    if (blank) fault = CameraFault::kBlank;
+    if (frozen) fault = CameraFault::kFrozen;
+    if (dropout) fault = CameraFault::kDropout;
+    depth_->set_fault(fault);
   }
   skeleton_.set_dropout(dropout);
   skeleton_.set_frozen(frozen);

@@ -42,7 +42,9 @@ bool SimDepthCamera::render_if_due(TimeNs now, const KinectScene& scene) {
   if (fault_ == CameraFault::kDropout || fault_ == CameraFault::kNoDevice) return false;
 
   hal::DepthFrame& back = frames_[1 - front_];
-  if (fault_ == CameraFault::kFrozen && any_frame_) {
+  if (fault_ == CameraFault::kBlank) {
+    back.depth_mm.fill(hal::kNoDepth);
+  } else if (fault_ == CameraFault::kFrozen && any_frame_) {
     back.depth_mm = frames_[back_ready_ ? 1 - front_ : front_].depth_mm;
   } else {
     render_into(scene, back);

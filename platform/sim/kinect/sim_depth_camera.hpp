@@ -11,6 +11,7 @@
 //             depth content is a byte copy of the last good frame: a stuck stream that only the
 //             content can reveal (the firmware must not trust sequence numbers alone).
 //   kNoDevice the camera is gone: no new frames, status() is kNoDevice at once.
+//   kBlank    frames keep coming on time, every reading missing (a covered lens, a dead emitter).
 // Clearing the fault resumes rendering at the next due time.
 // Optionally every published frame is also written to a fakenect recording (set_recorder).
 // At 320x240 the renderer draws a quarter of the rays and each reading fills its 2x2 block of the
@@ -27,7 +28,7 @@ namespace aca::sim {
 
 class FakenectWriter;
 
-enum class CameraFault : std::uint8_t { kNone, kDropout, kFrozen, kNoDevice };
+enum class CameraFault : std::uint8_t { kNone, kDropout, kFrozen, kNoDevice, kBlank };
 
 class SimDepthCamera final : public hal::DepthCamera {
  public:

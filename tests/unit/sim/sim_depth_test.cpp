@@ -117,6 +117,26 @@ TEST(SimDepth, CameraDropoutStopsTheArm) {
   EXPECT_EQ(run.report.stop_reason, "camera_stalled");
 }
 
+// A frame without a single reading says nothing about the cell: SAFE_STOP at that frame, long
+// before the stall timeout (0.5 s) would notice anything.
+TEST(SimDepth, FrameWithoutReadingsStopsTheArmAtOnce) {
+  const sim::SimRun run =
+      sim::run_scenario(sim_config(),
+                        scenario_from("blank.toml",
+                                      "duration_s = 4.0\n[sensor]\ncamera = \"depth\"\n"
+                                      "[[fault]]\nkind = \"blank_frames\"\nstart_s = 2.0\n"),
+                        {});
+  ASSERT_TRUE(run.ok) << run.error;
+  EXPECT_EQ(run.report.final_state, "SAFE_STOP");
+  EXPECT_EQ(run.report.stop_reason, "camera_stalled");
+  double stop_s = -1.0;
+  for (const SupervisorTransition& t : run.report.transitions) {
+    if (t.to == SupervisorState::kSafeStop) stop_s = to_seconds(t.time);
+  }
+  EXPECT_GE(stop_s, 2.0);
+  EXPECT_LT(stop_s, 2.0 + 0.05);  // the first blank frame (30 Hz)
+}
+
 TEST(SimDepth, RecordNeedsTheDepthCamera) {
   sim::SimOutputs out;
   out.record_dir = (fs::temp_directory_path() / "aca_no_record").string();
