@@ -79,19 +79,36 @@ PlanStep finish_step(const PlanInput& in, PlannerState& state, const LinkFrames&
                      const JointVector& qd_in, PlanStep step) {
   const RobotModel& model = *in.scene.model;
   const SafetyConfig& safety = state.safety();
+  const JointVector& q = in.scene.q_rad;
   // What the arm can do (joint speed and acceleration), then the guard: the last word is safety's.
+  // The guard judges set-points the drives can follow from the last velocity: whatever it cuts,
+  // the arm cannot brake harder than qdd_max (a set-point asking for more trips the drives'
+  // following-error window instead of stopping sooner).
   JointVector q_next;
   const JointVector qd = limit_joint_motion(
-      model.limits(), in.scene.q_rad, state.last_qd_radps,
-      limit_velocity(model, frames, in.scene.q_rad, qd_in, safety.params.v_r_max_mps, in.dt_s),
-      in.dt_s, q_next);
-  const double t_react = safety.separation.cycle_s + safety.separation.sensor_latency_s;
-  const GuardResult g = guard_step(model, in.scene.q_rad, q_next, qd, in.situation.obstacle,
-                                   safety.params.d_hr_min_m, t_react);
-  step.q_next_rad = g.q_next_rad;
-  step.qd_radps = g.scale * qd;
-  step.guard_scale = g.scale;
-  step.guard_limited = g.limited;
+      model.limits(), q, state.last_qd_radps,
+      limit_velocity(model, frames, q, qd_in, safety.params.v_r_max_mps, in.dt_s), in.dt_s, q_next);
+  const Situation& s = in.situation;
+  if (s.present && s.separation_m < safety.params.d_hr_min_m) {
+    // The person is inside D_HR_min (walked in: the guard keeps the arm from moving in): a
+    // protective stop. No retreat on an estimate that lags the person by a frame or more (in
+    // the simulated cell such retreats closed in on the true person more often than braking):
+    // the arm brakes at the drives' limits and holds until the separation is back (ISO/TS 15066
+    // speed and separation monitoring).
+    const JointVector qd_out = decelerate(model, state.last_qd_radps, in.dt_s);
+    const JointLimits& lim = model.limits();
+    step.q_next_rad = (q + qd_out * in.dt_s).cwiseMax(lim.q_min_rad).cwiseMin(lim.q_max_rad);
+    step.guard_scale = 0.0;
+    step.guard_limited = true;
+  } else {
+    const double t_react = safety.separation.cycle_s + safety.separation.sensor_latency_s;
+    const GuardResult g = guard_reachable_step(model, q, qd, state.last_qd_radps, in.dt_s,
+                                               s.obstacle, safety.params.d_hr_min_m, t_react);
+    step.q_next_rad = g.q_next_rad;
+    step.guard_scale = g.scale;
+    step.guard_limited = g.limited;
+  }
+  step.qd_radps = (step.q_next_rad - q) / in.dt_s;
   step.max_point_speed_mps = max_point_speed(model, frames, step.qd_radps);
   step.separation_m = in.situation.separation_m;
   step.protective_distance_m = in.situation.protective.total_m;

@@ -52,6 +52,12 @@ double blended_approach_speed(const ArmCapsules& capsules, int n, const BodyCyli
   return sum_w > 0.0 ? sum / sum_w : 0.0;
 }
 
+double body_speed(const JointPositions& v) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& vj : v) sum += vj;
+  return (sum / kJointCount).norm();
+}
+
 const JointPositions& HumanSpeedFilter::update(const HumanEstimate* human, double now_s) {
   if (human == nullptr || !human->tracked) {
     has_ = false;

@@ -34,6 +34,13 @@ double blended_approach_speed(const ArmCapsules& capsules, int capsule_count,
                               const BodyCylinders& body, const JointPositions& velocity_base_mps,
                               double blend_m);
 
+// Speed of the person as a whole: the norm of the mean joint velocity (a stand-in for the
+// centre of mass). The rule table's "static human" (case 3) is about the body, not a limb: a
+// standing person's joints jitter independently in the estimate and the fastest of 15 of them
+// never reads as standing still, while their mean does; a limb reaching towards the arm is
+// caught by the approach speed instead.
+double body_speed(const JointPositions& velocity_base_mps);
+
 // First-order low-pass of every tracked joint velocity (base frame). Restarts from the raw
 // estimate when the person is (re)acquired, so a stale figure of a previous track never leaks.
 class HumanSpeedFilter {

@@ -89,11 +89,17 @@ double arm_separation(const RobotModel& model, const JointVector& q, const Human
   return separation(caps, n, human);
 }
 
-GuardResult guard_step(const RobotModel& model, const JointVector& q, const JointVector& q_next,
-                       const JointVector& qd, const HumanObstacle& human, double d_min_m,
-                       double t_react_s) {
+namespace {
+
+// The bisection shared by both guards: `step(scale, q_next, qd_next)` gives the candidate set-point
+// and velocity for a scale of the planner's step; the longest passing scale wins, 0 when none.
+template <typename Step>
+GuardResult bisect_guard(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                         const HumanObstacle& human, double d_min_m, double t_react_s,
+                         Step&& step) {
   GuardResult g;
-  g.q_next_rad = q_next;
+  JointVector qd_next;
+  step(1.0, g.q_next_rad, qd_next);
   if (!human.present) {
     g.margin_now_m = g.margin_next_m = std::numeric_limits<double>::infinity();
     return g;
@@ -102,7 +108,9 @@ GuardResult guard_step(const RobotModel& model, const JointVector& q, const Join
   const Margins now = margins(model, q, qd, human, t_react_s);
   g.margin_now_m = now.grown_m;
   const auto passes = [&](double scale, double& margin) {
-    const Margins m = margins(model, q + scale * (q_next - q), scale * qd, human, t_react_s);
+    JointVector q_c, qd_c;
+    step(scale, q_c, qd_c);
+    const Margins m = margins(model, q_c, qd_c, human, t_react_s);
     margin = m.grown_m;
     // Safe with everything grown, or a step that increases the plain separation (retreat).
     return m.grown_m >= d_min_m || (scale > 0.0 && m.plain_m > now.plain_m);
@@ -122,7 +130,50 @@ GuardResult guard_step(const RobotModel& model, const JointVector& q, const Join
   g.scale = lo;
   g.limited = true;
   g.margin_next_m = lo_margin;
-  g.q_next_rad = q + lo * (q_next - q);
+  step(lo, g.q_next_rad, qd_next);
+  return g;
+}
+
+}  // namespace
+
+GuardResult guard_step(const RobotModel& model, const JointVector& q, const JointVector& q_next,
+                       const JointVector& qd, const HumanObstacle& human, double d_min_m,
+                       double t_react_s) {
+  return bisect_guard(model, q, qd, human, d_min_m, t_react_s,
+                      [&](double scale, JointVector& q_c, JointVector& qd_c) {
+                        q_c = q + scale * (q_next - q);
+                        qd_c = scale * qd;
+                      });
+}
+
+JointVector reachable_velocity(const JointLimits& limits, const JointVector& qd_last,
+                               const JointVector& qd, double dt_s) {
+  const JointVector dv = limits.qdd_max_radps2 * dt_s;
+  return qd.cwiseMax(qd_last - dv).cwiseMin(qd_last + dv);
+}
+
+bool braking_at_limits(const JointLimits& limits, const JointVector& qd_last, const JointVector& qd,
+                       double dt_s) {
+  for (int j = 0; j < kArmJoints; ++j) {
+    const double v0 = qd_last(j), v1 = qd(j);
+    const double dv = limits.qdd_max_radps2(j) * dt_s;
+    const bool slowing = std::abs(v1) <= std::abs(v0) && v0 * v1 >= 0.0;
+    const bool at_limit = std::abs(v1) < 1e-12 || std::abs(std::abs(v0) - std::abs(v1) - dv) < 1e-9;
+    if (!slowing || !at_limit) return false;
+  }
+  return true;
+}
+
+GuardResult guard_reachable_step(const RobotModel& model, const JointVector& q,
+                                 const JointVector& qd, const JointVector& qd_last, double dt_s,
+                                 const HumanObstacle& human, double d_min_m, double t_react_s) {
+  const JointLimits& lim = model.limits();
+  GuardResult g =
+      bisect_guard(model, q, qd, human, d_min_m, t_react_s,
+                   [&](double scale, JointVector& q_c, JointVector& qd_c) {
+                     qd_c = reachable_velocity(lim, qd_last, scale * qd, dt_s);
+                     q_c = (q + qd_c * dt_s).cwiseMax(lim.q_min_rad).cwiseMin(lim.q_max_rad);
+                   });
   return g;
 }
 

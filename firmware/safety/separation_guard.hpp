@@ -68,6 +68,26 @@ GuardResult guard_step(const RobotModel& model, const JointVector& q, const Join
                        const JointVector& qd_radps, const HumanObstacle& human, double d_min_m,
                        double t_react_s);
 
+// qd clipped, joint by joint, to what the drives can reach from qd_last in one cycle
+// (|qd - qd_last| <= qdd_max dt).
+JointVector reachable_velocity(const JointLimits& limits, const JointVector& qd_last,
+                               const JointVector& qd, double dt_s);
+
+// Whether qd is qd_last braked as hard as the drives can: every joint slowed by exactly
+// qdd_max dt, or brought to rest (no joint speeding up or reversing). The safety figures count
+// closing-in motion of such a step apart: no set-point the drives can follow avoids it.
+bool braking_at_limits(const JointLimits& limits, const JointVector& qd_last, const JointVector& qd,
+                       double dt_s);
+
+// The guard over set-points the drives can follow: a scale s of the planner's velocity qd becomes
+// reachable_velocity(qd_last, s qd), the set-point q + that dt (within the position limits). The
+// margins are judged on the velocity the arm will really have, so a stop the drives cannot make
+// in one cycle is neither sent (it would trip their following-error window) nor assumed: at
+// s = 0 the arm brakes at its limits. q_next_rad is the set-point to send.
+GuardResult guard_reachable_step(const RobotModel& model, const JointVector& q,
+                                 const JointVector& qd, const JointVector& qd_last, double dt_s,
+                                 const HumanObstacle& human, double d_min_m, double t_react_s);
+
 // Largest tracked joint position sigma (sqrt of the largest covariance diagonal entry).
 double max_joint_sigma(const std::array<Eigen::Matrix3d, kJointCount>& joint_cov_base_m2);
 

@@ -39,8 +39,9 @@ struct Situation {
   double separation_m = 1e9;        // governing: min(pair, depth)
   double approach_speed_mps = 0.0;  // raw: closest pair, UKF velocities (worst case)
   double human_speed_mps = 0.0;     // raw: fastest tracked joint (the guard's growth)
-  // What the rule table decides on (approach_speed.hpp): the approach component blended over
-  // the bones near the arm, and the fastest joint, both from the low-passed velocities.
+  // What the rule table decides on (approach_speed.hpp), from the low-passed velocities: the
+  // approach component blended over the bones near the arm, and the body's speed (mean joint
+  // velocity) for the "static" test.
   double decision_approach_speed_mps = 0.0;
   double decision_human_speed_mps = 0.0;
   double robot_speed_towards_mps = 0.0;  // closest robot point's speed towards the human

@@ -20,6 +20,7 @@ struct SuiteTotals {
   double min_realtime = 1e30, max_path_error_mm = 0, path_cycles = 0;
   double avoidance_time_s = 0, increased_route_mm = 0, time_under_dmin_s = 0;
   std::int64_t avoidance_number = 0, contacts = 0, robot_caused = 0, human_caused = 0;
+  std::int64_t braking = 0;
   double min_separation_m = 1e9, true_min_separation_m = 1e9;
 
   void add(const sim::Scenario& scenario, const report::RunReport& r) {
@@ -40,6 +41,7 @@ struct SuiteTotals {
     contacts += r.contacts;
     robot_caused += r.robot_caused_violations;
     human_caused += r.human_caused_violations;
+    braking += r.braking_violations;
     runs_robot_violation += r.robot_caused_violations > 0 ? 1 : 0;
     if (r.min_separation_m >= 0) min_separation_m = std::min(min_separation_m, r.min_separation_m);
     if (r.true_min_separation_m >= 0)
@@ -75,6 +77,7 @@ void write_suite_report(const std::string& path, std::uint64_t count, std::uint6
       .integer("contacts", t.contacts)
       .integer("robot_caused_violations", t.robot_caused)
       .integer("human_caused_violations", t.human_caused)
+      .integer("braking_violations", t.braking)
       .integer("runs_with_robot_caused_violations",
                static_cast<std::int64_t>(t.runs_robot_violation))
       .end_object();
@@ -108,7 +111,8 @@ int run_suite(const Config& config, std::uint64_t count, std::uint64_t seed,
       "suite: %llu scenarios (seed %llu, %s), %llu with a fault (%llu ended in FAULT), "
       "%llu cycles, heap allocations in loop %llu, slowest %.0fx real time\n"
       "safety: robot-caused cycles under D_HR_min %lld (in %llu runs), human-caused %lld, "
-      "contact cycles %lld, true min separation %.3f m, following errors without a fault %llu\n",
+      "braking %lld, contact cycles %lld, true min separation %.3f m, following errors without "
+      "a fault %llu\n",
       static_cast<unsigned long long>(count), static_cast<unsigned long long>(seed),
       config.strategy == Strategy::kFlacco ? "flacco" : "expert",
       static_cast<unsigned long long>(t.faulted),
@@ -116,8 +120,9 @@ int run_suite(const Config& config, std::uint64_t count, std::uint64_t seed,
       static_cast<unsigned long long>(t.cycles), static_cast<unsigned long long>(t.allocations),
       t.min_realtime, static_cast<long long>(t.robot_caused),
       static_cast<unsigned long long>(t.runs_robot_violation),
-      static_cast<long long>(t.human_caused), static_cast<long long>(t.contacts),
-      or_none(t.true_min_separation_m), static_cast<unsigned long long>(t.following_errors));
+      static_cast<long long>(t.human_caused), static_cast<long long>(t.braking),
+      static_cast<long long>(t.contacts), or_none(t.true_min_separation_m),
+      static_cast<unsigned long long>(t.following_errors));
   if (!report_path.empty()) write_suite_report(report_path, count, seed, config.strategy, t);
   return 0;
 }

@@ -131,7 +131,8 @@ void write_fields(JsonWriter& json, const RunReport& r) {
       .number("time_under_dmin_s", r.time_under_dmin_s)
       .integer("contacts", r.contacts)
       .integer("robot_caused_violations", r.robot_caused_violations)
-      .integer("human_caused_violations", r.human_caused_violations);
+      .integer("human_caused_violations", r.human_caused_violations)
+      .integer("braking_violations", r.braking_violations);
   json.text("camera", r.camera);
   if (r.camera != "sim_skeleton") {
     json.integer("person_frames", r.person_frames)
@@ -184,13 +185,13 @@ void print_summary(std::FILE* out, const RunReport& r) {
   }
   std::fprintf(out,
                "avoidance: %.2f s, %lld actions/re-plans, route +%.0f mm; separation min %.3f m "
-               "(true %.3f m), %.2f s under D_HR_min (%lld robot-caused, %lld human-caused "
-               "cycles), %lld contact cycles\n",
+               "(true %.3f m), %.2f s under D_HR_min (%lld robot-caused, %lld human-caused, "
+               "%lld braking cycles), %lld contact cycles\n",
                r.avoidance_time_s, static_cast<long long>(r.avoidance_number), r.increased_route_mm,
                r.min_separation_m, r.true_min_separation_m, r.time_under_dmin_s,
                static_cast<long long>(r.robot_caused_violations),
                static_cast<long long>(r.human_caused_violations),
-               static_cast<long long>(r.contacts));
+               static_cast<long long>(r.braking_violations), static_cast<long long>(r.contacts));
   if (r.camera != "sim_skeleton") {
     std::fprintf(
         out, "camera %s: person detected in %lld of %lld frames; joint error mm:", r.camera.c_str(),

@@ -52,6 +52,9 @@ struct RunReport {
   std::int64_t contacts = 0;                 // cycles with true contact (separation <= 0)
   std::int64_t robot_caused_violations = 0;  // under D_HR_min cycles where the arm closed in
   std::int64_t human_caused_violations = 0;  // ... where the person walked into the arm
+  // ... where the arm closed in only by braking as hard as its drives can (the guard's or the
+  // protective stop): counted apart from robot_caused_violations.
+  std::int64_t braking_violations = 0;
   // The camera path ("sim_skeleton", "sim_depth 640x480", ...) and, for depth runs, perception
   // against the cell's ground truth: frames processed while a person was in the cell, those
   // with a detection, and the mean error of each fused joint (mm; -1: never seen).

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "firmware/common/rt_state.hpp"
+#include "firmware/safety/separation_guard.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "platform/canlog/candump_writer.hpp"
 #include "platform/canlog/logging_can_port.hpp"
@@ -38,7 +39,9 @@ struct SimContext {
   std::int64_t contacts = 0;
   std::int64_t robot_caused = 0;
   std::int64_t human_caused = 0;
+  std::int64_t braking = 0;
   JointVector previous_q = JointVector::Zero();
+  JointVector previous_qd_cmd = JointVector::Zero();  // the controller's last commanded velocity
   FakenectWriter* recorder = nullptr;
   // Depth runs: the fused skeletons against the true joints at their capture time.
   std::array<double, kJointCount> joint_error_sum_m{};
@@ -75,14 +78,20 @@ void account_truth(SimContext& c) {
     if (sep < c.config->safety.d_hr_min_m) {
       c.under_dmin_ns += c.config->loop.period_ns;
       const double before = c.world.true_separation(robot, c.previous_q);
+      // The arm closed in: its own doing, unless the controller was braking as hard as the
+      // drives can (a stop already under way when the person came within D_HR_min).
+      const PlanStep& step = platform::control_storage().avoidance.last().step;
+      const bool braking = braking_at_limits(robot.limits(), c.previous_qd_cmd, step.qd_radps,
+                                             to_seconds(c.config->loop.period_ns));
       if (sep < before - 1e-4) {
-        ++c.robot_caused;
+        ++(braking ? c.braking : c.robot_caused);
       } else {
         ++c.human_caused;
       }
     }
   }
   c.previous_q = q;
+  c.previous_qd_cmd = platform::control_storage().avoidance.last().step.qd_radps;
 }
 
 // Depth runs: each new skeleton measurement against the truth of the human the sensor would
@@ -130,6 +139,7 @@ void control_thread(void* arg) {
   c.loop.boot(*c.config, io, platform::control_storage());
   c.loop.command(SupervisorEvent::kStart);
   c.previous_q = c.world.true_arm_q();
+  c.previous_qd_cmd = JointVector::Zero();
 
   const TimeNs period = c.config->loop.period_ns;
   const auto cycles = static_cast<std::uint64_t>(from_seconds(c.scenario->duration_s) / period);
@@ -166,7 +176,7 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   context.true_separation_m = -1.0;
   context.true_min_separation_m = 1e9;
   context.under_dmin_ns = 0;
-  context.contacts = context.robot_caused = context.human_caused = 0;
+  context.contacts = context.robot_caused = context.human_caused = context.braking = 0;
   context.allocations = 0;
   context.joint_error_sum_m.fill(0.0);
   context.joint_error_count.fill(0);
@@ -217,6 +227,7 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   run.report.contacts = context.contacts;
   run.report.robot_caused_violations = context.robot_caused;
   run.report.human_caused_violations = context.human_caused;
+  run.report.braking_violations = context.braking;
   run.report.sim_time_s =
       to_seconds(static_cast<TimeNs>(run.report.cycles) * config.loop.period_ns);
   run.report.wall_time_s = to_seconds(context.wall_ns);

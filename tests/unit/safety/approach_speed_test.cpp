@@ -179,3 +179,27 @@ TEST(HumanSpeedFilter, RestartsFromTheRawEstimateWhenThePersonIsReacquired) {
 
 }  // namespace
 }  // namespace aca
+
+namespace aca {
+namespace {
+
+// "Static" is about the body: a standing person whose joints' estimates jitter independently
+// (0.15 m/s each) reads far slower than the fastest joint; walking at 0.15 m/s reads 0.15.
+TEST(BodySpeed, IsTheMeanJointVelocityNotTheFastestJoint) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.15 / std::sqrt(3.0));
+  JointPositions v{};
+  double worst_fastest = 0.0, worst_body = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    for (auto& vj : v) vj = Vector3d(noise(rng), noise(rng), noise(rng));
+    worst_fastest = std::max(worst_fastest, max_joint_speed(v));
+    worst_body = std::max(worst_body, body_speed(v));
+  }
+  EXPECT_GT(worst_fastest, 0.2);  // the fastest joint would never read "static" (< 0.06)
+  EXPECT_LT(worst_body, 0.12);
+  v.fill(Vector3d(0.15, 0, 0));
+  EXPECT_NEAR(body_speed(v), 0.15, 1e-12);
+}
+
+}  // namespace
+}  // namespace aca

@@ -57,11 +57,13 @@ TEST(ScenarioSuite, EveryRunEndsDefinedAndAllocationFree) {
 }
 
 // Issue 6's property in the full cell: the arm never closes in on a person to within D_HR_min
-// (people who walk into it are counted apart). It holds in the planners' kinematic cell
-// (tests/unit/planning/random_scenario_test.cpp) but not yet here, where the controller sees the
-// person through the tracker (noise, 66 ms latency) and the drives lag: a few suite runs show
-// cycles where the true arm closed in, and abrupt guard stops that out-brake the simulated
-// drives (following error). Enabled again when issue 6's integration is tuned.
+// (people who walk into it, and the arm's braking at its drives' limits once they have, are
+// counted apart). It holds in the planners' kinematic cell (tests/unit/planning/
+// random_scenario_test.cpp). Here the set-points now respect the drives' deceleration (no
+// following error from a guard stop: 0 in these 24 runs), but 2 of the 24 runs (11/7: 219
+// cycles, 11/21: 6) still show cycles where the true arm closed in while inside D_HR_min without
+// braking at its limits: the person overlaps the arm and the controller's estimate (66 ms
+// latency, UKF lag) differs from the truth. Enabled when those are gone.
 TEST(ScenarioSuite, DISABLED_ArmNeverClosesInWithinDmin) {
   const auto config = *config::load_config(test::source_dir() + "/config/sim.toml").config;
   sim::SuiteOptions options;
