@@ -24,6 +24,23 @@ std::size_t pgm_header_bytes(std::ifstream& in) {
   return static_cast<std::size_t>(newline - header) + 1;
 }
 
+// Why an opened depth file is not a fakenect frame ("" when it is); leaves the stream at the
+// first pixel.
+std::string depth_file_problem(std::ifstream& file) {
+  file.seekg(0, std::ios::end);
+  const std::size_t size = static_cast<std::size_t>(file.tellg());
+  file.seekg(0);
+  const std::size_t header = pgm_header_bytes(file);
+  if (header == 0) return "not a 640x480 P5 PGM";
+  if (size < header + kDepthFrameBytes) {
+    return "truncated (" + std::to_string(size - header) + " of " +
+           std::to_string(kDepthFrameBytes) + " bytes)";
+  }
+  file.clear();
+  file.seekg(static_cast<std::streamoff>(header));
+  return "";
+}
+
 bool fail(char* error, std::size_t error_size, const std::string& message) {
   std::snprintf(error, error_size, "%s", message.c_str());
   return false;
@@ -40,21 +57,30 @@ bool validate_fakenect_recording(const char* dir, char* error, std::size_t error
   for (int line_no = 1; std::getline(index, line); ++line_no) {
     const std::string where = index_path + ":" + std::to_string(line_no) + ": ";
     const std::string path = std::string(dir) + "/" + line;
-    std::ifstream file(path, std::ios::binary | std::ios::ate);
+    std::ifstream file(path, std::ios::binary);
     if (!file) return fail(error, error_size, where + line + ": cannot open");
     if (line.rfind("d-", 0) != 0) continue;  // rgb and accelerometer entries: not ours
-    const std::size_t size = static_cast<std::size_t>(file.tellg());
-    file.seekg(0);
-    const std::size_t header = pgm_header_bytes(file);
-    if (header == 0) return fail(error, error_size, where + line + ": not a 640x480 P5 PGM");
-    if (size < header + kDepthFrameBytes) {
-      return fail(error, error_size,
-                  where + line + ": truncated (" + std::to_string(size - header) + " of " +
-                      std::to_string(kDepthFrameBytes) + " bytes)");
-    }
+    const std::string problem = depth_file_problem(file);
+    if (!problem.empty()) return fail(error, error_size, where + line + ": " + problem);
     ++frames;
   }
   if (frames == 0) return fail(error, error_size, index_path + ": no depth frames");
+  return true;
+}
+
+bool read_fakenect_depth(const char* path, std::uint16_t* raw, char* error,
+                         std::size_t error_size) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) return fail(error, error_size, std::string(path) + ": cannot open");
+  const std::string problem = depth_file_problem(file);
+  if (!problem.empty()) return fail(error, error_size, std::string(path) + ": " + problem);
+  unsigned char bytes[2 * 640];
+  for (int row = 0; row < 480; ++row) {
+    file.read(reinterpret_cast<char*>(bytes), sizeof(bytes));
+    for (int col = 0; col < 640; ++col) {
+      raw[row * 640 + col] = static_cast<std::uint16_t>(bytes[2 * col] | bytes[2 * col + 1] << 8);
+    }
+  }
   return true;
 }
 

@@ -18,5 +18,6 @@ int run_suite(const Config& config, std::uint64_t count, std::uint64_t seed,
 int cmd_run(int argc, char** argv);
 int cmd_cycletime(int argc, char** argv);
 int cmd_perceive(int argc, char** argv);
+int cmd_calibrate(int argc, char** argv);
 
 }  // namespace aca::app

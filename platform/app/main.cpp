@@ -19,7 +19,10 @@ constexpr Command kCommands[] = {
     {"sim", aca::app::cmd_sim, "--scenario FILE ...  run a scenario in the simulated cell"},
     {"run", aca::app::cmd_run, "--config FILE [--dry-run] ...  run the controller in real time"},
     {"cycletime", aca::app::cmd_cycletime, "[--cycles N] [--rt] ...  measure the cycle time"},
-    {"perceive", aca::app::cmd_perceive, "--recording DIR [--json OUT] [--png DIR]  depth perception"},
+    {"perceive", aca::app::cmd_perceive,
+     "--recording DIR [--json OUT] [--png DIR]  depth perception"},
+    {"calibrate", aca::app::cmd_calibrate,
+     "--views FILE --config FILE  Kinect pose from arm views"},
 };
 
 void usage() {

@@ -1,0 +1,1 @@
+aca_test_suite(calibration LIBS aca_platform)
