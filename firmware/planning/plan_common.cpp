@@ -36,6 +36,13 @@ JointVector limit_velocity(const RobotModel& model, const LinkFrames& frames, co
   const JointLimits& lim = model.limits();
   const double margin = model.config().ik.joint_limit_margin_rad;
   for (int j = 0; j < kArmJoints; ++j) {
+    // Towards a position limit no faster than the joint can still brake before it (at 90 % of
+    // qdd_max, so that the 4 ms steps of the braking fit): a joint stopped only when its next
+    // step would cross the limit asks the drive for an instant stop (a following error).
+    const double a = 0.9 * lim.qdd_max_radps2(j);
+    const double room_hi = std::max(0.0, lim.q_max_rad(j) - margin - q(j));
+    const double room_lo = std::max(0.0, q(j) - lim.q_min_rad(j) - margin);
+    qd(j) = std::clamp(qd(j), -std::sqrt(2.0 * a * room_lo), std::sqrt(2.0 * a * room_hi));
     const double next = q(j) + qd(j) * dt_s;
     if ((next > lim.q_max_rad(j) - margin && qd(j) > 0) ||
         (next < lim.q_min_rad(j) + margin && qd(j) < 0)) {
