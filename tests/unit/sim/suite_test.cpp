@@ -60,7 +60,7 @@ TEST(ScenarioSuite, EveryRunEndsDefinedAndAllocationFree) {
 // (people who walk into it, and the arm's braking at its drives' limits once they have, are
 // counted apart). It holds in the planners' kinematic cell (tests/unit/planning/
 // random_scenario_test.cpp). Here the set-points now respect the drives' deceleration (no
-// following error from a guard stop: 0 in these 24 runs), but 2 of the 24 runs (11/7: 219
+// following error from a guard stop: 0 in these 24 runs), but 2 of the 24 runs (11/7: 186
 // cycles, 11/21: 6) still show cycles where the true arm closed in while inside D_HR_min without
 // braking at its limits: the person overlaps the arm and the controller's estimate (66 ms
 // latency, UKF lag) differs from the truth. Enabled when those are gone.
