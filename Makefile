@@ -45,10 +45,15 @@ test-debug: deps $(DEBUG_BUILD)/CMakeCache.txt
 debug: deps $(DEBUG_BUILD)/CMakeCache.txt
 	cmake --build $(DEBUG_BUILD) -j $(JOBS)
 
+# The main job runs the full depth path (Kinect renderer -> perception -> UKF); Table 2 is printed
+# for it and for the simulated skeleton sensor (the paper's input: a Kinect SDK skeleton).
 run: $(BUILD)/aca
-	$(BUILD)/aca sim --scenario scenarios/paper.toml --report $(BUILD)/paper-report.json \
+	$(BUILD)/aca sim --scenario scenarios/paper.toml --camera depth --report $(BUILD)/paper-report.json \
 	  --telemetry $(BUILD)/paper-telemetry.csv --canlog $(BUILD)/paper-can.log --plots $(BUILD)/plots
-	$(BUILD)/aca sim --scenario scenarios/paper.toml --compare
+	@echo "Depth path (renderer -> perception -> UKF):"
+	$(BUILD)/aca sim --scenario scenarios/paper.toml --camera depth --compare
+	@echo "Simulated skeleton sensor (the paper's input):"
+	$(BUILD)/aca sim --scenario scenarios/paper.toml --camera skeleton --compare
 	@echo "report $(BUILD)/paper-report.json, telemetry $(BUILD)/paper-telemetry.csv, CAN log $(BUILD)/paper-can.log, plots $(BUILD)/plots/"
 
 bench: $(BUILD)/aca

@@ -15,7 +15,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
     "               [--telemetry FILE.csv] [--plots DIR] [--canlog FILE.log]\n"
-    "               [--strategy expert|flacco] [--compare] [--record DIR]\n"
+    "               [--strategy expert|flacco] [--camera skeleton|depth] [--compare]\n"
+    "               [--record DIR]\n"
     "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
     "               [--strategy expert|flacco]\n";
 
@@ -40,6 +41,18 @@ bool apply_strategy(const Args& args, Config& config) {
     return false;
   }
   config.strategy = name == "flacco" ? Strategy::kFlacco : Strategy::kExpert;
+  return true;
+}
+
+// --camera overrides the scenario's [sensor] camera; false (and a message) on a bad name.
+bool apply_camera(const Args& args, sim::Scenario& scenario) {
+  if (!args.has("camera")) return true;
+  const std::string name = args.get("camera");
+  if (name != "skeleton" && name != "depth") {
+    std::fprintf(stderr, "aca sim: --camera must be skeleton or depth\n%s", kUsage);
+    return false;
+  }
+  scenario.sensor.camera = name == "depth" ? sim::SimCamera::kDepth : sim::SimCamera::kSkeleton;
   return true;
 }
 
@@ -90,7 +103,7 @@ int compare_strategies(const Config& base, const sim::Scenario& scenario) {
 int cmd_sim(int argc, char** argv) {
   Args args(argc, argv,
             {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite",
-             "strategy", "record"},
+             "strategy", "record", "camera"},
             {"compare"});
   if (args.ok() && args.has("suite")) {
     std::uint64_t count = 0, seed = 1;
@@ -118,6 +131,7 @@ int cmd_sim(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", scenario.error.c_str());
     return 2;
   }
+  if (!apply_camera(args, scenario.scenario)) return 2;
   if (args.has("seed") && !args.get_u64("seed", scenario.scenario.seed)) {
     std::fprintf(stderr, "aca sim: %s\n", args.error().c_str());
     return 2;

@@ -52,6 +52,15 @@ TEST(SimCommand, BadScenarioExitsTwoWithOneLine) {
   }
 }
 
+TEST(SimCommand, BadCameraExitsTwo) {
+  std::string err;
+  EXPECT_EQ(test::run_command(test::aca_binary() + " sim --scenario " + test::source_dir() +
+                                  "/scenarios/paper.toml --camera lidar",
+                              &err),
+            2);
+  EXPECT_NE(err.find("--camera must be skeleton or depth"), std::string::npos) << err;
+}
+
 TEST(SimCommand, UnknownOptionExitsTwo) {
   EXPECT_EQ(test::run_command(test::aca_binary() + " sim --scenario x.toml --frobnicate", nullptr),
             2);
