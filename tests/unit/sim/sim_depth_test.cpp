@@ -16,23 +16,15 @@
 #include "platform/sim/sim_world.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/temp_file.hpp"
+#include "tests/unit/sim/sim_test_inputs.hpp"
 
 namespace aca {
 namespace {
 
 namespace fs = std::filesystem;
 
-Config sim_config() {
-  const auto loaded = config::load_config(test::source_dir() + "/config/sim.toml");
-  EXPECT_TRUE(loaded.config.has_value()) << loaded.error;
-  return *loaded.config;
-}
-
-sim::Scenario scenario_from(const std::string& name, const std::string& toml) {
-  const sim::ScenarioLoad s = sim::load_scenario(test::write_temp_file(name, toml));
-  EXPECT_TRUE(s.ok) << s.error;
-  return s.scenario;
-}
+using test::scenario_from;
+using test::sim_config;
 
 // The paper's scenario with the depth camera selected in its [sensor] section.
 sim::Scenario paper_with_depth() {

@@ -9,21 +9,13 @@
 #include "platform/config/config_loader.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/temp_file.hpp"
+#include "tests/unit/sim/sim_test_inputs.hpp"
 
 namespace aca {
 namespace {
 
-Config sim_config() {
-  const auto loaded = config::load_config(test::source_dir() + "/config/sim.toml");
-  EXPECT_TRUE(loaded.config.has_value()) << loaded.error;
-  return *loaded.config;
-}
-
-sim::Scenario scenario_from(const std::string& name, const std::string& toml) {
-  const sim::ScenarioLoad s = sim::load_scenario(test::write_temp_file(name, toml));
-  EXPECT_TRUE(s.ok) << s.error;
-  return s.scenario;
-}
+using test::scenario_from;
+using test::sim_config;
 
 TEST(SimRunner, SameSeedGivesIdenticalTelemetry) {
   const Config config = sim_config();
@@ -54,8 +46,8 @@ TEST(SimRunner, ArmFollowsTheWorkingPathAndTheHumanIsTracked) {
   const sim::SimRun run = sim::run_scenario(sim_config(), scenario, {});
   ASSERT_TRUE(run.ok);
   EXPECT_GE(run.report.path_cycles, 1.0);
-  EXPECT_GT(run.report.measurements, 600u);  // 30 Hz over 24 s
-  EXPECT_GT(run.report.avoidance_number, 0);  // the person comes close enough to be avoided
+  EXPECT_GT(run.report.measurements, 600u);          // 30 Hz over 24 s
+  EXPECT_GT(run.report.avoidance_number, 0);         // the person comes close enough to be avoided
   EXPECT_GE(run.report.true_min_separation_m, 0.2);  // and never within D_HR_min
   EXPECT_EQ(run.report.heap_allocations_in_loop, 0u);
 }
