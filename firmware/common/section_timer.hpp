@@ -2,8 +2,8 @@
 // Time spent in one kind of code section, summed over a cycle: how the loop reports a part of a
 // stage that is spread over many calls (the inverse-kinematics solves inside the planners). PX4's
 // perf counters, in spirit: the section is marked where it runs, the owner of the clock installs
-// the stopwatch and takes the sum once per cycle. Without a stopwatch (tests, tools) a section
-// costs one branch. One loop per process: the timers are not shared between threads.
+// the stopwatch around the code it times and takes the sum. Without a stopwatch (tests, tools) a
+// section costs one branch. One loop per process: the timers are not shared between threads.
 #include "firmware/common/time.hpp"
 #include "hal/clock.hpp"
 

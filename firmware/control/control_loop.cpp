@@ -58,7 +58,6 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   drives_.emplace(config.drives, *io_.can);
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
-  ik_section_timer().install(io_.stopwatch);
   last_input_time_ = io_.clock->now();
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
 }
@@ -88,10 +87,14 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   timed(Stage::kUkf, [&] { estimate_track_human(); });
   timed(Stage::kRules, [&] { decide_rule_table(); });
   // The planner's IK solves are summed by their section timer; the rest of the step is the APF.
-  ik_section_timer().take();
+  // The stopwatch is installed for the plan stage only, so no solve outside it (tests, tools,
+  // another loop) ever reads a stopwatch that may be gone.
+  SectionTimer& ik_timer = ik_section_timer();
+  ik_timer.install(io_.stopwatch);
   plan_avoidance_step();
   const TimeNs planned = io_.stopwatch->ticks_ns();
-  const TimeNs ik_ns = ik_section_timer().take();
+  const TimeNs ik_ns = ik_timer.take();
+  ik_timer.install(nullptr);
   record(Stage::kApf, planned - mark - ik_ns);
   record(Stage::kIk, ik_ns);
   mark = planned;
