@@ -72,10 +72,8 @@ class Ukf {
   static constexpr int NL = Model::kNonlinearRows;
   static constexpr int kPanel = 16;  // columns per product panel: bounds Eigen's stack buffers
   static constexpr int kBlock = Model::kDependencyBlock;
-#ifndef ACA_UKF_SPANEL
-#define ACA_UKF_SPANEL 12
-#endif
-  static constexpr int kStructuredPanel = ACA_UKF_SPANEL;
+  // Output columns per block-triangular panel: 6, 12 and 18 measured the same (two joints).
+  static constexpr int kStructuredPanel = 12;
   using State = Eigen::Matrix<double, N, 1>;
   using Cov = Eigen::Matrix<double, N, N>;
   using Meas = Eigen::Matrix<double, M, 1>;
