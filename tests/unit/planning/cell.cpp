@@ -4,24 +4,6 @@
 
 namespace aca::test {
 
-HumanEstimate standing_person(const Eigen::Vector3d& hip, const Eigen::Vector3d& v) {
-  HumanEstimate h;
-  h.tracked = true;
-  // Offsets from the hip centre (m): an upright adult, arms hanging, facing -x (the robot).
-  const Eigen::Vector3d offset[kJointCount] = {
-      {0, 0, 0.80},     {0, 0, 0.55},     {0, -0.2, 0.52},  {0, -0.23, 0.24}, {0, -0.25, -0.02},
-      {0, 0.2, 0.52},   {0, 0.23, 0.24},  {0, 0.25, -0.02}, {0, 0, 0.0},      {0, -0.1, -0.02},
-      {0, -0.1, -0.45}, {0, -0.1, -0.88}, {0, 0.1, -0.02},  {0, 0.1, -0.45},  {0, 0.1, -0.88}};
-  for (int i = 0; i < kJointCount; ++i) {
-    h.joint_base_m[static_cast<std::size_t>(i)] = hip + offset[i];
-    h.velocity_base_mps[static_cast<std::size_t>(i)] = v;
-    h.joint_cov_base_m2[static_cast<std::size_t>(i)] = 1e-4 * Eigen::Matrix3d::Identity();
-    h.velocity_cov_base_m2ps2[static_cast<std::size_t>(i)] = 1e-3 * Eigen::Matrix3d::Identity();
-  }
-  body_cylinders(h.joint_base_m, h.cylinders);
-  return h;
-}
-
 void move_person(HumanEstimate& h, const Eigen::Vector3d& v, double dt) {
   for (int i = 0; i < kJointCount; ++i) {
     h.joint_base_m[static_cast<std::size_t>(i)] += v * dt;

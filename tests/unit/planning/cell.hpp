@@ -9,11 +9,10 @@
 #include "firmware/planning/plan.hpp"
 #include "firmware/robot/path.hpp"
 #include "firmware/safety/rule_table.hpp"
+#include "tests/support/standing_person.hpp"
 
 namespace aca::test {
 
-// A standing person (arms hanging) with its hip centre at (x, y) and feet at floor_z.
-HumanEstimate standing_person(const Eigen::Vector3d& hip_base_m, const Eigen::Vector3d& v_mps);
 // Moves every joint and cylinder by v dt (rigidly).
 void move_person(HumanEstimate& h, const Eigen::Vector3d& v_mps, double dt_s);
 

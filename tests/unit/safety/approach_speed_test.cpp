@@ -7,27 +7,12 @@
 #include <random>
 
 #include "firmware/safety/approach_speed.hpp"
+#include "tests/support/standing_person.hpp"
 
 namespace aca {
 namespace {
 
 using Eigen::Vector3d;
-
-// An upright person (arms hanging) facing the robot (-x), hip centre at `hip`, every joint at v.
-HumanEstimate person(const Vector3d& hip, const Vector3d& v) {
-  HumanEstimate h;
-  h.tracked = true;
-  const Vector3d offset[kJointCount] = {
-      {0, 0, 0.80},     {0, 0, 0.55},     {0, -0.2, 0.52},  {0, -0.23, 0.24}, {0, -0.25, -0.02},
-      {0, 0.2, 0.52},   {0, 0.23, 0.24},  {0, 0.25, -0.02}, {0, 0, 0.0},      {0, -0.1, -0.02},
-      {0, -0.1, -0.45}, {0, -0.1, -0.88}, {0, 0.1, -0.02},  {0, 0.1, -0.45},  {0, 0.1, -0.88}};
-  for (int i = 0; i < kJointCount; ++i) {
-    h.joint_base_m[static_cast<std::size_t>(i)] = hip + offset[i];
-    h.velocity_base_mps[static_cast<std::size_t>(i)] = v;
-  }
-  body_cylinders(h.joint_base_m, h.cylinders);
-  return h;
-}
 
 // One short horizontal capsule (a link of the arm) centred at p.
 ArmCapsules link_at(const Vector3d& p) {
@@ -45,7 +30,7 @@ double single_pair_figure(const ArmCapsules& caps, const HumanEstimate& h) {
 constexpr double kDt = 0.004;
 
 TEST(BlendedApproachSpeed, IsTheClosestPairsFigureWhenOneBoneIsFarCloser) {
-  HumanEstimate h = person({1.0, 0, 0.9}, {-0.3, 0, 0});
+  HumanEstimate h = test::standing_person({1.0, 0, 0.9}, {-0.3, 0, 0});
   const ArmCapsules caps = link_at({0.70, 0, 1.2});  // in front of the trunk, 0.14 m away
   const double single = single_pair_figure(caps, h);
   EXPECT_NEAR(single, 0.3, 1e-9);
@@ -62,7 +47,7 @@ TEST(BlendedApproachSpeed, IsTheClosestPairsFigureWhenOneBoneIsFarCloser) {
 // figures from one cycle to the next; the soft minimum moves over within a few centimetres of
 // the link's travel.
 TEST(BlendedApproachSpeed, ClosestBoneSwitchMakesNoJump) {
-  HumanEstimate h = person({0.9, 0, 0.9}, Vector3d::Zero());
+  HumanEstimate h = test::standing_person({0.9, 0, 0.9}, Vector3d::Zero());
   h.velocity_base_mps[index(Joint::kRightElbow)] = {-0.4, 0, 0};
   h.velocity_base_mps[index(Joint::kRightWrist)] = {-0.8, 0, 0};
   double worst_single = 0.0, worst_blend = 0.0, lo = 1e9, hi = -1e9;
@@ -91,7 +76,7 @@ TEST(HumanSpeedFilter, StepInSpeedPassesWithinTheTimeConstant) {
   HumanSpeedFilter filter;
   filter.configure(config);
   const ArmCapsules caps = link_at({0.6, 0, 1.2});
-  HumanEstimate h = person({1.0, 0, 0.9}, Vector3d::Zero());
+  HumanEstimate h = test::standing_person({1.0, 0, 0.9}, Vector3d::Zero());
   const int k_step = 125, k_tau = 50;
   const double v_step = 0.8, v_danger = 0.2;
   double t_cross = -1.0, at_tau = 0.0, at_3tau = 0.0;
@@ -128,7 +113,7 @@ TEST(HumanSpeedFilter, CutsFrameNoiseAndOneFrameSpikes) {
   filter.configure(config);
   std::mt19937_64 rng(6);
   std::normal_distribution<double> noise(0.0, 0.5);
-  HumanEstimate h = person({1.0, 0, 0.9}, Vector3d(-0.15, 0, 0));
+  HumanEstimate h = test::standing_person({1.0, 0, 0.9}, Vector3d(-0.15, 0, 0));
   const ArmCapsules caps = link_at({0.6, 0, 1.2});
   double sum2 = 0.0, peak = 0.0;
   int n = 0;
@@ -158,7 +143,7 @@ TEST(HumanSpeedFilter, CutsFrameNoiseAndOneFrameSpikes) {
 TEST(HumanSpeedFilter, RestartsFromTheRawEstimateWhenThePersonIsReacquired) {
   HumanSpeedFilter filter;
   filter.configure(SpeedFilterConfig{});
-  HumanEstimate h = person({1.0, 0, 0.9}, Vector3d(-0.5, 0, 0));
+  HumanEstimate h = test::standing_person({1.0, 0, 0.9}, Vector3d(-0.5, 0, 0));
   filter.update(&h, 0.0);
   EXPECT_TRUE(filter.valid());
   EXPECT_EQ(filter.velocity_base_mps()[0], Vector3d(-0.5, 0, 0));
