@@ -1,5 +1,8 @@
 // aca track-eval --bvh FILE | --cad60 FILE | --utkinect FILE [--json OUT] [--set "KEY = VALUE"]...
+//   mocap only: [--lateral-px PX] [--depth M] [--noise-scale S] (0: noise-free, the filter's lag)
+//   [--fir-bound TAPS [--fir-fit FILE]] (the per-coordinate linear yardstick, fir_bound.hpp)
 // Accuracy of the skeleton tracker on a recording (platform/recordings/track_eval.hpp).
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -8,6 +11,7 @@
 
 #include "platform/app/commands.hpp"
 #include "platform/config/tracking_config_reader.hpp"
+#include "platform/recordings/fir_bound.hpp"
 #include "platform/recordings/track_eval.hpp"
 
 namespace aca::app {
@@ -16,8 +20,21 @@ namespace {
 int usage() {
   std::fprintf(stderr,
                "usage: aca track-eval --bvh FILE | --cad60 FILE | --utkinect FILE [--json OUT] "
-               "[--set \"KEY = VALUE\"]...\n");
+               "[--set \"KEY = VALUE\"]... [--lateral-px PX] [--depth M] [--noise-scale S] "
+               "[--fir-bound TAPS [--fir-fit FILE]]\n");
   return 2;
+}
+
+// A non-negative finite number, or false (bad input -> usage error, exit 2).
+bool parse_non_negative(const char* text, double& out) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(v) || v < 0.0) {
+    std::fprintf(stderr, "track-eval: '%s' is not a non-negative number\n", text);
+    return false;
+  }
+  out = v;
+  return true;
 }
 
 void print_mocap(const recordings::MocapEval& e) {
@@ -27,10 +44,20 @@ void print_mocap(const recordings::MocapEval& e) {
   for (std::size_t i = 0; i < kJointCount; ++i)
     std::printf("%-16s %10.1f %10.1f\n", kJointName[i], e.joint_rmse_raw_mm[i],
                 e.joint_rmse_filtered_mm[i]);
-  std::printf("%-16s %10.1f %10.1f  (filtered/raw %.0f %%)\n", "all", e.rmse_raw_mm,
-              e.rmse_filtered_mm, 100.0 * e.rmse_filtered_mm / e.rmse_raw_mm);
+  std::printf("%-16s %10.1f %10.1f", "all", e.rmse_raw_mm, e.rmse_filtered_mm);
+  if (e.rmse_raw_mm > 0.0) {
+    std::printf("  (filtered/raw %.0f %%)\n", 100.0 * e.rmse_filtered_mm / e.rmse_raw_mm);
+  } else {
+    std::printf("  (noise-free input: the filtered error is the lag)\n");
+  }
   std::printf("100 ms ahead: prediction %.1f mm, hold %.1f mm\n", e.predict_100ms_mm,
               e.hold_100ms_mm);
+}
+
+void print_fir_bound(const recordings::FirBound& b, const std::string& fitted_on) {
+  std::printf("per-coordinate linear filter fitted on %s: %.1f mm (%.0f %% of raw %.1f mm)\n",
+              fitted_on.c_str(), b.rmse_fir_mm, 100.0 * b.rmse_fir_mm / b.rmse_raw_mm,
+              b.rmse_raw_mm);
 }
 
 void print_skeleton(const recordings::SkeletonEval& e) {
@@ -45,7 +72,8 @@ void print_skeleton(const recordings::SkeletonEval& e) {
 }  // namespace
 
 int cmd_track_eval(int argc, char** argv) {
-  std::string kind, file, json_out, overrides;
+  std::string kind, file, json_out, overrides, fir_fit_file;
+  double fir_taps = 0;
   recordings::MocapNoise noise;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -56,9 +84,20 @@ int cmd_track_eval(int argc, char** argv) {
     } else if (arg == "--set") {
       overrides += std::string(argv[++a]) + "\n";  // [tracking] keys, TOML syntax
     } else if (arg == "--lateral-px") {
-      noise.lateral_px = std::atof(argv[++a]);
+      if (!parse_non_negative(argv[++a], noise.lateral_px)) return 2;
     } else if (arg == "--depth") {
-      noise.mid_depth_m = std::atof(argv[++a]);
+      if (!parse_non_negative(argv[++a], noise.mid_depth_m)) return 2;
+    } else if (arg == "--noise-scale") {
+      if (!parse_non_negative(argv[++a], noise.scale)) return 2;
+    } else if (arg == "--fir-bound") {
+      if (!parse_non_negative(argv[++a], fir_taps)) return 2;
+      if (fir_taps != std::floor(fir_taps) || fir_taps < 1 || fir_taps > recordings::kMaxFirTaps) {
+        std::fprintf(stderr, "track-eval: --fir-bound takes a whole number of taps, 1..%d\n",
+                     recordings::kMaxFirTaps);
+        return 2;
+      }
+    } else if (arg == "--fir-fit") {
+      fir_fit_file = argv[++a];
     } else if (arg == "--json") {
       json_out = argv[++a];
     } else {
@@ -92,6 +131,17 @@ int cmd_track_eval(int argc, char** argv) {
     const recordings::MocapEval e = recordings::evaluate_mocap(r.motion, config, noise);
     print_mocap(e);
     json = recordings::to_json(e);
+    if (fir_taps >= 1) {
+      const recordings::BvhResult fit =
+          fir_fit_file.empty() ? r : recordings::load_bvh(fir_fit_file);
+      if (!fit.error.empty()) {
+        std::fprintf(stderr, "%s\n", fit.error.c_str());
+        return 2;
+      }
+      print_fir_bound(
+          recordings::fir_bound(fit.motion, r.motion, static_cast<int>(fir_taps), noise),
+          fir_fit_file.empty() ? file : fir_fit_file);
+    }
   } else {
     const recordings::LoadResult r =
         kind == "cad60" ? recordings::load_cad60(file) : recordings::load_utkinect(file);

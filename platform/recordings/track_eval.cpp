@@ -1,6 +1,7 @@
 #include "platform/recordings/track_eval.hpp"
 
 #include <cmath>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <vector>
@@ -65,36 +66,60 @@ double kinect_lateral_sd(double z, double px) {
   return px * z * 2.0 * std::tan(28.5 * M_PI / 180.0) / 320.0;
 }
 
+}  // namespace
+
+void for_each_mocap_pass(const BvhMotion& motion, const MocapNoise& noise, unsigned first_seed,
+                         int draws, const std::function<void(const MocapPass&)>& visit) {
+  const MocapTruth truth = place_in_kinect_view(motion, noise.mid_depth_m);
+  const auto stride =
+      static_cast<std::size_t>(std::max(1L, std::lround((1.0 / 30.0) / motion.frame_time_s)));
+  MocapPass pass;
+  for (std::size_t phase = 0; phase < stride; ++phase) {
+    for (int s = 0; s < draws; ++s) {
+      std::mt19937 rng(first_seed +
+                       static_cast<unsigned>(static_cast<std::size_t>(s) * stride + phase));
+      std::normal_distribution<double> n01;
+      pass.measured.clear();
+      pass.truth_frame.clear();
+      pass.truth = &truth;
+      for (std::size_t f = 1 + phase; f < truth.size(); f += stride) {
+        SkeletonMeasurement m;
+        m.time_ns = from_seconds(static_cast<double>(f - 1 - phase) * motion.frame_time_s);
+        m.person_detected = true;
+        for (std::size_t i = 0; i < kJointCount; ++i) {
+          const Eigen::Vector3d& p = truth[f][i];
+          const double lat = noise.scale * kinect_lateral_sd(p.z(), noise.lateral_px);
+          const double depth = noise.scale * kinect_depth_sd(p.z());
+          m.joint_kinect_m[i] =
+              p + Eigen::Vector3d(lat * n01(rng), lat * n01(rng), depth * n01(rng));
+          m.visible[i] = true;
+          m.confidence[i] = 1.0f;
+        }
+        pass.measured.push_back(m);
+        pass.truth_frame.push_back(f);
+      }
+      visit(pass);
+    }
+  }
+}
+
+namespace {
+
 struct MocapAccum {
   Rms raw, filtered, predicted, hold;
   std::array<Rms, kJointCount> jraw, jfilt;
   int frames = 0;
 };
 
-using Truth = std::vector<std::array<Eigen::Vector3d, kJointCount>>;
-
-// One 30 Hz pass over the clip, starting at 120 Hz frame `phase`, with its own noise draw.
-void mocap_pass(const Truth& truth, double frame_time_s, std::size_t phase, unsigned seed,
-                const TrackingConfig& config, const MocapNoise& noise, double warmup_s,
-                MocapAccum& a) {
-  const auto stride =
-      static_cast<std::size_t>(std::max(1L, std::lround((1.0 / 30.0) / frame_time_s)));
+// The tracker over one 30 Hz pass with its noise draw.
+void track_pass(const MocapPass& pass, double frame_time_s, const TrackingConfig& config,
+                double warmup_s, MocapAccum& a) {
+  const MocapTruth& truth = *pass.truth;
   const auto ahead = static_cast<std::size_t>(std::lround(0.1 / frame_time_s));
   g_tracker.configure(config, Eigen::Isometry3d::Identity());
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n01;
-  for (std::size_t f = 1 + phase; f < truth.size(); f += stride) {
-    SkeletonMeasurement m;
-    m.time_ns = from_seconds(static_cast<double>(f - 1 - phase) * frame_time_s);
-    m.person_detected = true;
-    for (std::size_t i = 0; i < kJointCount; ++i) {
-      const Eigen::Vector3d& p = truth[f][i];
-      const double lat = kinect_lateral_sd(p.z(), noise.lateral_px);
-      m.joint_kinect_m[i] =
-          p + Eigen::Vector3d(lat * n01(rng), lat * n01(rng), kinect_depth_sd(p.z()) * n01(rng));
-      m.visible[i] = true;
-      m.confidence[i] = 1.0f;
-    }
+  for (std::size_t k = 0; k < pass.measured.size(); ++k) {
+    const SkeletonMeasurement& m = pass.measured[k];
+    const std::size_t f = pass.truth_frame[k];
     g_tracker.update(m);
     if (to_seconds(m.time_ns) < warmup_s) continue;
     ++a.frames;
@@ -121,16 +146,12 @@ void mocap_pass(const Truth& truth, double frame_time_s, std::size_t phase, unsi
 
 MocapEval evaluate_mocap(const BvhMotion& motion, const TrackingConfig& config,
                          const MocapNoise& noise, double warmup_s) {
-  const Truth truth = place_in_kinect_view(motion, noise.mid_depth_m);
-  const auto stride = std::max(1L, std::lround((1.0 / 30.0) / motion.frame_time_s));
   MocapAccum a;
   // Every 30 Hz phase of the 120 Hz clip, each with `seeds` noise draws: a 3 s clip gives
   // 4 x 90 frames per seed instead of 90.
-  for (long phase = 0; phase < stride; ++phase)
-    for (int s = 0; s < noise.seeds; ++s)
-      mocap_pass(truth, motion.frame_time_s, static_cast<std::size_t>(phase),
-                 noise.seed + static_cast<unsigned>(s * stride + phase), config, noise, warmup_s,
-                 a);
+  for_each_mocap_pass(motion, noise, noise.seed, noise.seeds, [&](const MocapPass& pass) {
+    track_pass(pass, motion.frame_time_s, config, warmup_s, a);
+  });
   MocapEval e;
   e.frames = a.frames;
   e.rmse_raw_mm = a.raw.mm();

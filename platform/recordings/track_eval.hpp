@@ -11,7 +11,9 @@
 // constant bones). The first warmup_s of every run is left out of the statistics (0.3 s for mocap:
 // 35_23 lasts only 1.36 s; the filter has converged after ~5 frames).
 #include <array>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "firmware/tracking/tracking_config.hpp"
 #include "platform/recordings/bvh.hpp"
@@ -32,7 +34,24 @@ struct MocapNoise {
   unsigned seed = 1;
   int seeds = 4;  // noise draws per 30 Hz phase of the clip
   double mid_depth_m = 2.0;
+  // Multiplies both sds (lateral and depth). 0 measures the filter's lag alone (noise-free input):
+  // the filtered error then splits into lag and passed noise (docs/tracking.md, "Why 60 %").
+  double scale = 1.0;
 };
+
+using MocapTruth = std::vector<std::array<Eigen::Vector3d, kJointCount>>;
+
+// One 30 Hz pass over a clip placed in the Kinect's view, with its own noise draw.
+struct MocapPass {
+  const MocapTruth* truth = nullptr;          // every frame of the clip
+  std::vector<SkeletonMeasurement> measured;  // 30 Hz, noisy; time 0 at the pass's first frame
+  std::vector<std::size_t> truth_frame;       // the clip frame of each measurement
+};
+
+// Every 30 Hz phase of the clip, `draws` noise draws each (seeds first_seed + draw * phases +
+// phase): the passes evaluate_mocap runs (first_seed = noise.seed, draws = noise.seeds).
+void for_each_mocap_pass(const BvhMotion& motion, const MocapNoise& noise, unsigned first_seed,
+                         int draws, const std::function<void(const MocapPass&)>& visit);
 
 MocapEval evaluate_mocap(const BvhMotion& motion, const TrackingConfig& config,
                          const MocapNoise& noise = {}, double warmup_s = 0.3);

@@ -1,9 +1,12 @@
 // Loaders of the shared recordings and the tracker evaluation on real files.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
+#include "platform/recordings/fir_bound.hpp"
 #include "platform/recordings/track_eval.hpp"
 #include "tests/support/paths.hpp"
 
@@ -109,9 +112,58 @@ TEST(TrackEval, PredictionBeatsHoldWhenThePersonMoves) {
     EXPECT_LT(d.filter_err_mm[h], d.hold_err_mm[h]) << kHorizons[h];
 }
 
+// The filtered error is mostly noise the filter passes, not lag: on noise-free input (the same
+// clips, the same filter) the error is the lag alone (docs/tracking.md, "Why the accuracy
+// targets are not reached").
+TEST(TrackEval, MocapFilteredErrorIsMostlyPassedNoise) {
+  for (const std::string& clip : kMocap) {
+    const BvhResult r = load_bvh(data(clip));
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    MocapNoise none;
+    none.scale = 0.0;
+    const MocapEval lag = evaluate_mocap(r.motion, TrackingConfig{}, none);
+    const MocapEval noisy = evaluate_mocap(r.motion, TrackingConfig{});
+    EXPECT_EQ(lag.rmse_raw_mm, 0.0) << clip;
+    EXPECT_GT(lag.rmse_filtered_mm, 0.0) << clip;
+    EXPECT_LT(lag.rmse_filtered_mm, 0.5 * noisy.rmse_filtered_mm) << clip;
+  }
+}
+
+// The tracker beats the best linear filter of each coordinate's own measurements, even one fitted
+// to the very clip (fir_bound.hpp); with one tap that yardstick is the raw measurement.
+TEST(TrackEval, TrackerBeatsThePerCoordinateLinearYardstick) {
+  for (const std::string& clip : kMocap) {
+    const BvhResult r = load_bvh(data(clip));
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    const MocapEval tracker = evaluate_mocap(r.motion, TrackingConfig{});
+    const FirBound raw = fir_bound(r.motion, r.motion, 1);
+    EXPECT_NEAR(raw.rmse_fir_mm, tracker.rmse_raw_mm, 1e-9) << clip;
+    EXPECT_EQ(raw.frames, tracker.frames) << clip;
+    const FirBound fir = fir_bound(r.motion, r.motion, 9);
+    EXPECT_LT(fir.rmse_fir_mm, 0.9 * fir.rmse_raw_mm) << clip;  // the yardstick does filter
+    EXPECT_LT(tracker.rmse_filtered_mm, fir.rmse_fir_mm) << clip;
+  }
+}
+
+TEST(TrackEval, CommandRejectsABadNoiseScale) {
+  const std::string command = test::aca_binary() + " track-eval --bvh " +
+                              data("mocap/cmu/35_23.bvh") + " --noise-scale -1 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_NE(output.find("'-1' is not a non-negative number"), std::string::npos) << output;
+}
+
 // The issue's full targets, NOT met yet (docs/tracking.md, "Accuracy"): filtered RMSE <= 60 % of
 // raw on both clips (74 %, 79 %), prediction better than hold at every horizon on every file
-// (not on CAD-60 0512172825 and 0512175502 at 1-3 frames, nor 0512174930 at 1 frame).
+// (not on CAD-60 0512172825 and 0512175502 at 1-3 frames, nor 0512174930 at 1 frame). Why they
+// cannot be reached with this model and measurement (both at once): docs/tracking.md, "Why the
+// accuracy targets are not reached".
 TEST(TrackEval, DISABLED_IssueTargets) {
   for (const std::string& clip : kMocap) {
     const MocapEval e = mocap(clip);
