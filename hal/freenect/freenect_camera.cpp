@@ -8,7 +8,7 @@
 #include "firmware/common/rt_state.hpp"
 #include "firmware/perception/kinect_disparity.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
-#include "hal/freenect/triple_buffer.hpp"
+#include "firmware/control/triple_buffer.hpp"
 
 namespace aca::hal {
 namespace {

@@ -1,4 +1,4 @@
-#include "hal/freenect/triple_buffer.hpp"
+#include "firmware/control/triple_buffer.hpp"
 
 #include <gtest/gtest.h>
 

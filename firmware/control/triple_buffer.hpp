@@ -5,12 +5,14 @@
 // producer never overwrites the slot the consumer is reading, and no memory is allocated: the
 // three slots live in the object (make it static: a DepthFrame slot is 600 KB).
 //
-// Zero-initialisable (usable as ACA_RT_STATE): call reset() before the producer starts.
+// Zero-initialisable (usable as ACA_RT_STATE): call reset() before the producer starts. Used for
+// the freenect backend's frames (hal/freenect) and for perception's mailbox to the control loop
+// (firmware/control/perception_task.hpp).
 #include <array>
 #include <atomic>
 #include <cstdint>
 
-namespace aca::hal {
+namespace aca {
 
 template <typename T>
 class TripleBuffer {
@@ -25,6 +27,7 @@ class TripleBuffer {
 
   // Producer side: the slot to fill next, then publish() it.
   T& back() { return slots_[back_]; }
+  const T& back() const { return slots_[back_]; }
   void publish() {
     const std::uint8_t previous = middle_.exchange(back_ | kFresh, std::memory_order_acq_rel);
     back_ = previous & kIndexMask;
@@ -53,4 +56,4 @@ class TripleBuffer {
   bool has_front_;
 };
 
-}  // namespace aca::hal
+}  // namespace aca

@@ -1,0 +1,86 @@
+#pragma once
+// Depth perception off the control thread (docs/ARCHITECTURE.md, Threads). The perception task
+// takes each new depth frame, the arm's pose at the frame's capture time (from the JointHistory
+// the control cycle writes), runs firmware/perception and publishes the result through a
+// latest-wins triple buffer. The control cycle only reads that mailbox, so a frame's 1-3 ms of
+// perception never lands in a 4 ms control cycle.
+//
+//   control thread, boot:  task.configure(robot, base_from_kinect, perception, stopwatch)
+//   control thread, cycle: task.history().push(now, q_meas);  m = task.take();  (new or null)
+//   perception thread:     while (running) if (!task.poll(camera)) sleep(~1 ms);
+//   lockstep sim:          after a cycle task.poll(camera, kStage); task.publish() when the
+//                          modelled latency has passed (platform/sim/sim_runner.cpp)
+//
+// Exactly one thread polls (it is the camera's only consumer and the mailbox's only producer)
+// and one thread takes. Nothing allocates; the task is big (the mailbox holds three results and
+// the frame-time histogram is 160 KB): it lives in ControlStorage.
+#include <cstdint>
+
+#include "firmware/common/time.hpp"
+#include "firmware/control/cycle_timing.hpp"
+#include "firmware/control/joint_history.hpp"
+#include "firmware/control/triple_buffer.hpp"
+#include "firmware/perception/perception.hpp"
+#include "firmware/robot/kinematics.hpp"
+#include "hal/clock.hpp"
+#include "hal/depth_camera.hpp"
+
+namespace aca {
+
+// One processed frame, as the control cycle receives it.
+struct PerceptionMessage {
+  std::uint64_t index = 0;               // 1 for the first message published, +1 each
+  perception::PerceptionResult result;   // result.skeleton.time_ns: the frame's capture time
+  PoseLookup pose = PoseLookup::kEmpty;  // how the arm's pose at capture time was found
+  TimeNs compute_ns = 0;                 // the task's time on this frame (never a decision input)
+};
+
+enum class Publish : std::uint8_t {
+  kNow,    // the result is visible to the next take() (a perception thread)
+  kStage,  // held until publish() (the lockstep sim's modelled latency)
+};
+
+class PerceptionTask {
+ public:
+  // Boot, before the producer starts. robot and perception must outlive the run.
+  void configure(const RobotModel& robot, const Eigen::Isometry3d& base_from_kinect,
+                 perception::Perception& perception, const hal::StopwatchSource* stopwatch);
+
+  // Producer side. Processes the camera's newest frame when it is new; false when there was none.
+  bool poll(hal::DepthCamera& camera, Publish publish = Publish::kNow);
+  // A staged result, if any, becomes visible.
+  void publish();
+  bool staged() const { return staged_; }
+  const PerceptionMessage& staged_message() const { return mailbox_.back(); }
+
+  // Consumer side: the newest message when it is newer than the last one taken, else nullptr.
+  const PerceptionMessage* take();
+  JointHistory& history() { return history_; }
+
+  // Figures of the run (read after the producer stopped, or from the producer's thread).
+  const CycleHistogram& frame_time() const { return frame_time_; }
+  std::uint64_t frames() const { return frames_; }
+  std::uint64_t frames_with_person() const { return frames_with_person_; }
+
+ private:
+  void process(const hal::DepthFrame& frame);
+
+  const RobotModel* robot_ = nullptr;
+  perception::Perception* perception_ = nullptr;
+  const hal::StopwatchSource* stopwatch_ = nullptr;
+  Eigen::Isometry3d base_from_kinect_ = Eigen::Isometry3d::Identity();
+  TripleBuffer<PerceptionMessage> mailbox_;
+  JointHistory history_;
+  CycleHistogram frame_time_;
+  // Producer-owned.
+  bool has_frame_ = false;
+  std::uint32_t last_frame_sequence_ = 0;
+  bool staged_ = false;
+  std::uint64_t published_ = 0;
+  std::uint64_t frames_ = 0;
+  std::uint64_t frames_with_person_ = 0;
+  // Consumer-owned.
+  std::uint64_t taken_ = 0;
+};
+
+}  // namespace aca
