@@ -44,6 +44,11 @@ struct CameraConfig {
   // background (its first frames). Then the arm may run during learning with no person assumed;
   // otherwise it does not start until the background is learned (docs/perception.md).
   bool empty_at_start = false;
+  // Lockstep simulation (platform/sim): a depth frame's perception result reaches the control
+  // loop at the first cycle starting at least this long after the frame's capture, and never in
+  // the capture's own cycle. 3 ms models the box: the perception thread picks a frame up within
+  // 1 ms and spends 1-2 ms on it. The box itself is measured, not modelled.
+  double perception_latency_s = 0.003;
 };
 
 struct Config {

@@ -2,7 +2,6 @@
 
 #include "firmware/common/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
-#include "firmware/robot/capsules.hpp"
 #include "firmware/robot/path_check.hpp"
 
 namespace aca {
@@ -37,7 +36,6 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_ = CycleState{};
   cycle_ = 0;
   last_skeleton_seq_ = 0;
-  last_frame_seq_ = 0;
   consecutive_overruns_ = 0;
   has_pending_command_ = false;
   stats_ = RunStatistics{};
@@ -53,7 +51,9 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   base_from_kinect_ = base_from_kinect(config.camera.mount);
   storage_->tracker.configure(config.tracking, base_from_kinect_);
   storage_->perception.configure(perception_config(base_from_kinect_));
-  new_frame_ = nullptr;
+  storage_->perception_task.configure(robot_, base_from_kinect_, storage_->perception,
+                                      io_.stopwatch);
+  new_result_ = nullptr;
   state_.depth.learning = io_.camera != nullptr;
   drives_.emplace(config.drives, *io_.can);
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
@@ -158,7 +158,7 @@ void ControlLoop::receive_drives() {
 
 void ControlLoop::read_sensors() {
   state_.new_measurement = false;
-  new_frame_ = nullptr;
+  new_result_ = nullptr;
   if (io_.skeleton != nullptr) {
     state_.camera_status = hal::CameraStatus::kStreaming;
     if (io_.skeleton->latest(state_.measurement) &&
@@ -169,12 +169,11 @@ void ControlLoop::read_sensors() {
     }
   } else if (io_.camera != nullptr) {
     state_.camera_status = io_.camera->status();
-    const hal::DepthFrame* frame = io_.camera->latest();
-    if (frame != nullptr && frame->sequence != last_frame_seq_) {
-      last_frame_seq_ = frame->sequence;
-      last_input_time_ = state_.now;
-      new_frame_ = frame;
-    }
+    // The task interpolates the arm's pose at each frame's capture time from this history.
+    storage_->perception_task.history().push(state_.now, state_.q_meas_rad);
+    new_result_ = storage_->perception_task.take();
+    // A result per frame (learning or not): a silent task stalls the camera like a silent stream.
+    if (new_result_ != nullptr) last_input_time_ = state_.now;
   } else {
     state_.camera_status = hal::CameraStatus::kNoDevice;
   }
@@ -233,19 +232,10 @@ void ControlLoop::supervise_drives() {
   supervisor_.handle(supervisor_event(fault.kind), state_.now, cycle_);
 }
 
-// Each new depth frame goes through perception with the arm's capsules from the forward
-// kinematics of this cycle's measured joints. They stand for the arm at the frame's capture
-// time: in the simulated cell the frame is rendered in this cycle's step (the feedback is at
-// most one period older); a real Kinect's frame is some tens of ms old when it arrives, which
-// at the arm's speed stays within the self-filter's margin only for slow motion (a recorded
-// joint history would remove that lag; docs/perception.md).
+// The perception task's newest result (its frame processed off the cycle with the arm's pose
+// at the frame's capture time, firmware/control/perception_task.hpp).
 void ControlLoop::perceive_depth() {
-  if (new_frame_ == nullptr) return;
-  ArmCapsules capsules;
-  const int n = arm_capsules(robot_, state_.q_meas_rad, capsules);
-  take_perception(storage_->perception.process(
-      *new_frame_, std::span<const Capsule>(capsules.data(), static_cast<std::size_t>(n)),
-      base_from_kinect_));
+  if (new_result_ != nullptr) take_perception(new_result_->result);
 }
 
 // The verdict's reaction. Learning: nothing can be detected yet (may_start() holds the start

@@ -4,9 +4,11 @@
 // run_cycle(). The loop owns no OS resource: time, CAN and the camera come through hal interfaces,
 // and its big state lives in a ControlStorage the platform allocates statically (ACA_RT_STATE).
 //
-// With a depth camera the perception stage turns each new frame into a skeleton measurement
-// (the UKF's input, as a skeleton sensor's) and a nearest depth point (the safety assessment's
-// skeleton-free distance); with a skeleton sensor it has nothing to do.
+// With a depth camera the perception task (firmware/control/perception_task.hpp, on its own
+// thread on the box) turns each new frame into a skeleton measurement (the UKF's input, as a
+// skeleton sensor's) and a nearest depth point (the safety assessment's skeleton-free distance);
+// the cycle only takes its newest result from the mailbox and pushes the measured joints into the
+// task's history. With a skeleton sensor the perception stage has nothing to do.
 #include <cstdint>
 #include <optional>
 
@@ -14,6 +16,7 @@
 #include "firmware/common/skeleton.hpp"
 #include "firmware/control/config.hpp"
 #include "firmware/control/cycle_timing.hpp"
+#include "firmware/control/perception_task.hpp"
 #include "firmware/control/supervisor.hpp"
 #include "firmware/control/telemetry.hpp"
 #include "firmware/drives/drive_master.hpp"
@@ -29,7 +32,9 @@
 
 namespace aca {
 
-// The devices the loop talks to. Exactly one of camera / skeleton is used, per the config.
+// The devices the loop talks to. Exactly one of camera / skeleton is used, per the config. The
+// loop reads only the camera's status(); its frames are the perception task's (its only
+// consumer).
 struct ControlIo {
   hal::Clock* clock = nullptr;
   hal::StopwatchSource* stopwatch = nullptr;
@@ -45,6 +50,7 @@ struct ControlStorage {
   HumanTracker tracker;               // the 90-state UKF and its workspaces (~0.5 MB)
   AvoidanceController avoidance;      // rule table, APF / Flacco planner, separation guard
   perception::Perception perception;  // depth frame -> skeleton + nearest point (~3.4 MB)
+  PerceptionTask perception_task;     // runs `perception` off the cycle, its mailbox and history
 };
 
 // What depth perception told the loop about the newest frame (depth cameras only).
@@ -131,6 +137,9 @@ class ControlLoop {
   const RobotModel& robot() const { return robot_; }
   // Where the arm starts: the working path's first waypoint (the platform puts the drives there).
   const JointVector& start_q() const { return start_q_; }
+  // The perception task the platform runs for a depth camera (configured by boot()).
+  PerceptionTask& perception_task() { return storage_->perception_task; }
+  const PerceptionTask& perception_task() const { return storage_->perception_task; }
 
  private:
   void receive_drives();
@@ -163,8 +172,7 @@ class ControlLoop {
   CycleState state_;
   std::uint64_t cycle_ = 0;
   std::uint32_t last_skeleton_seq_ = 0;
-  std::uint32_t last_frame_seq_ = 0;
-  const hal::DepthFrame* new_frame_ = nullptr;  // this cycle's new depth frame, if any
+  const PerceptionMessage* new_result_ = nullptr;  // this cycle's new perception result, if any
   Eigen::Isometry3d base_from_kinect_ = Eigen::Isometry3d::Identity();
   TimeNs last_input_time_ = 0;  // newest camera frame or skeleton measurement
   int consecutive_overruns_ = 0;

@@ -8,7 +8,7 @@ namespace aca {
 enum class Stage : std::uint8_t {
   kCanDecode,   // drain the CAN port: PDOs, EMCY, heartbeats -> drive feedback and faults
   kSensors,     // poll the camera / skeleton sensor, supervise the streams
-  kPerception,  // depth frame -> skeleton measurement
+  kPerception,  // take the perception task's newest result (its frame time is the task's own)
   kUkf,         // UKF update when a measurement arrived, prediction to now otherwise
   kRules,       // situation assessment and the rule table
   kApf,         // the planner's step (APF or Flacco) except its IK solves, limiter, guard

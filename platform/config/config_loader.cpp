@@ -37,6 +37,9 @@ void read_camera(Section& s, CameraConfig& out) {
   s.integer_as("device_index", out.device_index, 0, 16);
   s.real("stall_timeout_s", out.stall_timeout_s, 0.05, 5.0);
   s.boolean("empty_at_start", out.empty_at_start);
+  double latency_ms = out.perception_latency_s * 1e3;
+  s.real("perception_latency_ms", latency_ms, 0.0, 30.0);
+  out.perception_latency_s = latency_ms * 1e-3;
   Section mount = s.sub("mount");
   mount.vec3("position_base_m", out.mount.position_base_m, -10.0, 10.0);
   double rpy_deg[3] = {out.mount.roll_rad * 180.0 / M_PI, out.mount.pitch_rad * 180.0 / M_PI,

@@ -43,6 +43,7 @@ struct SimContext {
   JointVector previous_q = JointVector::Zero();
   JointVector previous_qd_cmd = JointVector::Zero();  // the controller's last commanded velocity
   FakenectWriter* recorder = nullptr;
+  TimeNs perception_visible_at = 0;  // the staged perception result reaches the loop then
   // Depth runs: the fused skeletons against the true joints at their capture time.
   std::array<double, kJointCount> joint_error_sum_m{};
   std::array<std::int64_t, kJointCount> joint_error_count{};
@@ -94,21 +95,41 @@ void account_truth(SimContext& c) {
   c.previous_qd_cmd = platform::control_storage().avoidance.last().step.qd_radps;
 }
 
-// Depth runs: each new skeleton measurement against the truth of the human the sensor would
-// track (the frame was rendered in this cycle's step, so the truth is at its capture time).
-void account_skeleton(SimContext& c, const Eigen::Isometry3d& base_from_kinect) {
-  const CycleState& s = c.loop.last_cycle();
-  if (!s.new_measurement || c.world.observed_human() < 0) return;
+// Depth runs: each processed frame's skeleton against the truth of the human the sensor would
+// track. The task runs right after the cycle whose step rendered the frame, so the cell's truth
+// is still at the frame's capture time.
+void account_skeleton(SimContext& c, const perception::PerceptionResult& r,
+                      const Eigen::Isometry3d& base_from_kinect) {
+  if (r.verdict != perception::FrameVerdict::kProcessed || c.world.observed_human() < 0) return;
   ++c.frames_with_person;
-  if (!s.measurement.person_detected) return;
+  const SkeletonMeasurement& m = r.skeleton;
+  if (!m.person_detected) return;
   ++c.frames_detected;
   const HumanTruth& truth = c.world.human(c.world.observed_human());
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    if (!s.measurement.visible[j]) continue;
-    const Eigen::Vector3d p_base_m = base_from_kinect * s.measurement.joint_kinect_m[j];
+    if (!m.visible[j]) continue;
+    const Eigen::Vector3d p_base_m = base_from_kinect * m.joint_kinect_m[j];
     c.joint_error_sum_m[j] += (p_base_m - truth.joint_base_m[j]).norm();
     ++c.joint_error_count[j];
   }
+}
+
+// The perception task between cycles, on virtual time like the rest of the cell: a new frame is
+// processed after the cycle whose step rendered it (so the history holds the arm's pose at its
+// capture), and its result is staged until camera.perception_latency_ms has passed.
+void perceive(SimContext& c, SimDepthCamera& camera, const Eigen::Isometry3d& base_from_kinect) {
+  PerceptionTask& task = c.loop.perception_task();
+  if (!task.poll(camera, Publish::kStage)) return;
+  const perception::PerceptionResult& r = task.staged_message().result;
+  account_skeleton(c, r, base_from_kinect);
+  c.perception_visible_at =
+      r.skeleton.time_ns + from_seconds(c.config->camera.perception_latency_s);
+}
+
+// The staged result becomes visible to the first cycle at or after its time.
+void release_perception(SimContext& c, TimeNs t) {
+  PerceptionTask& task = c.loop.perception_task();
+  if (task.staged() && t >= c.perception_visible_at) task.publish();
 }
 
 // The world's step outside the allocation count while recording: the recording is the test
@@ -150,10 +171,11 @@ void control_thread(void* arg) {
     const TimeNs intended = static_cast<TimeNs>(k) * period;
     c.clock.sleep_until(intended);
     step_world(c, intended);
+    if (depth != nullptr) release_perception(c, intended);
     if (k + 1 == cycles) c.loop.command(SupervisorEvent::kStop);
     c.loop.run_cycle(intended);
     account_truth(c);
-    if (depth != nullptr) account_skeleton(c, base_from_camera);
+    if (depth != nullptr) perceive(c, *depth, base_from_camera);
     drain_telemetry(c);
   }
   memory::disarm_allocation_counter();
@@ -182,6 +204,7 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   context.joint_error_count.fill(0);
   context.frames_with_person = context.frames_detected = 0;
   context.recorder = nullptr;
+  context.perception_visible_at = 0;
   std::optional<FakenectWriter> recorder;
   if (!outputs.record_dir.empty()) {
     if (!uses_depth_camera(config, scenario)) {

@@ -13,7 +13,8 @@ namespace aca {
 namespace {
 
 TEST(ConfigLoader, ShippedConfigsAreValid) {
-  for (const char* name : {"/config/sim.toml", "/config/box.toml"}) {
+  for (const char* name :
+       {"/config/sim.toml", "/config/box.toml", "/config/fakenect_walkin.toml"}) {
     const auto result = config::load_config(test::source_dir() + name);
     EXPECT_TRUE(result.config.has_value()) << result.error;
   }
@@ -30,6 +31,7 @@ TEST(ConfigLoader, ReadsValuesIntoTheStruct) {
   EXPECT_DOUBLE_EQ(c.safety.v_h_danger_mps, 0.2);
   EXPECT_DOUBLE_EQ(c.safety.v_r_max_mps, 2.0);
   EXPECT_DOUBLE_EQ(c.safety.d_hr_min_m, 0.2);
+  EXPECT_DOUBLE_EQ(c.camera.perception_latency_s, 0.003);  // absent: the default
 }
 
 // [safety.*] and [planning.*] tuning keys land in the structs the avoidance module is configured

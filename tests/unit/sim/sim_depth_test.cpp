@@ -129,6 +129,30 @@ TEST(SimDepth, FrameWithoutReadingsStopsTheArmAtOnce) {
   EXPECT_LT(stop_s, 2.0 + 0.05);  // the first blank frame (30 Hz)
 }
 
+double safe_stop_s(const sim::SimRun& run) {
+  for (const SupervisorTransition& t : run.report.transitions) {
+    if (t.to == SupervisorState::kSafeStop) return to_seconds(t.time);
+  }
+  return -1.0;
+}
+
+// Perception runs between cycles; its result reaches the loop camera.perception_latency_ms
+// after the frame's capture, never in the capture's own cycle. The first blank frame is
+// captured at 2.0 s: its SAFE_STOP comes one cycle later with no latency, and 16 ms later
+// still with 20 ms.
+TEST(SimDepth, PerceptionResultReachesTheLoopAfterTheModelledLatency) {
+  const sim::Scenario s = scenario_from("blank_latency.toml",
+                                        "duration_s = 2.5\n[sensor]\ncamera = \"depth\"\n"
+                                        "[[fault]]\nkind = \"blank_frames\"\nstart_s = 2.0\n");
+  Config config = sim_config();
+  config.camera.perception_latency_s = 0.0;
+  const double immediate = safe_stop_s(sim::run_scenario(config, s, {}));
+  config.camera.perception_latency_s = 0.020;
+  const double late = safe_stop_s(sim::run_scenario(config, s, {}));
+  EXPECT_NEAR(immediate, 2.004, 1e-6);
+  EXPECT_NEAR(late, 2.020, 1e-6);
+}
+
 TEST(SimDepth, RecordNeedsTheDepthCamera) {
   sim::SimOutputs out;
   out.record_dir = (fs::temp_directory_path() / "aca_no_record").string();
