@@ -1,6 +1,7 @@
 // aca cycletime: the control loop's cycle time in the manner of cyclictest. Runs the real loop
 // in real time (simulated devices on a host, the configured ones on the box) and reports wake-up
-// latency and compute time, whole cycle and per stage.
+// latency and compute time, whole cycle and per stage. With a depth camera it reports the
+// perception task's time per frame apart: it runs on its own thread, not in the control cycle.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -15,7 +16,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: aca cycletime [--cycles N] [--period-us P] [--rt] [--json FILE] [--plot FILE]\n"
-    "                     [--config FILE] [--scenario FILE]\n";
+    "                     [--config FILE] [--scenario FILE] [--camera skeleton|depth]\n";
 
 void print_row(const char* name, const report::LatencySummary& s, double period_us) {
   std::printf("  %-14s %8.1f %8.1f %8.0f %8.0f %8.0f %8.1f %7.2f%%\n", name, s.min_us, s.mean_us,
@@ -38,6 +39,11 @@ void print_text(const box::BoxRun& run) {
   for (int s = 0; s < kStageCount; ++s) {
     print_row(kStageName[static_cast<std::size_t>(s)], r.stages[static_cast<std::size_t>(s)],
               r.period_us);
+  }
+  if (run.perception != nullptr) {
+    std::printf("  perception thread, per frame (%llu frames, not in the cycle's compute):\n",
+                static_cast<unsigned long long>(run.perception->frames()));
+    print_row("perception/fr", report::summarize(run.perception->frame_time()), r.period_us);
   }
   std::printf("  percentiles are 1 us bucket upper edges; min, mean and max are exact\n");
 }
@@ -64,9 +70,17 @@ bool write_json(const std::string& path, const box::BoxRun& run) {
                           r.stages[static_cast<std::size_t>(s)]);
   }
   json.end_object();
+  if (run.perception != nullptr) {
+    json.integer("perception_frames", static_cast<std::int64_t>(run.perception->frames()));
+    report::write_latency(json, "perception_frame_us",
+                          report::summarize(run.perception->frame_time()));
+  }
   json.begin_object("histograms");
   report::write_histogram(json, "latency", run.timing->wake_latency);
   report::write_histogram(json, "compute", run.timing->compute);
+  if (run.perception != nullptr) {
+    report::write_histogram(json, "perception_frame", run.perception->frame_time());
+  }
   json.end_object();
   json.end_object();
   std::ofstream out(path);
@@ -77,7 +91,8 @@ bool write_json(const std::string& path, const box::BoxRun& run) {
 }  // namespace
 
 int cmd_cycletime(int argc, char** argv) {
-  Args args(argc, argv, {"cycles", "period-us", "json", "plot", "config", "scenario"}, {"rt"});
+  Args args(argc, argv, {"cycles", "period-us", "json", "plot", "config", "scenario", "camera"},
+            {"rt"});
   std::uint64_t cycles = 5000;
   std::uint64_t period_us = 0;
   if (args.has("cycles")) args.get_u64("cycles", cycles);
@@ -103,6 +118,16 @@ int cmd_cycletime(int argc, char** argv) {
   if (!scenario.ok) {
     std::fprintf(stderr, "%s\n", scenario.error.c_str());
     return 2;
+  }
+  // --camera overrides the scenario's [sensor] camera, as in aca sim.
+  if (args.has("camera")) {
+    const std::string camera = args.get("camera");
+    if (camera != "skeleton" && camera != "depth") {
+      std::fprintf(stderr, "aca cycletime: --camera must be skeleton or depth\n%s", kUsage);
+      return 2;
+    }
+    scenario.scenario.sensor.camera =
+        camera == "depth" ? sim::SimCamera::kDepth : sim::SimCamera::kSkeleton;
   }
   box::BoxOptions options;
   options.max_cycles = cycles;

@@ -51,6 +51,15 @@ int cmd_run(int argc, char** argv) {
   std::printf("wake-up latency us: p50 %.0f  p99 %.0f  max %.0f, missed wake-ups %llu\n",
               run.report.wake_latency.p50_us, run.report.wake_latency.p99_us,
               run.report.wake_latency.max_us, static_cast<unsigned long long>(run.missed_wakeups));
+  if (run.perception != nullptr) {
+    const report::LatencySummary f = report::summarize(run.perception->frame_time());
+    std::printf(
+        "perception thread: %llu frames, person in %llu; ms per frame: p50 %.2f  p99 %.2f"
+        "  max %.2f\n",
+        static_cast<unsigned long long>(run.perception->frames()),
+        static_cast<unsigned long long>(run.perception->frames_with_person()), f.p50_us / 1e3,
+        f.p99_us / 1e3, f.max_us / 1e3);
+  }
   if (args.has("report")) {
     report::JsonWriter json;
     json.begin_object().text("config", args.get("config")).boolean("dry_run", options.dry_run);
@@ -58,6 +67,13 @@ int cmd_run(int argc, char** argv) {
         .boolean("memory_locked", run.rt.memory_locked)
         .boolean("cpu_pinned", run.rt.cpu_pinned)
         .integer("missed_wakeups", static_cast<std::int64_t>(run.missed_wakeups));
+    if (run.perception != nullptr) {
+      json.integer("perception_frames", static_cast<std::int64_t>(run.perception->frames()))
+          .integer("perception_frames_with_person",
+                   static_cast<std::int64_t>(run.perception->frames_with_person()));
+      report::write_latency(json, "perception_frame_us",
+                            report::summarize(run.perception->frame_time()));
+    }
     report::write_fields(json, run.report);
     json.end_object();
     std::ofstream(args.get("report")) << json.str() << "\n";

@@ -4,8 +4,10 @@
 #include <csignal>
 #include <thread>
 
+#include "hal/freenect/freenect_camera.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
+#include "platform/box/depth_relay.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
 #include "platform/report/telemetry_csv.hpp"
@@ -31,12 +33,43 @@ struct BoxContext {
   // commissioning run with real Kinect and simulated drives).
   sim::Scenario no_scenario;
   sim::SimWorld world;
+  hal::FreenectCamera freenect{clock};
+  DepthRelay relay;  // sim_depth: the world's frames, handed to the perception thread
+  bool relay_world_depth = false;
+  hal::DepthCamera* camera = nullptr;  // what the perception thread polls (depth cameras)
   ControlLoop loop;
   std::atomic<bool> loop_done{false};
-  std::uint64_t allocations = 0;
+  std::atomic<bool> perception_ready{false};  // the loop booted: the task is configured
+  std::atomic<bool> perception_stop{false};
   TimeNs started = 0;
   TimeNs finished = 0;
 };
+
+// The depth camera (the simulated Kinect when the config or the scenario selects it, else a
+// Kinect through libfreenect) or the simulated skeleton sensor.
+bool wired_camera(BoxContext& c, ControlIo& io, std::string& error) {
+  c.camera = nullptr;
+  c.relay_world_depth = false;
+  if (c.world.depth_camera() != nullptr) {
+    c.relay.reset();
+    c.relay_world_depth = true;
+    c.camera = &c.relay;
+  } else if (c.config->camera.backend == CameraBackend::kFreenect) {
+    hal::FreenectOptions options;
+    options.device_index = c.config->camera.device_index;
+    options.stall_timeout_ns = from_seconds(c.config->camera.stall_timeout_s);
+    if (!c.freenect.open(options)) {
+      error = std::string("camera: ") + c.freenect.error();
+      return false;
+    }
+    c.camera = &c.freenect;
+  } else {
+    io.skeleton = &c.world.skeleton_sensor();
+    return true;
+  }
+  io.camera = c.camera;
+  return true;
+}
 
 bool wired(BoxContext& c, ControlIo& io, std::string& error) {
   io.clock = &c.clock;
@@ -54,12 +87,7 @@ bool wired(BoxContext& c, ControlIo& io, std::string& error) {
   } else {
     io.can = &c.world.can_port();
   }
-  if (c.config->camera.backend != CameraBackend::kSimSkeleton) {
-    error = "only camera.backend = \"sim_skeleton\" is available in this binary yet";
-    return false;
-  }
-  io.skeleton = &c.world.skeleton_sensor();
-  return true;
+  return wired_camera(c, io, error);
 }
 
 void control_thread(void* arg) {
@@ -72,12 +100,12 @@ void control_thread(void* arg) {
   }
   c.loop.boot(*c.config, io, platform::control_storage());
   if (!c.options->dry_run) c.loop.command(SupervisorEvent::kStart);
+  if (c.camera != nullptr) c.perception_ready.store(true, std::memory_order_release);
 
   const TimeNs period = c.config->loop.period_ns;
   const TimeNs end = c.options->duration_s > 0 ? from_seconds(c.options->duration_s) : 0;
   c.started = c.clock.now();
   TimeNs next = c.started;
-  const std::uint64_t before = memory::counted_allocations();
   memory::arm_allocation_counter();
   // The stop is commanded kStopCycles before the end, so the drives see it and the run has
   // exactly max_cycles cycles.
@@ -87,6 +115,7 @@ void control_thread(void* arg) {
   while (cycles_after_stop < kStopCycles) {
     c.clock.sleep_until(next);
     c.world.step_to(c.clock.now());
+    if (c.relay_world_depth) c.relay.forward(*c.world.depth_camera());
     const bool limit =
         (end > 0 && next - c.started >= end) ||
         (c.options->max_cycles > 0 && c.loop.cycles() + kStopCycles >= c.options->max_cycles);
@@ -105,9 +134,24 @@ void control_thread(void* arg) {
     }
   }
   memory::disarm_allocation_counter();
-  c.allocations = memory::counted_allocations() - before;
   c.finished = c.clock.now();
   c.loop_done = true;
+}
+
+// The perception task on its own thread at normal priority (started from the main thread, so it
+// inherits neither the control thread's SCHED_FIFO nor its CPU): each new frame as it arrives,
+// else a 1 ms nap. Counted by the allocation counter like the control thread.
+void perception_thread(BoxContext& c) {
+  while (!c.perception_ready.load(std::memory_order_acquire)) {
+    if (c.loop_done.load()) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  PerceptionTask& task = c.loop.perception_task();
+  memory::arm_allocation_counter();
+  while (!c.perception_stop.load(std::memory_order_relaxed)) {
+    if (!task.poll(*c.camera)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  memory::disarm_allocation_counter();
 }
 
 // Drains the telemetry ring while the loop runs, so a long run never fills it.
@@ -130,6 +174,9 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   context.options = &options;
   context.run = &run;
   context.loop_done = false;
+  context.perception_ready = false;
+  context.perception_stop = false;
+  context.camera = nullptr;
   g_stop_requested = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -143,14 +190,22 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   memory::PaintedStack stack(config.rt.stack_bytes);
   std::thread logger;
   if (csv.is_open()) logger = std::thread([&] { logger_thread(context, csv); });
+  // Everything the armed threads (control, perception) allocate from here to the end.
+  const std::uint64_t before = memory::counted_allocations();
+  std::thread perception([&] { perception_thread(context); });
   const bool started = stack.run(control_thread, &context, run.error);
   context.loop_done = true;
+  context.perception_stop = true;
+  perception.join();
+  context.freenect.close();
   if (logger.joinable()) logger.join();
+  const std::uint64_t allocations = memory::counted_allocations() - before;
   if (!started || !run.error.empty()) return run;
 
   run.report = report::collect_report(context.loop, config);
   run.timing = &context.loop.timing();
-  run.report.heap_allocations_in_loop = context.allocations;
+  if (context.camera != nullptr) run.perception = &context.loop.perception_task();
+  run.report.heap_allocations_in_loop = allocations;
   const memory::StackReport s = stack.report();
   run.report.stack_size_bytes = s.size_bytes;
   run.report.stack_high_water_bytes = s.high_water_bytes;

@@ -1,11 +1,15 @@
 #pragma once
 // Runs the control loop in real time: the box's way (and `aca run` on a host). The control thread
 // gets the painted stack and the RT settings; it wakes with clock_nanosleep(TIMER_ABSTIME) at
-// each period boundary and counts overruns; a logger thread drains the telemetry ring.
+// each period boundary and counts overruns; a logger thread drains the telemetry ring; with a
+// depth camera (camera.backend = freenect, or the simulated sim_depth Kinect) a perception
+// thread at normal priority runs the perception task (firmware/control/perception_task.hpp),
+// started before the loop and stopped after it.
 #include <cstdint>
 #include <string>
 
 #include "firmware/control/config.hpp"
+#include "firmware/control/perception_task.hpp"
 #include "platform/box/rt_settings.hpp"
 #include "platform/report/run_report.hpp"
 #include "platform/sim/scenario.hpp"
@@ -29,6 +33,7 @@ struct BoxRun {
   std::uint64_t missed_wakeups = 0;  // periods skipped because a cycle ran past them
   report::RunReport report;
   const CycleTiming* timing = nullptr;  // the loop's histograms (static; valid after the run)
+  const PerceptionTask* perception = nullptr;  // depth cameras: per-frame time, frame counts
 };
 
 BoxRun run_realtime(const Config& config, const BoxOptions& options);

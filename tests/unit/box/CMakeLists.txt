@@ -1,0 +1,1 @@
+aca_test_suite(box LIBS aca_platform)
