@@ -18,6 +18,9 @@ constexpr const char* kUsage =
     "usage: aca cycletime [--cycles N] [--period-us P] [--rt] [--json FILE] [--plot FILE]\n"
     "                     [--config FILE] [--scenario FILE] [--camera skeleton|depth]\n";
 
+// The Kinect's frame period: the perception task's time per frame is a share of it.
+constexpr double kFramePeriodUs = 1e6 / 30.0;
+
 void print_row(const char* name, const report::LatencySummary& s, double period_us) {
   std::printf("  %-14s %8.1f %8.1f %8.0f %8.0f %8.0f %8.1f %7.2f%%\n", name, s.min_us, s.mean_us,
               s.p50_us, s.p99_us, s.p999_us, s.max_us, 100.0 * s.p999_us / period_us);
@@ -41,9 +44,12 @@ void print_text(const box::BoxRun& run) {
               r.period_us);
   }
   if (run.perception != nullptr) {
-    std::printf("  perception thread, per frame (%llu frames, not in the cycle's compute):\n",
-                static_cast<unsigned long long>(run.perception->frames()));
-    print_row("perception/fr", report::summarize(run.perception->frame_time()), r.period_us);
+    // Its last column is the share of the camera's frame period (30 Hz), the task's budget.
+    std::printf(
+        "  perception thread, per frame (%llu frames, not in the cycle's compute;"
+        " last column: p99.9 / 33.3 ms frame period):\n",
+        static_cast<unsigned long long>(run.perception->frames()));
+    print_row("perception/fr", report::summarize(run.perception->frame_time()), kFramePeriodUs);
   }
   std::printf("  percentiles are 1 us bucket upper edges; min, mean and max are exact\n");
 }
