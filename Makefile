@@ -54,6 +54,8 @@ run: $(BUILD)/aca
 	$(BUILD)/aca sim --scenario scenarios/paper.toml --camera depth --compare
 	@echo "Simulated skeleton sensor (the paper's input):"
 	$(BUILD)/aca sim --scenario scenarios/paper.toml --camera skeleton --compare
+	@echo "Harder variant: he stands 3 s by the path before leaving (skeleton sensor):"
+	$(BUILD)/aca sim --scenario scenarios/paper_stand.toml --camera skeleton --compare
 	@echo "report $(BUILD)/paper-report.json, telemetry $(BUILD)/paper-telemetry.csv, CAN log $(BUILD)/paper-can.log, plots $(BUILD)/plots/"
 
 bench: $(BUILD)/aca

@@ -297,6 +297,7 @@ void ControlLoop::decide_rule_table() {
     state_.human.min_separation_m = s.separation_m;
     state_.human.approach_speed_mps = s.decision_approach_speed_mps;
     state_.human.robot_avoid_speed_mps = -s.robot_speed_towards_mps;
+    state_.human.protective_distance_m = s.protective.total_m;
     if (s.separation_m < stats_.min_separation_m) stats_.min_separation_m = s.separation_m;
   }
 }
@@ -383,6 +384,7 @@ void ControlLoop::record_telemetry(TimeNs compute_ns,
     r.human_nearest_base_m[static_cast<std::size_t>(k)] = state_.human.nearest_base_m[k];
   }
   r.robot_avoid_speed_mps = state_.human.robot_avoid_speed_mps;
+  r.protective_distance_m = state_.human.protective_distance_m;
   r.replans = state_.replans;
   r.on_path = state_.on_path ? 1 : 0;
   r.min_separation_m = state_.human.min_separation_m;

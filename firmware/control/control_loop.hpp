@@ -68,6 +68,7 @@ struct HumanSummary {
   double min_separation_m = -1.0;
   double approach_speed_mps = 0.0;     // along the closest human-robot line, + = approaching
   double robot_avoid_speed_mps = 0.0;  // the arm's closest point, away from the human
+  double protective_distance_m = 0.0;  // ISO/TS 15066 S_p (firmware/safety/separation_guard.hpp)
 };
 
 // Everything one cycle computes, stage by stage.

@@ -34,6 +34,7 @@ std::uint64_t hash_decided(const TelemetryRecord& r, std::uint64_t hash) {
   hash = fold(hash, r.min_separation_m);
   hash = fold(hash, r.approach_speed_mps);
   hash = fold(hash, r.robot_avoid_speed_mps);
+  hash = fold(hash, r.protective_distance_m);
   hash = fold(hash, r.replans);
   hash = fold(hash, r.on_path);
   return hash;

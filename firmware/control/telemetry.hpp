@@ -26,8 +26,9 @@ struct TelemetryRecord {
   std::array<double, 3> ee_base_m{};
   std::array<double, 3> human_nearest_base_m{};  // the human's point closest to the arm
   double min_separation_m = 0;                   // arm-human distance (negative: no human tracked)
-  double approach_speed_mps = 0;     // human speed along the closest human-robot line
-  double robot_avoid_speed_mps = 0;  // the arm's closest point, away from the human
+  double approach_speed_mps = 0;                 // human speed along the closest human-robot line
+  double robot_avoid_speed_mps = 0;              // the arm's closest point, away from the human
+  double protective_distance_m = 0;  // ISO/TS 15066 S_p at this cycle (0: nobody present)
   std::uint32_t replans = 0;         // planner's cumulative avoidance actions
   std::uint8_t on_path = 1;          // following the working path (not avoiding)
   // --- ground truth (the simulation fills it in when it drains the ring; never an input) ---

@@ -132,12 +132,14 @@ bool avoiding(AvoidAction a) {
          a == AvoidAction::kBypassBody;
 }
 
-Obstacles active_obstacles(const PlanInput& in, const ApfConfig& cfg, bool sphere) {
+Obstacles active_obstacles(const PlanInput& in, const PlannerState& st, bool sphere) {
   const HumanEstimate* h = in.scene.human;
   if (h == nullptr || !h->tracked) return Obstacles{};
   if (sphere && in.situation.pair.valid) {
-    return sphere_obstacle(human_bounding_sphere(*h, in.situation.pair.bone,
-                                                 cfg.sphere_min_speed_mps, cfg.sphere_horizon_s,
+    const ApfConfig& cfg = st.planning().apf;
+    const SphereReach reach{cfg.sphere_min_speed_mps, st.safety().params.v_h_danger_mps,
+                            cfg.sphere_horizon_s};
+    return sphere_obstacle(human_bounding_sphere(*h, in.situation.pair.bone, reach,
                                                  in.scene.decision_velocity_base_mps));
   }
   return body_obstacles(*h);
@@ -234,27 +236,31 @@ PlanStep apf_step(const PlanInput& in, PlannerState& st) {
       qd = keep_away(in, st, frames);
       break;
     case AvoidAction::kBypassSphere:
-      qd = bypass(in, st, frames, active_obstacles(in, cfg, true), v_max, cfg.attract_gain_per_s,
+      qd = bypass(in, st, frames, active_obstacles(in, st, true), v_max, cfg.attract_gain_per_s,
                   step);
       break;
     case AvoidAction::kBypassBody:
-      qd = bypass(in, st, frames, active_obstacles(in, cfg, false), v_max, cfg.attract_gain_per_s,
+      qd = bypass(in, st, frames, active_obstacles(in, st, false), v_max, cfg.attract_gain_per_s,
                   step);
       break;
     case AvoidAction::kReturn:
-      qd = bypass(in, st, frames, active_obstacles(in, cfg, false), cfg.return_speed_mps,
+      qd = bypass(in, st, frames, active_obstacles(in, st, false), cfg.return_speed_mps,
                   cfg.return_gain_per_s, step);
       break;
     case AvoidAction::kStop: {
-      // Probe the bypass around the body (no local-minimum clock: the arm stands still) to learn
-      // whether a way has opened; hold meanwhile.
+      // Probe the bypass the rule table would return to (no local-minimum clock: the arm stands
+      // still) to learn whether a way has opened; hold meanwhile. Probing the body while the
+      // rule table would go back to the larger sphere released STOP into a bypass that was
+      // blocked at once: STOP and BYPASS_SPHERE chattered every dwell time.
       const Eigen::Vector3d goal = in.target.p_base_m - frames[kFlangeLink].translation();
       const Eigen::Vector3d goal_dir =
           goal.norm() > 1e-9 ? Eigen::Vector3d(goal.normalized()) : Eigen::Vector3d::Zero();
       const Twist x = attraction(frames[kFlangeLink], in.target, cfg.attract_gain_per_s,
                                  cfg.orient_gain_per_s, v_max);
+      const bool moving =
+          in.situation.decision_human_speed_mps >= st.safety().rules.static_speed_mps;
       const ApfOutcome o =
-          apf_velocity(model, frames, active_obstacles(in, cfg, false), x, cfg, goal_dir);
+          apf_velocity(model, frames, active_obstacles(in, st, moving), x, cfg, goal_dir);
       st.blocked = o.infeasible || (o.repulsion && goal.norm() > cfg.goal_tolerance_m &&
                                     o.progress_mps < cfg.stop_release_progress_mps);
       step.blocked = st.blocked;

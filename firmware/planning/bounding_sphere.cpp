@@ -4,8 +4,8 @@
 
 namespace aca {
 
-BoundingSphere human_bounding_sphere(const HumanEstimate& h, int bone, double min_speed_mps,
-                                     double horizon_s, const JointPositions* velocity_base_mps) {
+BoundingSphere human_bounding_sphere(const HumanEstimate& h, int bone, const SphereReach& reach,
+                                     const JointPositions* velocity_base_mps) {
   const auto child = static_cast<std::size_t>(bone + 1);
   const auto parent = static_cast<std::size_t>(kJointParent[child]);
   const BodyCylinder& c = h.cylinders[static_cast<std::size_t>(bone)];
@@ -13,8 +13,9 @@ BoundingSphere human_bounding_sphere(const HumanEstimate& h, int bone, double mi
   BoundingSphere s;
   s.centre_base_m = 0.5 * (c.a_base_m + c.b_base_m);
   s.velocity_base_mps = 0.5 * (v[parent] + v[child]);
-  const double v_b = std::max({min_speed_mps, v[parent].norm(), v[child].norm()});
-  s.radius_m = 0.5 * (c.b_base_m - c.a_base_m).norm() + c.radius_m + v_b * horizon_s;
+  const double v_b = std::clamp(std::max(v[parent].norm(), v[child].norm()), reach.min_speed_mps,
+                                std::max(reach.min_speed_mps, reach.max_speed_mps));
+  s.radius_m = 0.5 * (c.b_base_m - c.a_base_m).norm() + c.radius_m + v_b * reach.horizon_s;
   return s;
 }
 

@@ -79,17 +79,23 @@ PlanStep plan_step(Strategy strategy, const PlanInput& in, PlannerState& state);
 
 // Case 2's bounding sphere of every position the human can reach within horizon_s: the bone
 // closest to the arm (the paper's "red ball" region) and everything within v_b * horizon of it,
-// v_b = max(that bone's tracked speed, min_speed). Centre: the bone's midpoint; radius: half
-// its length + its radius + v_b * horizon. `velocity_base_mps`: the joint velocities to use (the
-// rule table's low-passed ones: the sphere is a planning obstacle, the guard keeps the worst
-// case); nullptr: the estimate's own.
+// v_b = that bone's tracked speed clamped to [min_speed, max_speed]. Centre: the bone's
+// midpoint; radius: half its length + its radius + v_b * horizon. max_speed is v_h_danger in
+// the planner: case 2 is the human slower than that; a faster approach is case 1, and a person
+// walking off fast must not grow a sphere that swallows the arm and blocks its way back (the
+// separation guard keeps the worst case at every speed). `velocity_base_mps`: the joint
+// velocities to use (the rule table's low-passed ones); nullptr: the estimate's own.
 struct BoundingSphere {
   Eigen::Vector3d centre_base_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_base_mps = Eigen::Vector3d::Zero();
   double radius_m = 0.0;
 };
-BoundingSphere human_bounding_sphere(const HumanEstimate& human, int bone, double min_speed_mps,
-                                     double horizon_s,
+struct SphereReach {
+  double min_speed_mps = 0.2;
+  double max_speed_mps = 0.2;
+  double horizon_s = 0.6;
+};
+BoundingSphere human_bounding_sphere(const HumanEstimate& human, int bone, const SphereReach& reach,
                                      const JointPositions* velocity_base_mps = nullptr);
 
 // Whether the flange is back on the old path: within tolerance of the target point.

@@ -177,9 +177,10 @@ GuardResult guard_reachable_step(const RobotModel& model, const JointVector& q,
   return g;
 }
 
-double max_joint_sigma(const std::array<Eigen::Matrix3d, kJointCount>& cov) {
-  double v = 0.0;
-  for (const auto& c : cov) v = std::max(v, c.diagonal().maxCoeff());
+double bone_sigma_m(const std::array<Eigen::Matrix3d, kJointCount>& cov, int bone) {
+  const auto child = static_cast<std::size_t>(bone + 1);
+  const auto parent = static_cast<std::size_t>(kJointParent[child]);
+  const double v = std::max(cov[parent].diagonal().maxCoeff(), cov[child].diagonal().maxCoeff());
   return std::sqrt(std::max(v, 0.0));
 }
 

@@ -88,7 +88,9 @@ GuardResult guard_reachable_step(const RobotModel& model, const JointVector& q,
                                  const JointVector& qd, const JointVector& qd_last, double dt_s,
                                  const HumanObstacle& human, double d_min_m, double t_react_s);
 
-// Largest tracked joint position sigma (sqrt of the largest covariance diagonal entry).
-double max_joint_sigma(const std::array<Eigen::Matrix3d, kJointCount>& joint_cov_base_m2);
+// Position sigma of a bone's two tracked joints (sqrt of their largest covariance diagonal
+// entry): Z_d of the body part that governs the separation. A hand the filter has lost must not
+// widen the zone around the trunk that is in front of the arm.
+double bone_sigma_m(const std::array<Eigen::Matrix3d, kJointCount>& joint_cov_base_m2, int bone);
 
 }  // namespace aca

@@ -59,7 +59,7 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
     s.decision_approach_speed_mps =
         blended_approach_speed(caps, n, h.cylinders, v_decide, config.speed_filter.blend_m);
     s.decision_human_speed_mps = body_speed(v_decide);
-    sigma = max_joint_sigma(h.joint_cov_base_m2);
+    sigma = bone_sigma_m(h.joint_cov_base_m2, s.pair.bone);
     Jacobian6 j;
     point_jacobian(frames, s.pair.link, s.pair.p_robot_base_m, j);
     v_robot = j.topRows<3>() * in.qd_radps;

@@ -14,7 +14,8 @@ bool TelemetryCsvWriter::open(const std::string& path) {
   for (int j = 1; j <= kArmJoints; ++j) std::fprintf(file_, ",q%d_meas_rad", j);
   std::fputs(
       ",ee_x_m,ee_y_m,ee_z_m,human_x_m,human_y_m,human_z_m,min_separation_m,"
-      "approach_speed_mps,robot_avoid_speed_mps,replans,on_path,true_separation_m",
+      "approach_speed_mps,robot_avoid_speed_mps,protective_distance_m,replans,on_path,"
+      "true_separation_m",
       file_);
   for (const char* stage : kStageName) std::fprintf(file_, ",%s_us", stage);
   std::fputs(",compute_us\n", file_);
@@ -39,6 +40,7 @@ void TelemetryCsvWriter::write(const TelemetryRecord& r) {
   append(",%.5f", r.min_separation_m);
   append(",%.4f", r.approach_speed_mps);
   append(",%.4f", r.robot_avoid_speed_mps);
+  append(",%.4f", r.protective_distance_m);
   append(",%.0f", r.replans);
   append(",%.0f", r.on_path);
   append(",%.5f", r.true_separation_m);

@@ -30,6 +30,10 @@ const std::array<Eigen::Vector3d, kJointCount> kStanding = {{
 constexpr double kStrideM = 1.4;      // one gait cycle (two steps) at walking speed
 constexpr double kArmLengthM = 0.56;  // shoulder to wrist, straight
 
+// A person turns round in about half a second, not at once: an instant 180 degree turn flings
+// the hands 0.4 m in one frame, which no tracker (and no person) follows.
+constexpr double kTurnS = 0.5;
+
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3.0 - 2.0 * x);
@@ -42,6 +46,13 @@ double reach_weight(const HumanReach& r, double t_s) {
   if (u < 1.0 / 3.0) return smoothstep(3.0 * u);
   if (u > 2.0 / 3.0) return smoothstep(3.0 * (1.0 - u));
   return 1.0;
+}
+
+// Heading `since_s` after starting a leg: from the last leg's heading to this one's, the short
+// way round, over kTurnS.
+double turned_heading(double from_rad, double to_rad, double since_s) {
+  const double turn = std::remainder(to_rad - from_rad, 2.0 * M_PI);
+  return from_rad + turn * smoothstep(since_s / kTurnS);
 }
 
 }  // namespace
@@ -64,16 +75,16 @@ ScriptedHuman::ScriptedHuman(ScriptedHumanSpec spec) : spec_(std::move(spec)) {
 
 ScriptedHuman::Pose ScriptedHuman::pose_at(double t_s) const {
   Pose pose{spec_.start_base_m, 0.0, 0.0, 0.0};
-  if (!legs_.empty()) {
-    const Eigen::Vector2d d = legs_.front().to - legs_.front().from;
-    if (d.norm() > 1e-9) pose.heading_rad = std::atan2(d.y(), d.x());
-  }
+  double heading_before = 0.0;  // the previous leg's heading: the turn starts from it
+  bool first = true;
   double distance = 0.0;
   for (const Leg& leg : legs_) {
     const Eigen::Vector2d d = leg.to - leg.from;
     const double length = d.norm();
-    if (length > 1e-9) pose.heading_rad = std::atan2(d.y(), d.x());
+    const double heading = length > 1e-9 ? std::atan2(d.y(), d.x()) : heading_before;
+    if (first) heading_before = pose.heading_rad = heading, first = false;
     if (t_s < leg.start_s) break;
+    pose.heading_rad = turned_heading(heading_before, heading, t_s - leg.start_s);
     if (t_s < leg.arrive_s) {
       const double walked = (t_s - leg.start_s) * leg.speed_mps;
       pose.position = leg.from + d * (walked / length);
@@ -84,6 +95,7 @@ ScriptedHuman::Pose ScriptedHuman::pose_at(double t_s) const {
     }
     pose.position = leg.to;
     distance = leg.distance_at_start_m + length;
+    heading_before = heading;
   }
   pose.gait_phase_rad = 2.0 * M_PI * distance / kStrideM;
   return pose;

@@ -1,8 +1,9 @@
 #pragma once
 // A scripted human: a standing 15-joint body (50th-percentile adult proportions) that walks
-// along floor waypoints with a given speed per leg, pauses, changes speed abruptly (a sudden
-// acceleration is a speed step at a waypoint), swings arms and legs with its gait, and reaches
-// towards points with its right or left arm. Deterministic: a pure function of time.
+// along floor waypoints with a given speed per leg, pauses, turns towards the next leg over half
+// a second, changes speed abruptly (a sudden acceleration is a speed step at a waypoint), swings
+// arms and legs with its gait, and reaches towards points with its right or left arm.
+// Deterministic: a pure function of time.
 #include <Eigen/Core>
 #include <vector>
 

@@ -25,16 +25,19 @@ TEST(Flacco, RepulsiveMagnitudeFollowsTheLogisticProfile) {
 TEST(BoundingSphere, ContainsTheClosestBoneAndItsReachOverTheHorizon) {
   HumanEstimate h = standing_person({1.0, 0.0, 0.3}, Vector3d(-0.1, 0, 0));
   const int bone = 3;  // right forearm
-  const BoundingSphere s = human_bounding_sphere(h, bone, 0.2, 0.6);
+  const SphereReach reach{0.2, 1.0, 0.6};
+  const BoundingSphere s = human_bounding_sphere(h, bone, reach);
   const BodyCylinder& c = h.cylinders[bone];
   // Both bone ends plus radius plus 0.2 m/s (> tracked 0.1) * 0.6 s inside, tight.
-  const double reach = 0.2 * 0.6;
-  EXPECT_NEAR((c.a_base_m - s.centre_base_m).norm() + c.radius_m + reach, s.radius_m, 1e-12);
-  EXPECT_NEAR((c.b_base_m - s.centre_base_m).norm() + c.radius_m + reach, s.radius_m, 1e-12);
+  const double grown = 0.2 * 0.6;
+  EXPECT_NEAR((c.a_base_m - s.centre_base_m).norm() + c.radius_m + grown, s.radius_m, 1e-12);
+  EXPECT_NEAR((c.b_base_m - s.centre_base_m).norm() + c.radius_m + grown, s.radius_m, 1e-12);
   EXPECT_LT((s.velocity_base_mps - Vector3d(-0.1, 0, 0)).norm(), 1e-12);
-  // A faster bone grows the sphere by its own speed.
+  // A faster bone grows the sphere by its own speed, up to the cap.
   move_person(h, Vector3d(-0.5, 0, 0), 0.0);
-  EXPECT_NEAR(human_bounding_sphere(h, bone, 0.2, 0.6).radius_m - s.radius_m, 0.3 * 0.6, 1e-12);
+  EXPECT_NEAR(human_bounding_sphere(h, bone, reach).radius_m - s.radius_m, 0.3 * 0.6, 1e-12);
+  const SphereReach capped{0.2, 0.3, 0.6};
+  EXPECT_NEAR(human_bounding_sphere(h, bone, capped).radius_m - s.radius_m, 0.1 * 0.6, 1e-12);
 }
 
 // Every step of a busy scenario (case 2 then case 3 then leaving) stays inside the joint
