@@ -63,7 +63,7 @@ TEST(SimDepth, PaperScenarioThroughPerceptionAvoidsWithoutHeap) {
   EXPECT_EQ(r.camera, "sim_depth 320x240");
   EXPECT_EQ(r.heap_allocations_in_loop, 0u);
   EXPECT_GT(r.measurements, 600u);           // every processed frame is fused (30 Hz)
-  EXPECT_GT(r.person_frames_detected, 150);  // ~5 s of the person in view
+  EXPECT_GT(r.person_frames_detected, 120);  // he is in view for ~5 s (150 frames) and leaves
   EXPECT_LE(r.person_frames_detected, r.person_frames);
   EXPECT_GT(r.avoidance_number, 0);
   EXPECT_GE(r.true_min_separation_m, 0.2);
