@@ -1,1 +1,1 @@
-aca_test_suite(box LIBS aca_platform)
+aca_test_suite(box LIBS aca_platform LABELS slow)

@@ -3,7 +3,6 @@
 // Kinect (sim_depth) through the perception thread in this process. Perception runs on its own
 // thread; the loop only takes its results.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -16,6 +15,7 @@
 
 #include "platform/box/box_runner.hpp"
 #include "platform/config/config_loader.hpp"
+#include "tests/support/command_output.hpp"
 #include "tests/support/paths.hpp"
 
 namespace aca {
@@ -25,25 +25,14 @@ namespace fs = std::filesystem;
 
 constexpr const char* kFakenectLib = "/usr/lib/x86_64-linux-gnu/fakenect";
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;
-};
+using CommandRun = test::CommandOutput;
 
 // `aca run ARGS` on fakenect playing `recording` (the environment fakenect needs, as a user
 // would set it), with a hard timeout so that a hang fails the test.
 CommandRun aca_run_on_fakenect(const std::string& recording, const std::string& arguments) {
-  const std::string command = std::string("env LD_LIBRARY_PATH=") + kFakenectLib +
-                              " FAKENECT_PATH='" + recording + "' timeout 60 " +
-                              test::aca_binary() + " run " + arguments + " 2>&1";
-  CommandRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[1024];
-  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) r.output += buffer;
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_with_output(std::string("env LD_LIBRARY_PATH=") + kFakenectLib +
+                               " FAKENECT_PATH='" + recording + "' timeout 60 " +
+                               test::aca_binary() + " run " + arguments);
 }
 
 std::string read_text(const fs::path& path) {

@@ -3,7 +3,6 @@
 // of this test binary started with LD_LIBRARY_PATH pointing at fakenect; the parent checks its
 // exit status (a gtest failure in the child, or a hang caught by timeout(1)) and its output.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -18,6 +17,7 @@
 #include "firmware/perception/kinect_disparity.hpp"
 #include "hal/freenect/freenect_camera.hpp"
 #include "hal/posix/monotonic_clock.hpp"
+#include "tests/support/command_output.hpp"
 #include "tests/support/paths.hpp"
 
 namespace aca::hal {
@@ -34,24 +34,13 @@ std::string walkin_dir() {
   return test::shared_dir() + "/data/kinect/openiss-walkin";
 }
 
-struct ChildResult {
-  int exit_code = -1;
-  std::string output;
-};
+using ChildResult = test::CommandOutput;
 
 ChildResult run_child(const std::string& scenario, const std::string& recording) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
-  const std::string command = std::string("env LD_LIBRARY_PATH=") + kFakenectLib +
-                              " FAKENECT_PATH='" + recording + "' ACA_FAKENECT_CHILD=" + scenario +
-                              " timeout 30 " + self + " " + kChildTest + " 2>&1";
-  ChildResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) result.output += buffer;
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
+  return test::run_with_output(std::string("env LD_LIBRARY_PATH=") + kFakenectLib +
+                               " FAKENECT_PATH='" + recording + "' ACA_FAKENECT_CHILD=" + scenario +
+                               " timeout 30 " + self + " " + kChildTest);
 }
 
 // A fakenect recording: frames with their recorded times (s), optionally damaging one file.

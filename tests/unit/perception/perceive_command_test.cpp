@@ -1,7 +1,6 @@
 // `aca perceive` end to end: the real backend on fakenect (the command re-executes itself with
 // the fakenect library), perception, the JSON. Bad input must give exit status 2 and a reason.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/command_output.hpp"
 #include "tests/support/paths.hpp"
 
 namespace aca {
@@ -18,22 +18,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string output;
-};
+using CommandRun = test::CommandOutput;
 
 CommandRun run(const std::string& arguments) {
-  const std::string command =
-      "timeout 60 " + test::aca_binary() + " perceive " + arguments + " 2>&1";
-  CommandRun r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[1024];
-  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) r.output += buffer;
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_with_output("timeout 60 " + test::aca_binary() + " perceive " + arguments);
 }
 
 int count(const std::string& text, const std::string& needle) {
