@@ -16,9 +16,8 @@ struct ApfConfig {
   double damper_gain_per_s = 4.0;     // eq. 22 as a velocity damper: approach <= k (d - d_safe)
   double sphere_horizon_s = 0.6;      // case 2: reach over this horizon ...
   double sphere_min_speed_mps = 0.2;  // ... at least at v_h_danger (the case's upper bound)
-  double return_speed_mps = 0.5;  // RETURN: EE speed cap on the way back (the path's cruise) ...
-  double return_gain_per_s =
-      6.0;  // ... and its attraction gain to the held path point (1 cm in ~0.6 s)
+  double return_speed_mps = 0.5;      // RETURN: EE speed cap on the way back (path cruise) ...
+  double return_gain_per_s = 6.0;     // ... and its gain to the held path point (0.3 m in 0.6 s)
   double keep_away_gain_per_s = 2.0;  // KEEP_AWAY: extra retreat per metre inside d_safe
   // Local minimum: the EE got no closer than `progress_m` to the target in `window_s` while the
   // target is farther than `goal_tolerance_m` -> escape tangentially for `escape_s`; still stuck

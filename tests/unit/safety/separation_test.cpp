@@ -56,6 +56,19 @@ BodyCylinders trunk_in_front(double gap) {
   return body;
 }
 
+// Z_d's sigma is the governing bone's: a joint the filter has lost elsewhere on the body does not
+// count.
+TEST(ProtectiveSeparation, SigmaIsTheGoverningBonesWorstJoint) {
+  std::array<Eigen::Matrix3d, kJointCount> cov;
+  for (auto& c : cov) c = Eigen::Matrix3d::Identity() * 0.02 * 0.02;
+  cov[static_cast<std::size_t>(index(Joint::kLeftFoot))] = Eigen::Matrix3d::Identity() * 0.25;
+  cov[static_cast<std::size_t>(index(Joint::kRightElbow))](2, 2) = 0.05 * 0.05;
+  const int right_upper_arm = index(Joint::kRightElbow) - 1;  // shoulder -> elbow
+  EXPECT_NEAR(bone_sigma_m(cov, right_upper_arm), 0.05, 1e-12);
+  const int left_shin = index(Joint::kLeftFoot) - 1;  // knee -> foot
+  EXPECT_NEAR(bone_sigma_m(cov, left_shin), 0.5, 1e-12);
+}
+
 TEST(SeparationGuard, ScalesAStepTowardsTheHumanAndPassesARetreat) {
   const JointVector q = JointVector::Zero();
   const BodyCylinders body = trunk_in_front(0.25);

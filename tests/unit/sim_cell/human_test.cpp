@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "platform/sim/human/recorded_human.hpp"
 #include "platform/sim/human/scripted_human.hpp"
 #include "tests/support/paths.hpp"
@@ -38,6 +40,27 @@ TEST(ScriptedHuman, WalksTheWaypointsAtTheirSpeeds) {
   EXPECT_NEAR(h.at(4.0).velocity_base_mps[8].norm(), 0.0, 1e-9);
   EXPECT_NEAR(hip(h.at(7.0)).y(), 0.3, 1e-9);  // 2 s of the slow leg
   EXPECT_NEAR(h.at(7.0).velocity_base_mps[8].y(), 0.15, 1e-6);
+}
+
+// Turning round to walk back takes half a second, not one instant: the wrists (which swing
+// 0.4 m round the body in a 180 degree turn) never move at more than a few m/s.
+TEST(ScriptedHuman, TurnsTowardsTheNextLegOverHalfASecond) {
+  ScriptedHumanSpec spec;
+  spec.start_base_m = {3.0, 0.0};
+  spec.waypoints.push_back({{1.0, 0.0}, 1.0, 0.0});  // arrives at 2 s, turns back at once
+  spec.waypoints.push_back({{3.0, 0.0}, 1.0, 0.0});
+  const ScriptedHuman h(spec);
+  const auto wrist = static_cast<std::size_t>(index(Joint::kRightWrist));
+  // Facing -x before the turn (right wrist on +y), +x after it (right wrist on -y).
+  EXPECT_GT(h.at(1.9).joint_base_m[wrist].y(), 0.15);
+  EXPECT_LT(h.at(2.6).joint_base_m[wrist].y(), -0.15);
+  EXPECT_GT(h.at(2.25).joint_base_m[wrist].y(), -0.15);  // half-way through the turn
+  EXPECT_LT(h.at(2.25).joint_base_m[wrist].y(), 0.15);
+  double fastest = 0.0;
+  for (double t = 1.8; t < 2.8; t += 0.005) {
+    fastest = std::max(fastest, h.at(t).velocity_base_mps[wrist].norm());
+  }
+  EXPECT_LT(fastest, 3.0);
 }
 
 TEST(ScriptedHuman, StandsUprightWithPlausibleProportions) {
