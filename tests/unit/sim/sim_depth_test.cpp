@@ -33,11 +33,26 @@ sim::Scenario paper_with_depth() {
   return s;
 }
 
-double run_start_s(const sim::SimRun& run) {
+// When the supervisor first entered `state` (-1: never).
+double first_entry_s(const sim::SimRun& run, SupervisorState state) {
   for (const SupervisorTransition& t : run.report.transitions) {
-    if (t.to == SupervisorState::kRun) return to_seconds(t.time);
+    if (t.to == state) return to_seconds(t.time);
   }
   return -1.0;
+}
+
+double run_start_s(const sim::SimRun& run) {
+  return first_entry_s(run, SupervisorState::kRun);
+}
+
+// 4 s of the depth camera with one camera fault from 2 s on.
+sim::SimRun run_with_camera_fault(const char* kind) {
+  return sim::run_scenario(
+      sim_config(),
+      scenario_from("fault.toml", std::string("duration_s = 4.0\n[sensor]\ncamera = \"depth\"\n"
+                                              "[[fault]]\nkind = \"") +
+                                      kind + "\"\nstart_s = 2.0\n"),
+      {});
 }
 
 TEST(SimDepth, ScenarioSelectsTheCameraAndTheConfigIsTheFallback) {
@@ -98,12 +113,7 @@ TEST(SimDepth, StartWaitsForTheBackgroundUnlessTheSceneIsDeclaredEmpty) {
 }
 
 TEST(SimDepth, CameraDropoutStopsTheArm) {
-  const sim::SimRun run =
-      sim::run_scenario(sim_config(),
-                        scenario_from("drop.toml",
-                                      "duration_s = 4.0\n[sensor]\ncamera = \"depth\"\n"
-                                      "[[fault]]\nkind = \"sensor_dropout\"\nstart_s = 2.0\n"),
-                        {});
+  const sim::SimRun run = run_with_camera_fault("sensor_dropout");
   ASSERT_TRUE(run.ok) << run.error;
   EXPECT_EQ(run.report.final_state, "SAFE_STOP");
   EXPECT_EQ(run.report.stop_reason, "camera_stalled");
@@ -112,19 +122,11 @@ TEST(SimDepth, CameraDropoutStopsTheArm) {
 // A frame without a single reading says nothing about the cell: SAFE_STOP at that frame, long
 // before the stall timeout (0.5 s) would notice anything.
 TEST(SimDepth, FrameWithoutReadingsStopsTheArmAtOnce) {
-  const sim::SimRun run =
-      sim::run_scenario(sim_config(),
-                        scenario_from("blank.toml",
-                                      "duration_s = 4.0\n[sensor]\ncamera = \"depth\"\n"
-                                      "[[fault]]\nkind = \"blank_frames\"\nstart_s = 2.0\n"),
-                        {});
+  const sim::SimRun run = run_with_camera_fault("blank_frames");
   ASSERT_TRUE(run.ok) << run.error;
   EXPECT_EQ(run.report.final_state, "SAFE_STOP");
   EXPECT_EQ(run.report.stop_reason, "camera_stalled");
-  double stop_s = -1.0;
-  for (const SupervisorTransition& t : run.report.transitions) {
-    if (t.to == SupervisorState::kSafeStop) stop_s = to_seconds(t.time);
-  }
+  const double stop_s = first_entry_s(run, SupervisorState::kSafeStop);
   EXPECT_GE(stop_s, 2.0);
   EXPECT_LT(stop_s, 2.0 + 0.05);  // the first blank frame (30 Hz)
 }
