@@ -69,6 +69,11 @@ struct SkeletonMeasurement {
   std::array<Eigen::Vector3d, kJointCount> joint_kinect_m{};
   std::array<float, kJointCount> confidence{};  // 0..1
   std::array<bool, kJointCount> visible{};
+  // A second person in view (the Kinect SDK tracks two skeletons). Never tracked, only kept
+  // away from: the nearest point of its body counts for safety at the worst-case human speed.
+  bool other_detected = false;
+  std::array<Eigen::Vector3d, kJointCount> other_joint_kinect_m{};
+  std::array<bool, kJointCount> other_visible{};
 };
 
 }  // namespace aca

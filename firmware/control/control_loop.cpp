@@ -3,6 +3,7 @@
 #include "firmware/common/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
 #include "firmware/robot/path_check.hpp"
+#include "firmware/safety/untracked_person.hpp"
 
 namespace aca {
 
@@ -36,6 +37,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_ = CycleState{};
   cycle_ = 0;
   last_skeleton_seq_ = 0;
+  last_skeleton_time_ = -1;
   consecutive_overruns_ = 0;
   has_pending_command_ = false;
   stats_ = RunStatistics{};
@@ -161,9 +163,7 @@ void ControlLoop::read_sensors() {
   new_result_ = nullptr;
   if (io_.skeleton != nullptr) {
     state_.camera_status = hal::CameraStatus::kStreaming;
-    if (io_.skeleton->latest(state_.measurement) &&
-        state_.measurement.sequence != last_skeleton_seq_) {
-      last_skeleton_seq_ = state_.measurement.sequence;
+    if (io_.skeleton->latest(state_.measurement) && take_skeleton(state_.measurement)) {
       last_input_time_ = state_.now;
       state_.new_measurement = true;
     }
@@ -172,8 +172,12 @@ void ControlLoop::read_sensors() {
     // The task interpolates the arm's pose at each frame's capture time from this history.
     storage_->perception_task.history().push(state_.now, state_.q_meas_rad);
     new_result_ = storage_->perception_task.take();
-    // A result per frame (learning or not): a silent task stalls the camera like a silent stream.
-    if (new_result_ != nullptr) last_input_time_ = state_.now;
+    // A result per frame (learning or not): a silent task stalls the camera like a silent stream,
+    // and so does a stream stuck on one frame.
+    if (new_result_ != nullptr &&
+        new_result_->result.verdict != perception::FrameVerdict::kRepeated) {
+      last_input_time_ = state_.now;
+    }
   } else {
     state_.camera_status = hal::CameraStatus::kNoDevice;
   }
@@ -232,6 +236,26 @@ void ControlLoop::supervise_drives() {
   supervisor_.handle(supervisor_event(fault.kind), state_.now, cycle_);
 }
 
+// A new sequence number is not yet a new measurement: a stuck pipeline re-sends its last one.
+// Only a newer capture time counts (the stall timer runs on otherwise). The second skeleton's
+// nearest point to the arm, as measured now, is held for safety until the next measurement.
+bool ControlLoop::take_skeleton(const SkeletonMeasurement& m) {
+  if (m.sequence == last_skeleton_seq_) return false;
+  last_skeleton_seq_ = m.sequence;
+  if (m.time_ns <= last_skeleton_time_) return false;
+  last_skeleton_time_ = m.time_ns;
+  UntrackedView& u = state_.untracked;
+  u.has_point = false;
+  if (m.other_detected) {
+    ArmCapsules caps;
+    const int n = arm_capsules(robot_, state_.q_meas_rad, caps);
+    u.has_point =
+        untracked_nearest_point(m.other_joint_kinect_m, m.other_visible, base_from_kinect_, caps, n,
+                                capsule_links(robot_.config().capsules), u.point_base_m);
+  }
+  return true;
+}
+
 // The perception task's newest result (its frame processed off the cycle with the arm's pose
 // at the frame's capture time, firmware/control/perception_task.hpp).
 void ControlLoop::perceive_depth() {
@@ -245,8 +269,10 @@ void ControlLoop::perceive_depth() {
 // or not), and its nearest depth point is the safety assessment's skeleton-free distance until
 // the next frame.
 void ControlLoop::take_perception(const perception::PerceptionResult& r) {
+  if (r.verdict == perception::FrameVerdict::kRepeated) return;
   DepthView& depth = state_.depth;
   depth.has_point = false;
+  state_.untracked.has_point = false;
   depth.learning = r.verdict == perception::FrameVerdict::kLearning;
   if (r.verdict == perception::FrameVerdict::kNoReadings) {
     state_.camera_status = hal::CameraStatus::kStalled;
@@ -257,10 +283,14 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
   state_.measurement = r.skeleton;
   state_.new_measurement = true;
   last_skeleton_seq_ = r.skeleton.sequence;
-  depth.has_point = r.has_nearest;
-  if (r.has_nearest) {
-    depth.point_base_m = base_from_kinect_ * r.nearest_kinect_m;
-    depth.point_distance_m = r.nearest_m;
+  depth.has_point = r.tracked_nearest.valid;
+  if (depth.has_point) {
+    depth.point_base_m = base_from_kinect_ * r.tracked_nearest.p_kinect_m;
+    depth.point_distance_m = r.tracked_nearest.distance_m;
+  }
+  state_.untracked.has_point = r.untracked_nearest.valid;
+  if (r.untracked_nearest.valid) {
+    state_.untracked.point_base_m = base_from_kinect_ * r.untracked_nearest.p_kinect_m;
   }
 }
 
@@ -285,6 +315,7 @@ void ControlLoop::estimate_track_human() {
 void ControlLoop::decide_rule_table() {
   AvoidanceController& avoidance = storage_->avoidance;
   avoidance.set_depth_point(state_.depth.has_point, state_.depth.point_base_m);
+  avoidance.set_untracked_point(state_.untracked.has_point, state_.untracked.point_base_m);
   const RuleDecision& d = avoidance.decide(robot_, path_, path_state_, state_.q_cmd_rad, human_,
                                            to_seconds(state_.now));
   state_.action = static_cast<std::uint8_t>(avoidance.input().action);

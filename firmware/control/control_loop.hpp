@@ -56,9 +56,16 @@ struct ControlStorage {
 // What depth perception told the loop about the newest frame (depth cameras only).
 struct DepthView {
   bool learning = false;   // the background is still being learned
-  bool has_point = false;  // a person's nearest depth point to the arm, from the last frame
+  bool has_point = false;  // the tracked person's nearest depth point to the arm, last frame
   Eigen::Vector3d point_base_m = Eigen::Vector3d::Zero();
   double point_distance_m = 0.0;  // that point to the arm's surface (perception's figure)
+};
+
+// The nearest point of anyone the sensor sees but nobody tracks (other depth candidates, the
+// skeleton sensor's second skeleton), held until the next frame.
+struct UntrackedView {
+  bool has_point = false;
+  Eigen::Vector3d point_base_m = Eigen::Vector3d::Zero();
 };
 
 // What the estimator tells the rest of the cycle about the human.
@@ -79,6 +86,7 @@ struct CycleState {
   SkeletonMeasurement measurement;
   JointVector q_meas_rad = JointVector::Zero();
   DepthView depth;
+  UntrackedView untracked;
   HumanSummary human;
   std::uint8_t action = 0;
   std::uint16_t rule = 0;
@@ -150,6 +158,7 @@ class ControlLoop {
   void supervise_drives();
   void perceive_depth();
   void take_perception(const perception::PerceptionResult& r);
+  bool take_skeleton(const SkeletonMeasurement& m);
   bool may_start() const;
   void estimate_track_human();
   void decide_rule_table();
@@ -173,6 +182,7 @@ class ControlLoop {
   CycleState state_;
   std::uint64_t cycle_ = 0;
   std::uint32_t last_skeleton_seq_ = 0;
+  TimeNs last_skeleton_time_ = -1;                 // capture time of the newest measurement taken
   const PerceptionMessage* new_result_ = nullptr;  // this cycle's new perception result, if any
   Eigen::Isometry3d base_from_kinect_ = Eigen::Isometry3d::Identity();
   TimeNs last_input_time_ = 0;  // newest camera frame or skeleton measurement

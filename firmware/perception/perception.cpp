@@ -20,6 +20,7 @@ void Perception::reset() {
   background_.reset();
   has_track_ = false;
   sequence_ = 0;
+  last_digest_ = 0;
   result_ = PerceptionResult{};
 }
 
@@ -31,6 +32,14 @@ int Perception::subsample(const hal::DepthFrame& frame) {
     valid += z != hal::kNoDepth ? 1 : 0;
   }
   return valid;
+}
+
+bool Perception::repeats_last_frame() {
+  std::uint64_t digest = 0xcbf29ce484222325ull;
+  for (const std::uint16_t z : depth_mm_) digest = (digest ^ z) * 0x100000001b3ull;
+  const bool repeated = digest == last_digest_;
+  last_digest_ = digest;
+  return repeated;
 }
 
 void Perception::classify_cells() {
@@ -92,6 +101,33 @@ void Perception::update_background() {
   }
 }
 
+namespace {
+
+void keep_nearer(const Component& c, NearestPoint& p) {
+  if (p.valid && c.nearest_m >= p.distance_m) return;
+  p.valid = true;
+  p.distance_m = c.nearest_m;
+  p.p_kinect_m = c.nearest_kinect_m.cast<double>();
+}
+
+}  // namespace
+
+// Every candidate counts for the nearest point; split by whom it belongs to, because safety
+// grows the tracked person's at the tracked speed and everyone else's at the worst case.
+void Perception::find_nearest_points(PerceptionResult& r) const {
+  r.tracked_nearest = r.untracked_nearest = NearestPoint{};
+  if (arm_.count() == 0) return;
+  NearestPoint all;
+  for (int i = 0; i < r.candidates; ++i) {
+    const Component& c = segmentation_.candidate(i);
+    keep_nearer(c, all);
+    keep_nearer(c, i == r.tracked ? r.tracked_nearest : r.untracked_nearest);
+  }
+  r.has_nearest = all.valid;
+  r.nearest_m = all.distance_m;
+  r.nearest_kinect_m = all.p_kinect_m;
+}
+
 const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
                                             std::span<const Capsule> capsules_base,
                                             const Eigen::Isometry3d& base_from_kinect) {
@@ -104,8 +140,10 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   r.candidates = 0;
   r.tracked = -1;
   r.has_nearest = false;
+  r.tracked_nearest = r.untracked_nearest = NearestPoint{};
   r.foreground_cells = r.robot_cells = 0;
   r.valid_cells = subsample(frame);
+  const bool repeated = repeats_last_frame();
   if (background_.frames_learned() < config_.learn_frames) {
     background_.learn(depth_mm_);
     if (background_.frames_learned() == config_.learn_frames) background_.finish_learning();
@@ -116,22 +154,17 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
     r.verdict = FrameVerdict::kNoReadings;
     return r;
   }
+  if (repeated) {
+    r.verdict = FrameVerdict::kRepeated;
+    return r;
+  }
   r.verdict = FrameVerdict::kProcessed;
   arm_.set(capsules_base, base_from_kinect);
   classify_cells();
   r.candidates =
       segmentation_.run(depth_mm_, mask_, arm_distance_m_, rays_, intrinsics_, body_, config_);
-  if (arm_.count() > 0) {
-    for (int i = 0; i < r.candidates; ++i) {
-      const Component& c = segmentation_.candidate(i);
-      if (!r.has_nearest || c.nearest_m < r.nearest_m) {
-        r.has_nearest = true;
-        r.nearest_m = c.nearest_m;
-        r.nearest_kinect_m = c.nearest_kinect_m.cast<double>();
-      }
-    }
-  }
   r.tracked = choose_tracked();
+  find_nearest_points(r);
   has_track_ = r.tracked >= 0;
   if (has_track_) {
     const Component& person = segmentation_.candidate(r.tracked);

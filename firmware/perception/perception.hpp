@@ -33,7 +33,17 @@ namespace aca::perception {
 enum class FrameVerdict : std::uint8_t {
   kLearning,    // background still being learned: nothing is detected yet
   kNoReadings,  // every reading of the frame is missing: nothing can be said (not "no person")
+  // After learning, a byte copy of the previous frame: a stuck stream under new sequence numbers
+  // (live depth noise makes two real frames differ). It says nothing new: not processed.
+  kRepeated,
   kProcessed,
+};
+
+// A person's nearest point to the arm's surface.
+struct NearestPoint {
+  bool valid = false;
+  double distance_m = 0.0;
+  Eigen::Vector3d p_kinect_m = Eigen::Vector3d::Zero();
 };
 
 struct PerceptionResult {
@@ -44,9 +54,11 @@ struct PerceptionResult {
   bool has_nearest = false;      // a person and an arm capsule were both present
   double nearest_m = 0.0;        // min over all candidates' points of the distance to the arm
   Eigen::Vector3d nearest_kinect_m = Eigen::Vector3d::Zero();  // that point
-  int valid_cells = 0;                                         // cells with a reading
-  int foreground_cells = 0;                                    // after the self-filter
-  int robot_cells = 0;                                         // removed by the self-filter
+  NearestPoint tracked_nearest;    // the same, of the tracked candidate alone
+  NearestPoint untracked_nearest;  // ... and of every other candidate
+  int valid_cells = 0;             // cells with a reading
+  int foreground_cells = 0;        // after the self-filter
+  int robot_cells = 0;             // removed by the self-filter
 };
 
 class Perception {
@@ -64,8 +76,11 @@ class Perception {
 
  private:
   int subsample(const hal::DepthFrame& frame);
+  // Whether the subsampled frame is the previous one again (FNV-1a digest of the grid).
+  bool repeats_last_frame();
   void classify_cells();
   int choose_tracked() const;
+  void find_nearest_points(PerceptionResult& r) const;
   void update_background();
 
   PerceptionConfig config_;
@@ -83,6 +98,7 @@ class Perception {
   bool has_track_;
   Eigen::Vector3f track_centroid_kinect_m_;
   std::uint32_t sequence_;
+  std::uint64_t last_digest_;
 };
 
 }  // namespace aca::perception

@@ -195,13 +195,15 @@ JointVector keep_away(const PlanInput& in, const PlannerState& st, const LinkFra
   if (s.pair.valid) {
     n = s.pair.n_base, p = s.pair.p_robot_base_m, link = s.pair.link, d = s.pair.distance_m;
   }
-  if (s.depth.valid && s.depth.distance_m < d) {
-    p = s.depth.p_robot_base_m;
-    n = (p - in.scene.depth_point_base_m).normalized();
-    link =
-        in.scene.model->config().capsules.capsules[static_cast<std::size_t>(s.depth.capsule)].link;
-    d = s.depth.distance_m;
-  }
+  const auto closer_point = [&](const DepthPointPair& pair, const Eigen::Vector3d& point_base_m) {
+    if (!pair.valid || pair.distance_m >= d) return;
+    p = pair.p_robot_base_m;
+    n = (p - point_base_m).normalized();
+    link = in.scene.model->config().capsules.capsules[static_cast<std::size_t>(pair.capsule)].link;
+    d = pair.distance_m;
+  };
+  closer_point(s.depth, in.scene.depth_point_base_m);
+  closer_point(s.untracked, in.scene.untracked_point_base_m);
   if (link < 0) return JointVector::Zero();
   const double speed = std::max(0.0, s.approach_speed_mps) +
                        cfg.keep_away_gain_per_s * std::max(0.0, cfg.d_safe_m - d);

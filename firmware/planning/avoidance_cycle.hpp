@@ -40,11 +40,16 @@ class AvoidanceController {
     return last_;
   }
 
-  // The nearest depth point of any person (skeleton-free, from perception), held for decide();
-  // has = false: none. The safety assessment governs by the smaller of it and the skeleton's.
+  // The tracked person's nearest depth point (skeleton-free, from perception), held for
+  // decide(); has = false: none. The safety assessment governs by the smallest distance.
   void set_depth_point(bool has, const Eigen::Vector3d& p_base_m) {
     in_.scene.has_depth_point = has;
     in_.scene.depth_point_base_m = p_base_m;
+  }
+  // The nearest point of anyone untracked (other depth candidates, a second skeleton).
+  void set_untracked_point(bool has, const Eigen::Vector3d& p_base_m) {
+    in_.scene.has_untracked_point = has;
+    in_.scene.untracked_point_base_m = p_base_m;
   }
 
   const AvoidanceCycle& last() const { return last_; }

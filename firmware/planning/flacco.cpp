@@ -32,7 +32,7 @@ double flacco_repulsive_magnitude(const FlaccoConfig& c, double distance_m) {
 namespace aca::planning {
 namespace {
 
-// Distance of a capsule to the human (cylinders and depth point): the robot point and D.
+// A capsule's distance D to the people (cylinders, depth and untracked points), and its point.
 struct FlaccoDistance {
   bool valid = false;
   double distance_m = 1e9;
@@ -46,16 +46,19 @@ FlaccoDistance capsule_to_human(const Capsule& cap, const Situation& s, const Sc
     const HumanRobotPair p = closest_to_capsule(cap, *s.obstacle.cylinders);
     if (p.valid) f = {true, p.distance_m, p.p_robot_base_m, p.n_base};
   }
-  if (scene.has_depth_point) {
+  const auto closer_point = [&](bool has, const Eigen::Vector3d& point_base_m) {
+    if (!has) return;
     ArmCapsules one{};
     one[0] = cap;
-    const DepthPointPair d = depth_point_distance(one, 1, scene.depth_point_base_m);
+    const DepthPointPair d = depth_point_distance(one, 1, point_base_m);
     if (d.valid && d.distance_m < f.distance_m) {
-      const Eigen::Vector3d v = d.p_robot_base_m - scene.depth_point_base_m;
+      const Eigen::Vector3d v = d.p_robot_base_m - point_base_m;
       f = {true, d.distance_m, d.p_robot_base_m,
            v.norm() > 1e-12 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::UnitZ()};
     }
-  }
+  };
+  closer_point(scene.has_depth_point, scene.depth_point_base_m);
+  closer_point(scene.has_untracked_point, scene.untracked_point_base_m);
   return f;
 }
 

@@ -25,7 +25,8 @@ double arm_point_speed(const RobotModel& model, const LinkFrames& frames, const 
   return v;
 }
 
-double separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
+// The tracked person alone: cylinders and depth point.
+double tracked_separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
   double d = std::numeric_limits<double>::infinity();
   if (human.cylinders != nullptr) {
     for (int i = 0; i < n; ++i) {
@@ -39,9 +40,18 @@ double separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
   return d;
 }
 
+double untracked_separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
+  if (!human.has_untracked_point) return std::numeric_limits<double>::infinity();
+  return depth_point_distance(caps, n, human.untracked_point_base_m).distance_m;
+}
+
+double separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
+  return std::min(tracked_separation(caps, n, human), untracked_separation(caps, n, human));
+}
+
 struct Margins {
   double plain_m;  // separation at q
-  double grown_m;  // minus how far the human and the arm may still move
+  double grown_m;  // minus how far the people and the arm may still move
 };
 
 Margins margins(const RobotModel& model, const JointVector& q, const JointVector& qd,
@@ -52,10 +62,14 @@ Margins margins(const RobotModel& model, const JointVector& q, const JointVector
   const int n = arm_capsules(model, frames, caps);
   const double t_stop = stopping_time_s(model.limits(), qd);
   const double v_arm = arm_point_speed(model, frames, caps, n, qd);
-  const double grow =
-      human.max_speed_mps * (t_react_s + t_stop) + v_arm * (t_react_s + 0.5 * t_stop);
-  const double d = separation(caps, n, human);
-  return {d, d - grow};
+  const double t_human = t_react_s + t_stop;
+  const double grow_arm = v_arm * (t_react_s + 0.5 * t_stop);
+  const double tracked = tracked_separation(caps, n, human);
+  const double untracked = untracked_separation(caps, n, human);
+  const double tracked_grown =
+      tracked - human.max_speed_mps * t_human - human.position_uncertainty_m;
+  const double untracked_grown = untracked - human.untracked_speed_mps * t_human;
+  return {std::min(tracked, untracked), std::min(tracked_grown, untracked_grown) - grow_arm};
 }
 
 }  // namespace

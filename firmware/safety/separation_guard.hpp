@@ -14,11 +14,11 @@
 //   Z_d = position uncertainty of the human (z_d_sigma tracked sigmas, at least z_d_min),
 //   Z_r = position uncertainty of the robot.
 //
-// The guard: a set-point q_next is sent unchanged if, with the human grown by how far any of
-// its tracked joints can move within T_r + T_s and the arm grown by its stopping distance, every
-// link stays at least D_HR_min away -- or if the step does not reduce that margin (retreating is
-// always allowed). Otherwise the step is scaled down (bisection on the step length) to the
-// longest step that passes, and to zero when none does.
+// The guard: a set-point q_next is sent unchanged if, with the human grown by its position
+// uncertainty Z_d and how far any of its tracked joints can move within T_r + T_s, and the arm
+// grown by its stopping distance, every link stays at least D_HR_min away -- or if the step does
+// not reduce that margin (retreating is always allowed). Otherwise the step is scaled down
+// (bisection on the step length) to the longest step that passes, and to zero when none does.
 #include <Eigen/Core>
 
 #include "firmware/robot/capsules.hpp"
@@ -42,16 +42,22 @@ double stopping_time_s(const JointLimits& limits, const JointVector& qd_radps);
 ProtectiveSeparation protective_separation(const SeparationConfig& config, double v_h_tracked_mps,
                                            double v_r_mps, double t_stop_s, double joint_sigma_m);
 
-// What the guard needs of the human: cylinders, the fastest joint speed, optional depth point.
+// What the guard needs of the people: the tracked person's cylinders, fastest joint speed and
+// optional depth point; optionally the nearest point of anyone untracked, whose speed nobody
+// knows (it grows at untracked_speed_mps, the ISO 13855 walking speed).
 struct HumanObstacle {
   bool present = false;
   const BodyCylinders* cylinders = nullptr;
   double max_speed_mps = 0.0;
+  double position_uncertainty_m = 0.0;  // Z_d: how far the cylinders may be off the true body
   bool has_depth_point = false;
   Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
+  bool has_untracked_point = false;
+  Eigen::Vector3d untracked_point_base_m = Eigen::Vector3d::Zero();
+  double untracked_speed_mps = 0.0;
 };
 
-// Smallest surface distance of the arm at q to the human (cylinders and depth point).
+// Smallest surface distance of the arm at q to the people (cylinders and points).
 double arm_separation(const RobotModel& model, const JointVector& q, const HumanObstacle& human);
 
 struct GuardResult {

@@ -43,7 +43,7 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
   ArmCapsules caps;
   const int n = arm_capsules(model, frames, caps);
   const bool tracked = in.human != nullptr && in.human->tracked;
-  s.present = tracked || in.has_depth_point;
+  s.present = tracked || in.has_depth_point || in.has_untracked_point;
   double sigma = 0.0;
   Eigen::Vector3d v_robot = Eigen::Vector3d::Zero();
   if (tracked) {
@@ -77,12 +77,20 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
     s.obstacle.has_depth_point = true;
     s.obstacle.depth_point_base_m = in.depth_point_base_m;
   }
+  if (in.has_untracked_point) {
+    s.untracked = depth_point_distance(caps, n, in.untracked_point_base_m);
+    s.separation_m = std::min(s.separation_m, s.untracked.distance_m);
+    s.obstacle.has_untracked_point = true;
+    s.obstacle.untracked_point_base_m = in.untracked_point_base_m;
+    s.obstacle.untracked_speed_mps = config.separation.human_speed_mps;
+  }
   s.obstacle.present = s.present;
   s.time_to_contact_s = time_to_contact(
       s.separation_m, std::max(0.0, s.approach_speed_mps) + s.robot_speed_towards_mps);
   s.protective = protective_separation(config.separation, std::max(0.0, s.approach_speed_mps),
                                        s.robot_speed_towards_mps,
                                        stopping_time_s(model.limits(), in.qd_radps), sigma);
+  if (tracked) s.obstacle.position_uncertainty_m = s.protective.z_d_m;
   return s;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
-// One cycle's assessment of the human-robot situation: the closest pair (skeleton) and the
-// nearest depth point (skeleton-free), the governing separation (the smaller), the approach
-// speed, time to contact, the protective separation distance S_p, and whether the human stands
-// in the way of the working path ahead. It produces the rule table's facts.
+// One cycle's assessment of the human-robot situation: the closest pair (skeleton), the nearest
+// depth point (skeleton-free) and anyone untracked, the governing separation (the smallest), the
+// approach speed, time to contact, the protective separation distance S_p, and whether the human
+// stands in the way of the working path ahead. It produces the rule table's facts.
 #include <Eigen/Core>
 #include <array>
 
@@ -23,6 +23,10 @@ struct SceneInput {
   const HumanEstimate* human = nullptr;        // nullptr or !tracked: nobody
   bool has_depth_point = false;                // nearest raw depth point of the person
   Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
+  // The nearest point of anyone not tracked (other depth candidates, the sensor's second
+  // skeleton): kept away from at the worst-case human speed.
+  bool has_untracked_point = false;
+  Eigen::Vector3d untracked_point_base_m = Eigen::Vector3d::Zero();
   // The working path's flange positions over the next second or so, the first one the current
   // target (WorkingPath::sample at increasing progress); the "impedes" test sweeps them.
   std::array<Eigen::Vector3d, kPathAheadPoints> path_ahead_base_m{};
@@ -36,7 +40,8 @@ struct Situation {
   bool present = false;
   HumanRobotPair pair;              // skeleton closest pair (valid when tracked)
   DepthPointPair depth;             // depth-point distance (valid when given)
-  double separation_m = 1e9;        // governing: min(pair, depth)
+  DepthPointPair untracked;         // untracked person's point distance (valid when given)
+  double separation_m = 1e9;        // governing: min(pair, depth, untracked)
   double approach_speed_mps = 0.0;  // raw: closest pair, UKF velocities (worst case)
   double human_speed_mps = 0.0;     // raw: fastest tracked joint (the guard's growth)
   // What the rule table decides on (approach_speed.hpp), from the low-passed velocities: the

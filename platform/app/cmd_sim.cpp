@@ -18,7 +18,7 @@ constexpr const char* kUsage =
     "               [--strategy expert|flacco] [--camera skeleton|depth] [--compare]\n"
     "               [--record DIR]\n"
     "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
-    "               [--strategy expert|flacco]\n";
+    "               [--strategy expert|flacco] [--only K [--telemetry FILE.csv]]\n";
 
 bool write_report(const std::string& path, const sim::Scenario& scenario,
                   const report::RunReport& r) {
@@ -103,12 +103,17 @@ int compare_strategies(const Config& base, const sim::Scenario& scenario) {
 int cmd_sim(int argc, char** argv) {
   Args args(argc, argv,
             {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite",
-             "strategy", "record", "camera"},
+             "strategy", "record", "camera", "only"},
             {"compare"});
   if (args.ok() && args.has("suite")) {
-    std::uint64_t count = 0, seed = 1;
-    args.get_u64("suite", count);
-    if (args.has("seed")) args.get_u64("seed", seed);
+    SuiteRequest request;
+    args.get_u64("suite", request.count);
+    if (args.has("seed")) args.get_u64("seed", request.seed);
+    std::uint64_t only = 0;
+    if (args.has("only") && args.get_u64("only", only))
+      request.only = static_cast<std::int64_t>(only);
+    request.report_path = args.get("report");
+    request.telemetry_csv = args.get("telemetry");
     const config::LoadResult config = config::load_config(args.get("config", "config/sim.toml"));
     if (!args.ok() || !config.config) {
       std::fprintf(stderr, "%s\n", args.ok() ? config.error.c_str() : args.error().c_str());
@@ -116,7 +121,7 @@ int cmd_sim(int argc, char** argv) {
     }
     Config suite_config = *config.config;
     if (!apply_strategy(args, suite_config)) return 2;
-    return run_suite(suite_config, count, seed, args.get("report"));
+    return run_suite(suite_config, request);
   }
   if (args.ok() && !args.has("scenario")) {
     std::fprintf(stderr, "aca sim: --scenario or --suite is required\n%s", kUsage);

@@ -43,9 +43,13 @@ struct SuiteTotals {
     human_caused += r.human_caused_violations;
     braking += r.braking_violations;
     runs_robot_violation += r.robot_caused_violations > 0 ? 1 : 0;
-    if (r.min_separation_m >= 0) min_separation_m = std::min(min_separation_m, r.min_separation_m);
-    if (r.true_min_separation_m >= 0)
+    // A negative separation is an overlap, and counts; only "nobody" is left out.
+    if (r.min_separation_m != report::RunReport::kNoSeparation) {
+      min_separation_m = std::min(min_separation_m, r.min_separation_m);
+    }
+    if (r.true_min_separation_m != report::RunReport::kNoSeparation) {
       true_min_separation_m = std::min(true_min_separation_m, r.true_min_separation_m);
+    }
   }
 };
 
@@ -86,12 +90,16 @@ void write_suite_report(const std::string& path, std::uint64_t count, std::uint6
 
 }  // namespace
 
-int run_suite(const Config& config, std::uint64_t count, std::uint64_t seed,
-              const std::string& report_path) {
+int run_suite(const Config& config, const SuiteRequest& request) {
+  const std::uint64_t count = request.count, seed = request.seed;
+  const std::string& report_path = request.report_path;
   SuiteTotals t;
   for (std::uint64_t k = 0; k < count; ++k) {
+    if (request.only >= 0 && k != static_cast<std::uint64_t>(request.only)) continue;
     const sim::Scenario scenario = sim::random_scenario(config, seed, static_cast<int>(k));
-    const sim::SimRun run = sim::run_scenario(config, scenario, {});
+    sim::SimOutputs outputs;
+    if (request.only >= 0) outputs.telemetry_csv = request.telemetry_csv;
+    const sim::SimRun run = sim::run_scenario(config, scenario, outputs);
     if (!run.ok) {
       std::fprintf(stderr, "aca sim: %s: %s\n", scenario.name.c_str(), run.error.c_str());
       return 1;

@@ -12,9 +12,15 @@ namespace aca::app {
 int cmd_check_config(int argc, char** argv);
 int cmd_track_eval(int argc, char** argv);
 int cmd_sim(int argc, char** argv);
-// The suite half of aca sim (cmd_sim_suite.cpp).
-int run_suite(const Config& config, std::uint64_t count, std::uint64_t seed,
-              const std::string& report_path);
+// The suite half of aca sim (cmd_sim_suite.cpp). only: run scenario `only` of the suite alone
+// (its telemetry to telemetry_csv when given), to look into one run of the statistic.
+struct SuiteRequest {
+  std::uint64_t count = 0, seed = 1;
+  std::string report_path;
+  std::int64_t only = -1;
+  std::string telemetry_csv;
+};
+int run_suite(const Config& config, const SuiteRequest& request);
 int cmd_run(int argc, char** argv);
 int cmd_cycletime(int argc, char** argv);
 int cmd_perceive(int argc, char** argv);

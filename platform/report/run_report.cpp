@@ -43,7 +43,7 @@ RunReport collect_report(const ControlLoop& loop, const Config& config) {
   r.avoidance_time_s = stats.avoidance_time_s;
   r.avoidance_number = stats.avoidance_number;
   r.increased_route_mm = (stats.avoidance_route_m - stats.avoidance_path_m) * 1e3;
-  r.min_separation_m = stats.min_separation_m < 1e8 ? stats.min_separation_m : -1.0;
+  r.min_separation_m = stats.min_separation_m < 1e8 ? stats.min_separation_m : RunReport::kNoSeparation;
   if (stats.drives_enabled_at >= 0) r.drives_enabled_s = to_seconds(stats.drives_enabled_at);
   for (int i = 0; i < stats.fault_count; ++i) {
     const FaultRecord& f = stats.faults[static_cast<std::size_t>(i)];

@@ -46,8 +46,11 @@ struct RunReport {
   double avoidance_time_s = 0;
   std::int64_t avoidance_number = 0;
   double increased_route_mm = 0;
-  double min_separation_m = -1;              // estimated by the controller (-1: never saw anyone)
-  double true_min_separation_m = -1;         // ground truth (sim; -1: nobody in the cell)
+  // kNoSeparation: never saw anyone / nobody in the cell. Overlapping shapes give negative
+  // separations, so "none" is a value no overlap of a limb and a link can reach.
+  static constexpr double kNoSeparation = -1.0;
+  double min_separation_m = kNoSeparation;       // estimated by the controller
+  double true_min_separation_m = kNoSeparation;  // ground truth (sim)
   double time_under_dmin_s = 0;              // ground truth below D_HR_min
   std::int64_t contacts = 0;                 // cycles with true contact (separation <= 0)
   std::int64_t robot_caused_violations = 0;  // under D_HR_min cycles where the arm closed in

@@ -245,7 +245,8 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   run.report.stack_high_water_bytes = s.high_water_bytes;
   run.report.telemetry_hash = context.hash;
   run.report.true_min_separation_m =
-      context.true_min_separation_m < 1e8 ? context.true_min_separation_m : -1.0;
+      context.true_min_separation_m < 1e8 ? context.true_min_separation_m
+                                            : report::RunReport::kNoSeparation;
   run.report.time_under_dmin_s = to_seconds(context.under_dmin_ns);
   run.report.contacts = context.contacts;
   run.report.robot_caused_violations = context.robot_caused;

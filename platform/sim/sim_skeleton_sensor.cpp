@@ -42,8 +42,10 @@ double SimSkeletonSensor::gaussian() {
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
 }
 
-void SimSkeletonSensor::observe(const HumanTruth& truth, SkeletonMeasurement& m) {
-  int visible = 0;
+int SimSkeletonSensor::observe(const HumanTruth& truth,
+                               std::array<Eigen::Vector3d, kJointCount>& joint_kinect_m,
+                               std::array<bool, kJointCount>& visible) {
+  int seen = 0;
   for (int j = 0; j < kJointCount; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     const Eigen::Vector3d p = kinect_from_base_ * truth.joint_base_m[jj];
@@ -55,16 +57,15 @@ void SimSkeletonSensor::observe(const HumanTruth& truth, SkeletonMeasurement& m)
     const Eigen::Vector3d jitter(gaussian(), gaussian(), gaussian());
     const double axial = gaussian();
     const bool dropped = uniform() < spec_.joint_dropout_probability;
-    m.visible[jj] = in_view && !dropped;
-    m.confidence[jj] = m.visible[jj] ? 1.0f : 0.0f;
-    m.joint_kinect_m[jj] = p + spec_.joint_noise_m * jitter;
-    m.joint_kinect_m[jj].z() += depth_sigma_m(p.z()) * axial;
-    if (m.visible[jj]) ++visible;
+    visible[jj] = in_view && !dropped;
+    joint_kinect_m[jj] = p + spec_.joint_noise_m * jitter;
+    joint_kinect_m[jj].z() += depth_sigma_m(p.z()) * axial;
+    if (visible[jj]) ++seen;
   }
-  m.person_detected = visible >= kMinVisibleJoints;
+  return seen;
 }
 
-void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth) {
+void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth, const HumanTruth* other) {
   if (t < next_frame_) return;
   const TimeNs capture = next_frame_;
   next_frame_ += kFramePeriod;
@@ -73,8 +74,20 @@ void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth) {
   SkeletonMeasurement m;
   if (frozen_ && has_latest_) {
     m = latest_;  // a stuck pipeline: the same content delivered again under a new number
-  } else if (truth != nullptr && truth->present) {
-    observe(*truth, m);
+  } else {
+    if (truth != nullptr && truth->present) {
+      m.person_detected = observe(*truth, m.joint_kinect_m, m.visible) >= kMinVisibleJoints;
+      for (int j = 0; j < kJointCount; ++j) {
+        const auto jj = static_cast<std::size_t>(j);
+        m.confidence[jj] = m.visible[jj] ? 1.0f : 0.0f;
+      }
+    }
+    // The second skeleton draws its noise only when there is a second person: a one-person
+    // run's random stream is the same with or without this.
+    if (other != nullptr && other->present) {
+      m.other_detected =
+          observe(*other, m.other_joint_kinect_m, m.other_visible) >= kMinVisibleJoints;
+    }
   }
   m.time_ns = frozen_ && has_latest_ ? latest_.time_ns : capture;
   m.sequence = ++sequence_;

@@ -7,6 +7,7 @@
 // decision use it to take perception out of the loop. Scenario faults: dropout, frozen frames,
 // NaN joint.
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 
 #include "hal/skeleton_sensor.hpp"
@@ -23,8 +24,10 @@ class SimSkeletonSensor final : public hal::SkeletonSensor {
   // first_frame: the time of the first capture. kinect_from_base: the camera's true pose.
   void reset(std::uint64_t seed, TimeNs first_frame = 0, const SensorSpec& spec = {},
              const Eigen::Isometry3d& kinect_from_base = Eigen::Isometry3d::Identity());
-  // Produces a measurement when one is due at time t. truth == nullptr: nobody in the cell.
-  void step_to(TimeNs t, const HumanTruth* truth);
+  // Produces a measurement when one is due at time t. truth == nullptr: nobody in the cell;
+  // other: a second person, reported as the measurement's untracked skeleton (as the Kinect SDK
+  // tracks two).
+  void step_to(TimeNs t, const HumanTruth* truth, const HumanTruth* other = nullptr);
   bool latest(SkeletonMeasurement& out) override;
 
   void set_dropout(bool on) { dropout_ = on; }
@@ -34,7 +37,9 @@ class SimSkeletonSensor final : public hal::SkeletonSensor {
  private:
   double uniform();
   double gaussian();
-  void observe(const HumanTruth& truth, SkeletonMeasurement& m);
+  // One person's noisy joints in the Kinect frame; returns how many are visible.
+  int observe(const HumanTruth& truth, std::array<Eigen::Vector3d, kJointCount>& joint_kinect_m,
+              std::array<bool, kJointCount>& visible);
 
   SensorSpec spec_;
   Eigen::Isometry3d kinect_from_base_ = Eigen::Isometry3d::Identity();

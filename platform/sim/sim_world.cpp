@@ -33,7 +33,7 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   fault_applied_.fill(false);
   human_count_ = static_cast<int>(std::min<std::size_t>(
       kMaxHumans, scenario.scripted_humans.size() + scenario.recorded_humans.size()));
-  observed_ = -1;
+  observed_ = second_ = -1;
   robot_ = RobotModel(config.robot);
   depth_.reset();
   if (uses_depth_camera(config, scenario)) {
@@ -47,7 +47,10 @@ void SimWorld::step_to(TimeNs t) {
   apply_faults(t - epoch_);
   drives_->advance(t);
   update_humans(to_seconds(t - epoch_));
-  skeleton_.step_to(t, observed_ >= 0 ? &humans_[static_cast<std::size_t>(observed_)] : nullptr);
+  const auto person = [this](int i) {
+    return i >= 0 ? &humans_[static_cast<std::size_t>(i)] : nullptr;
+  };
+  skeleton_.step_to(t, person(observed_), person(second_));
   if (depth_) render_depth(t);
 }
 
@@ -74,8 +77,10 @@ void SimWorld::render_depth(TimeNs t) {
                      std::span<const Cylinder>(scene_cylinders_.data(), m)});
 }
 
-// The skeleton sensor reports one person: the one nearest the robot base (the one that matters
-// for safety; a Kinect SDK would track up to two, see docs/scenarios.md).
+// The skeleton sensor tracks one person and reports one more as an untracked second skeleton,
+// as a Kinect SDK tracks two (docs/scenarios.md). Like the SDK's track ids, who is tracked
+// sticks while that person stays in the cell; a new track takes the person nearest the robot
+// base (the one that matters most for safety).
 void SimWorld::update_humans(double t_s) {
   int k = 0;
   for (const ScriptedHuman& h : scenario_->scripted_humans) {
@@ -84,18 +89,25 @@ void SimWorld::update_humans(double t_s) {
   for (const RecordedHuman& h : scenario_->recorded_humans) {
     if (k < human_count_) humans_[static_cast<std::size_t>(k++)] = h.at(t_s);
   }
-  observed_ = -1;
-  double nearest = 1e9;
-  for (int i = 0; i < human_count_; ++i) {
-    const HumanTruth& h = humans_[static_cast<std::size_t>(i)];
-    if (!h.present) continue;
-    const double d =
-        h.joint_base_m[static_cast<std::size_t>(index(Joint::kHipCenter))].head<2>().norm();
-    if (d < nearest) {
-      nearest = d;
-      observed_ = i;
+  const auto present = [this](int i) {
+    return i >= 0 && humans_[static_cast<std::size_t>(i)].present;
+  };
+  const auto base_distance = [this](int i) {
+    return humans_[static_cast<std::size_t>(i)]
+        .joint_base_m[static_cast<std::size_t>(index(Joint::kHipCenter))]
+        .head<2>()
+        .norm();
+  };
+  const auto nearest_except = [&](int excluded) {
+    int best = -1;
+    for (int i = 0; i < human_count_; ++i) {
+      if (i == excluded || !present(i)) continue;
+      if (best < 0 || base_distance(i) < base_distance(best)) best = i;
     }
-  }
+    return best;
+  };
+  if (!present(observed_)) observed_ = nearest_except(-1);
+  second_ = nearest_except(observed_);
 }
 
 double SimWorld::true_separation(const RobotModel& model, const JointVector& q_rad) const {

@@ -60,7 +60,8 @@ class SimWorld {
   std::array<bool, kMaxFaultsApplied> fault_applied_{};
   std::array<HumanTruth, kMaxHumans> humans_{};
   int human_count_ = 0;
-  int observed_ = -1;
+  int observed_ = -1;  // the person the skeleton sensor tracks
+  int second_ = -1;    // and the one it reports untracked
   RobotModel robot_{RobotConfig{}};
   std::optional<SimDepthCamera> depth_;  // in place: no heap
   std::array<Capsule, kMaxArmCapsules> scene_capsules_{};

@@ -178,9 +178,35 @@ TEST_F(PerceptionSim, TwoPeopleAreTwoCandidatesAndTheNearestCounts) {
   EXPECT_EQ(both.candidates, 2);
   ASSERT_TRUE(both.has_nearest);
   const double nearest_both = both.nearest_m;
+  // Split by whom it belongs to: the tracked candidate's, and the other's; the minimum of both
+  // is the overall nearest.
+  ASSERT_TRUE(both.tracked_nearest.valid);
+  ASSERT_TRUE(both.untracked_nearest.valid);
+  EXPECT_DOUBLE_EQ(std::min(both.tracked_nearest.distance_m, both.untracked_nearest.distance_m),
+                   nearest_both);
+  EXPECT_NE(both.tracked_nearest.p_kinect_m, both.untracked_nearest.p_kinect_m);
   const PerceptionResult& one = process(scene_.arm, scene_.human);
   ASSERT_TRUE(one.has_nearest);
   EXPECT_LE(nearest_both, one.nearest_m + 1e-6);
+  EXPECT_TRUE(one.tracked_nearest.valid);
+  EXPECT_FALSE(one.untracked_nearest.valid);
+  EXPECT_DOUBLE_EQ(one.tracked_nearest.distance_m, one.nearest_m);
+}
+
+// A stuck stream delivers the last frame again under new numbers: perception says so instead of
+// seeing the person where he was, and the next real frame is processed normally.
+TEST_F(PerceptionSim, AByteCopyOfTheLastFrameIsARepeat) {
+  learn_empty();
+  render(scene_.arm, scene_.human);
+  EXPECT_EQ(g_perception.process(g_frame, arm_, base_from_kinect_).verdict,
+            FrameVerdict::kProcessed);
+  ++g_frame.sequence;
+  g_frame.capture_time += 33'333'333;
+  const PerceptionResult& again = g_perception.process(g_frame, arm_, base_from_kinect_);
+  EXPECT_EQ(again.verdict, FrameVerdict::kRepeated);
+  EXPECT_FALSE(again.skeleton.person_detected);
+  EXPECT_FALSE(again.has_nearest);
+  EXPECT_EQ(process(scene_.arm, scene_.human).verdict, FrameVerdict::kProcessed);
 }
 
 TEST_F(PerceptionSim, FrameWithEveryReadingMissingSaysSo) {
@@ -197,9 +223,16 @@ TEST_F(PerceptionSim, FrameWithEveryReadingMissingSaysSo) {
 TEST_F(PerceptionSim, ProcessingAFrameDoesNotAllocate) {
   learn_empty();
   render(scene_.arm, scene_.human);
+  int cell = 0;  // a cell with a reading
+  while (g_frame.depth_mm[static_cast<std::size_t>(pixel_of_cell(cell))] == hal::kNoDepth) ++cell;
+  const int px = pixel_of_cell(cell);
   memory::arm_allocation_counter();
   const std::uint64_t before = memory::counted_allocations();
-  for (int i = 0; i < 3; ++i) g_perception.process(g_frame, arm_, base_from_kinect_);
+  for (int i = 0; i < 3; ++i) {
+    g_frame.depth_mm[static_cast<std::size_t>(px)] ^=
+        1;  // a new frame, not a repeat (one pixel, 1 mm)
+    g_perception.process(g_frame, arm_, base_from_kinect_);
+  }
   const std::uint64_t after = memory::counted_allocations();
   memory::disarm_allocation_counter();
   EXPECT_EQ(after, before);

@@ -69,6 +69,15 @@ TEST(ProtectiveSeparation, SigmaIsTheGoverningBonesWorstJoint) {
   EXPECT_NEAR(bone_sigma_m(cov, left_shin), 0.5, 1e-12);
 }
 
+// A joint-2 step that swings the flange forward (+x, towards trunk_in_front) at ~0.8 m/s.
+JointVector forward_swing() {
+  Jacobian6 j;
+  flange_jacobian(model(), JointVector::Zero(), j);
+  JointVector qd = JointVector::Zero();
+  qd(1) = std::copysign(1.0, j(0, 1));
+  return qd;
+}
+
 TEST(SeparationGuard, ScalesAStepTowardsTheHumanAndPassesARetreat) {
   const JointVector q = JointVector::Zero();
   const BodyCylinders body = trunk_in_front(0.25);
@@ -78,11 +87,7 @@ TEST(SeparationGuard, ScalesAStepTowardsTheHumanAndPassesARetreat) {
   h.max_speed_mps = 0.5;
   const double d0 = arm_separation(model(), q, h);
   ASSERT_NEAR(d0, 0.25, 1e-9);
-  // A joint-2 step that swings the arm forward (+x) at ~1 m/s towards the trunk.
-  Jacobian6 j;
-  flange_jacobian(model(), q, j);
-  JointVector qd = JointVector::Zero();
-  qd(1) = std::copysign(1.0, j(0, 1));
+  const JointVector qd = forward_swing();
   const double dt = 0.004;
   const GuardResult towards = guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07);
   EXPECT_TRUE(towards.limited);
@@ -97,6 +102,77 @@ TEST(SeparationGuard, ScalesAStepTowardsTheHumanAndPassesARetreat) {
   const BodyCylinders far = trunk_in_front(2.0);
   h.cylinders = &far;
   EXPECT_FALSE(guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07).limited);
+}
+
+// Nobody knows how fast an untracked person moves: the same point that a static tracked person's
+// depth point lets the arm approach holds it back when it is someone untracked (1.6 m/s).
+TEST(SeparationGuard, AnUntrackedPersonsPointGrowsAtTheWorstCaseSpeed) {
+  const JointVector q = JointVector::Zero();
+  const JointVector qd = forward_swing();
+  const double dt = 0.004;
+  const Vector3d point = flange_pose(model(), q).translation() + Vector3d(0.07 + 0.45, 0, 0);
+  HumanObstacle tracked;
+  tracked.present = tracked.has_depth_point = true;
+  tracked.depth_point_base_m = point;
+  const double d0 = arm_separation(model(), q, tracked);
+  ASSERT_GT(d0, 0.35);
+  ASSERT_LT(d0, 0.5);
+  EXPECT_FALSE(guard_step(model(), q, q + qd * dt, qd, tracked, 0.2, 0.07).limited);
+  HumanObstacle untracked;
+  untracked.present = untracked.has_untracked_point = true;
+  untracked.untracked_point_base_m = point;
+  untracked.untracked_speed_mps = 1.6;
+  EXPECT_DOUBLE_EQ(arm_separation(model(), q, untracked), d0);
+  const GuardResult g = guard_step(model(), q, q + qd * dt, qd, untracked, 0.2, 0.07);
+  EXPECT_TRUE(g.limited);
+  EXPECT_LT(g.scale, 1.0);
+  // Moving away from him is still allowed.
+  EXPECT_FALSE(guard_step(model(), q, q - qd * dt, -qd, untracked, 0.2, 0.07).limited);
+}
+
+// The tracked cylinders may be off the true body by Z_d: the guard keeps that much more.
+TEST(SeparationGuard, KeepsTheTrackedPersonsPositionUncertaintyToo) {
+  const JointVector q = JointVector::Zero();
+  const JointVector qd = forward_swing();
+  const double dt = 0.004;
+  const BodyCylinders body = trunk_in_front(0.4);
+  HumanObstacle h;
+  h.present = true;
+  h.cylinders = &body;
+  EXPECT_FALSE(guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07).limited);
+  h.position_uncertainty_m = 0.2;
+  EXPECT_TRUE(guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07).limited);
+}
+
+// An untracked person alone makes the scene occupied; his point governs when nearest, and the
+// guard gets him at the configured worst-case speed; the tracked person's Z_d reaches the guard.
+TEST(Situation, AnUntrackedPersonCountsAtTheWorstCaseSpeed) {
+  const JointVector q = JointVector::Zero();
+  const Vector3d f = flange_pose(model(), q).translation();
+  SceneInput in;
+  in.model = &model();
+  in.q_rad = q;
+  in.has_untracked_point = true;
+  in.untracked_point_base_m = f + Vector3d(0, 0, -0.05 - 0.06 - 0.15);  // below the flange
+  SafetyConfig config;
+  config.separation.human_speed_mps = 1.7;
+  Situation s = assess(config, in);
+  EXPECT_TRUE(s.present);
+  EXPECT_TRUE(s.untracked.valid);
+  EXPECT_NEAR(s.separation_m, 0.15, 1e-6);
+  EXPECT_TRUE(s.obstacle.has_untracked_point);
+  EXPECT_DOUBLE_EQ(s.obstacle.untracked_speed_mps, 1.7);
+  EXPECT_EQ(s.obstacle.cylinders, nullptr);
+  // With a tracked person farther away, the untracked point still governs.
+  HumanEstimate h;
+  h.tracked = true;
+  h.cylinders = trunk_in_front(0.4);
+  for (auto& c : h.joint_cov_base_m2) c = 0.05 * 0.05 * Eigen::Matrix3d::Identity();
+  in.human = &h;
+  s = assess(config, in);
+  EXPECT_NEAR(s.separation_m, 0.15, 1e-6);
+  EXPECT_DOUBLE_EQ(s.obstacle.position_uncertainty_m, s.protective.z_d_m);
+  EXPECT_NEAR(s.protective.z_d_m, config.separation.z_d_sigma * 0.05, 1e-9);
 }
 
 TEST(Situation, TheSmallerOfSkeletonAndDepthPointGovernsAndThePathIsImpeded) {

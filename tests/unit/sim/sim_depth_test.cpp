@@ -119,6 +119,17 @@ TEST(SimDepth, CameraDropoutStopsTheArm) {
   EXPECT_EQ(run.report.stop_reason, "camera_stalled");
 }
 
+// Frames that keep coming on time but are byte copies of the last one (a stuck stream: the
+// camera itself sees nothing wrong) say nothing new: SAFE_STOP once the stall timeout (0.5 s)
+// has passed since the last real frame.
+TEST(SimDepth, FrozenFramesStopTheArmAtTheStallTimeout) {
+  const sim::SimRun run = run_with_camera_fault("frozen_frames");
+  ASSERT_TRUE(run.ok) << run.error;
+  EXPECT_EQ(run.report.final_state, "SAFE_STOP");
+  EXPECT_EQ(run.report.stop_reason, "camera_stalled");
+  EXPECT_NEAR(first_entry_s(run, SupervisorState::kSafeStop), 2.0 + 0.5, 0.05);
+}
+
 // A frame without a single reading says nothing about the cell: SAFE_STOP at that frame, long
 // before the stall timeout (0.5 s) would notice anything.
 TEST(SimDepth, FrameWithoutReadingsStopsTheArmAtOnce) {

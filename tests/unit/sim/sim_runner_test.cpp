@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "platform/config/config_loader.hpp"
+#include "platform/sim/sim_world.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/temp_file.hpp"
 #include "tests/unit/sim/sim_test_inputs.hpp"
@@ -94,10 +96,15 @@ TEST(SimRunner, MeasuresTheControlStackHighWaterMark) {
   EXPECT_LT(run.report.stack_high_water_bytes, run.report.stack_size_bytes);
 }
 
-TEST(SimRunner, SensorDropoutStopsTheArmAfterTheStallTimeout) {
+// A silent sensor and one stuck on its last measurement (new sequence numbers, the old capture
+// time) are the same to the loop: no new measurement, SAFE_STOP at the stall timeout.
+class SkeletonStall : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SkeletonStall, StopsTheArmAfterTheStallTimeout) {
   Config config = sim_config();
-  const auto scenario = scenario_from(
-      "dropout.toml", "duration_s = 5.0\n[[fault]]\nkind = \"sensor_dropout\"\nstart_s = 2.0\n");
+  const auto scenario =
+      scenario_from("stall.toml", std::string("duration_s = 5.0\n[[fault]]\nkind = \"") +
+                                      GetParam() + "\"\nstart_s = 2.0\n");
   const sim::SimRun run = sim::run_scenario(config, scenario, {});
   ASSERT_TRUE(run.ok);
   EXPECT_EQ(run.report.final_state, "SAFE_STOP");
@@ -107,6 +114,50 @@ TEST(SimRunner, SensorDropoutStopsTheArmAfterTheStallTimeout) {
   EXPECT_EQ(stop.reason, SupervisorEvent::kCameraStalled);
   // Last frame before the dropout at ~1.967 s; stalled once more than 0.5 s passed without one.
   EXPECT_NEAR(to_seconds(stop.time), 2.0 + config.camera.stall_timeout_s, 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, SkeletonStall,
+                         ::testing::Values("sensor_dropout", "frozen_frames"));
+
+// Two people: the sensor tracks the one it took first, like the SDK's track ids, even when the
+// other comes nearer the robot; the other is the measurement's untracked second skeleton.
+TEST(SimWorld, TheTrackedPersonSticksAndTheOtherIsReportedUntracked) {
+  const Config config = sim_config();
+  const auto scenario = scenario_from("two.toml", R"(duration_s = 4.0
+[[human]]
+kind = "scripted"
+start_base_m = [0.3, -1.0]
+  [[human.waypoint]]
+  to_base_m = [0.3, -1.0]
+  speed_mps = 0.1
+  pause_s = 10.0
+[[human]]
+kind = "scripted"
+start_base_m = [-0.5, -1.6]
+enter_s = 0.5
+  [[human.waypoint]]
+  to_base_m = [0.5, -0.5]
+  speed_mps = 0.5
+)");
+  static sim::SimWorld world;  // megabytes (the depth camera's buffers): never on the stack
+  world.boot(config, scenario, 0, JointVector::Zero());
+  const auto hip_distance = [&](int i) {
+    return world.human(i)
+        .joint_base_m[static_cast<std::size_t>(index(Joint::kHipCenter))]
+        .head<2>()
+        .norm();
+  };
+  bool second_came_nearer = false;
+  for (TimeNs t = 0; t <= 3 * kNsPerS; t += 4 * kNsPerMs) {
+    world.step_to(t);
+    ASSERT_EQ(world.observed_human(), 0) << to_seconds(t);
+    second_came_nearer |= world.human(1).present && hip_distance(1) < hip_distance(0);
+  }
+  EXPECT_TRUE(second_came_nearer);
+  SkeletonMeasurement m;
+  ASSERT_TRUE(world.skeleton_sensor().latest(m));
+  EXPECT_TRUE(m.person_detected);
+  EXPECT_TRUE(m.other_detected);
 }
 
 TEST(SimRunner, NormalEndIsACommandedStop) {

@@ -56,27 +56,33 @@ TEST(ScenarioSuite, EveryRunEndsDefinedAndAllocationFree) {
   EXPECT_GT(with_fault, 3);  // the suite really injects faults
 }
 
-// Issue 6's property in the full cell: the arm never closes in on a person to within D_HR_min
-// (people who walk into it, and the arm's braking at its drives' limits once they have, are
-// counted apart). It holds in the planners' kinematic cell (tests/unit/planning/
-// random_scenario_test.cpp). Here the set-points now respect the drives' deceleration (no
-// following error from a guard stop: 0 in these 24 runs), but 2 of the 24 runs (11/7: 186
-// cycles, 11/21: 6) still show cycles where the true arm closed in while inside D_HR_min without
-// braking at its limits: the person overlaps the arm and the controller's estimate (66 ms
-// latency, UKF lag) differs from the truth. Enabled when those are gone.
-TEST(ScenarioSuite, DISABLED_ArmNeverClosesInWithinDmin) {
-  const auto config = *config::load_config(test::source_dir() + "/config/sim.toml").config;
+// Issue 6's property in the full cell, for both strategies: the arm never closes in on a person
+// to within D_HR_min (people who walk into it, and the arm's braking at its drives' limits once
+// they have, are counted apart), and no guard stop ends in a following error. The expert failed
+// it in 2 of these 24 runs (11/7, 11/21) before the skeleton sensor reported the second person,
+// kept who it tracks, and the guard kept the tracking error Z_d.
+class ArmNeverClosesIn : public ::testing::TestWithParam<Strategy> {};
+
+TEST_P(ArmNeverClosesIn, WithinDminInTwentyFourRandomRuns) {
+  auto config = *config::load_config(test::source_dir() + "/config/sim.toml").config;
+  config.strategy = GetParam();
   sim::SuiteOptions options;
   options.duration_s = 10.0;
   options.fault_probability = 0.0;
+  int two_people = 0;
   for (int k = 0; k < 24; ++k) {
     const sim::Scenario s = sim::random_scenario(config, 11, k, options);
+    two_people += s.scripted_humans.size() > 1 ? 1 : 0;
     const sim::SimRun run = sim::run_scenario(config, s, {});
     ASSERT_TRUE(run.ok) << s.name;
     EXPECT_EQ(run.report.robot_caused_violations, 0) << s.name;
     EXPECT_EQ(run.report.stop_reason, "stop_commanded") << s.name;  // no following error
   }
+  EXPECT_GT(two_people, 3);  // the case that used to fail is in the sample
 }
+
+INSTANTIATE_TEST_SUITE_P(Strategies, ArmNeverClosesIn,
+                         ::testing::Values(Strategy::kExpert, Strategy::kFlacco));
 
 }  // namespace
 }  // namespace aca

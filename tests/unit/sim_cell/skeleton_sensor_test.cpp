@@ -124,5 +124,28 @@ TEST(SimSkeletonSensor, FaultsDropFreezeAndPoison) {
   EXPECT_TRUE(std::isnan(m.joint_kinect_m[4].x()));
 }
 
+// A second person comes as the untracked skeleton (the SDK tracks two), near his true joints,
+// and the first person's measurement is the same with or without him: one person's random
+// stream does not depend on the other's.
+TEST(SimSkeletonSensor, ReportsASecondPersonWithoutChangingTheFirst) {
+  SimSkeletonSensor alone, both;
+  alone.reset(5, 0, {}, camera());
+  both.reset(5, 0, {}, camera());
+  const HumanTruth p = person_at(2.0), q = person_at(3.0);
+  alone.step_to(0, &p);
+  both.step_to(0, &p, &q);
+  SkeletonMeasurement a, b;
+  ASSERT_TRUE(alone.latest(a));
+  ASSERT_TRUE(both.latest(b));
+  EXPECT_FALSE(a.other_detected);
+  ASSERT_TRUE(b.other_detected);
+  for (int j = 0; j < kJointCount; ++j) {
+    const auto jj = static_cast<std::size_t>(j);
+    EXPECT_EQ(a.joint_kinect_m[jj], b.joint_kinect_m[jj]) << j;
+    if (!b.other_visible[jj]) continue;
+    EXPECT_LT((b.other_joint_kinect_m[jj] - camera() * q.joint_base_m[jj]).norm(), 0.1) << j;
+  }
+}
+
 }  // namespace
 }  // namespace aca::sim
