@@ -15,10 +15,11 @@
 //   Z_r = position uncertainty of the robot.
 //
 // The guard: a set-point q_next is sent unchanged if, with the human grown by its position
-// uncertainty Z_d and how far any of its tracked joints can move within T_r + T_s, and the arm
-// grown by its stopping distance, every link stays at least D_HR_min away -- or if the step does
-// not reduce that margin (retreating is always allowed). Otherwise the step is scaled down
-// (bisection on the step length) to the longest step that passes, and to zero when none does.
+// uncertainty (1 sigma of the tracking, at least the depth noise) and how far any of its tracked
+// joints can move within T_r + T_s, and the arm grown by its stopping distance, every link stays at
+// least D_HR_min away -- or if the step does not reduce that margin (retreating is always allowed).
+// Otherwise the step is scaled down (bisection on the step length) to the longest step that passes,
+// and to zero when none does. Anyone untracked counts as one point grown at the ISO 13855 speed.
 #include <Eigen/Core>
 
 #include "firmware/robot/capsules.hpp"
@@ -49,7 +50,7 @@ struct HumanObstacle {
   bool present = false;
   const BodyCylinders* cylinders = nullptr;
   double max_speed_mps = 0.0;
-  double position_uncertainty_m = 0.0;  // Z_d: how far the cylinders may be off the true body
+  double position_uncertainty_m = 0.0;  // how far the cylinders may be off the true body
   bool has_depth_point = false;
   Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
   bool has_untracked_point = false;

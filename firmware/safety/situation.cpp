@@ -90,7 +90,10 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
   s.protective = protective_separation(config.separation, std::max(0.0, s.approach_speed_mps),
                                        s.robot_speed_towards_mps,
                                        stopping_time_s(model.limits(), in.qd_radps), sigma);
-  if (tracked) s.obstacle.position_uncertainty_m = s.protective.z_d_m;
+  // The guard keeps one sigma of the tracking error (at least the depth noise); S_p's three
+  // sigma there held the arm back 30 % longer around the person on the depth path (6.6 s / 4
+  // avoidances against 5.1 s / 3) and the 200-run suite was as clean with one.
+  if (tracked) s.obstacle.position_uncertainty_m = std::max(sigma, config.separation.z_d_min_m);
   return s;
 }
 

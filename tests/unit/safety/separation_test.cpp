@@ -145,7 +145,7 @@ TEST(SeparationGuard, KeepsTheTrackedPersonsPositionUncertaintyToo) {
 }
 
 // An untracked person alone makes the scene occupied; his point governs when nearest, and the
-// guard gets him at the configured worst-case speed; the tracked person's Z_d reaches the guard.
+// guard gets him at the configured worst-case speed; the tracking error reaches the guard.
 TEST(Situation, AnUntrackedPersonCountsAtTheWorstCaseSpeed) {
   const JointVector q = JointVector::Zero();
   const Vector3d f = flange_pose(model(), q).translation();
@@ -171,8 +171,12 @@ TEST(Situation, AnUntrackedPersonCountsAtTheWorstCaseSpeed) {
   in.human = &h;
   s = assess(config, in);
   EXPECT_NEAR(s.separation_m, 0.15, 1e-6);
-  EXPECT_DOUBLE_EQ(s.obstacle.position_uncertainty_m, s.protective.z_d_m);
+  // One sigma of the governing bone for the guard, three in S_p.
+  EXPECT_NEAR(s.obstacle.position_uncertainty_m, 0.05, 1e-9);
   EXPECT_NEAR(s.protective.z_d_m, config.separation.z_d_sigma * 0.05, 1e-9);
+  // A well-tracked person: still the depth noise.
+  for (auto& c : h.joint_cov_base_m2) c = 1e-6 * Eigen::Matrix3d::Identity();
+  EXPECT_DOUBLE_EQ(assess(config, in).obstacle.position_uncertainty_m, config.separation.z_d_min_m);
 }
 
 TEST(Situation, TheSmallerOfSkeletonAndDepthPointGovernsAndThePathIsImpeded) {
