@@ -1,6 +1,7 @@
 #include "firmware/perception/perception.hpp"
 
 #include <algorithm>
+#include <numeric>
 
 namespace aca::perception {
 
@@ -35,8 +36,9 @@ int Perception::subsample(const hal::DepthFrame& frame) {
 }
 
 bool Perception::repeats_last_frame() {
-  std::uint64_t digest = 0xcbf29ce484222325ull;
-  for (const std::uint16_t z : depth_mm_) digest = (digest ^ z) * 0x100000001b3ull;
+  const std::uint64_t digest =
+      std::accumulate(depth_mm_.begin(), depth_mm_.end(), std::uint64_t{0xcbf29ce484222325ull},
+                      [](std::uint64_t h, std::uint16_t z) { return (h ^ z) * 0x100000001b3ull; });
   const bool repeated = digest == last_digest_;
   last_digest_ = digest;
   return repeated;
