@@ -114,8 +114,9 @@ void keep_nearer(const Component& c, NearestPoint& p) {
 
 }  // namespace
 
-// Every candidate counts for the nearest point; split by whom it belongs to, because safety
-// grows the tracked person's at the tracked speed and everyone else's at the worst case.
+// Every candidate counts for the nearest point (r.nearest_*: a person's). For safety it is split
+// by whom it belongs to, because the tracked person's grows at the tracked speed and everything
+// else at the worst case; the nearest piece that may be part of a person joins the untracked.
 void Perception::find_nearest_points(PerceptionResult& r) const {
   r.tracked_nearest = r.untracked_nearest = NearestPoint{};
   if (arm_.count() == 0) return;
@@ -125,6 +126,8 @@ void Perception::find_nearest_points(PerceptionResult& r) const {
     keep_nearer(c, all);
     keep_nearer(c, i == r.tracked ? r.tracked_nearest : r.untracked_nearest);
   }
+  if (segmentation_.has_obstacle())
+    keep_nearer(segmentation_.nearest_obstacle(), r.untracked_nearest);
   r.has_nearest = all.valid;
   r.nearest_m = all.distance_m;
   r.nearest_kinect_m = all.p_kinect_m;

@@ -55,7 +55,7 @@ struct PerceptionResult {
   double nearest_m = 0.0;        // min over all candidates' points of the distance to the arm
   Eigen::Vector3d nearest_kinect_m = Eigen::Vector3d::Zero();  // that point
   NearestPoint tracked_nearest;    // the same, of the tracked candidate alone
-  NearestPoint untracked_nearest;  // ... and of every other candidate
+  NearestPoint untracked_nearest;  // ... and of every other candidate or person-sized piece
   int valid_cells = 0;             // cells with a reading
   int foreground_cells = 0;        // after the self-filter
   int robot_cells = 0;             // removed by the self-filter

@@ -20,6 +20,9 @@ struct PerceptionConfig {
   float max_area_m2 = 3.0f;
   float min_extent_m = 0.5f;  // extent along up (a person is tall; a box or a cable is not)
   float max_width_m = 2.5f;
+  // A component that is no person but has at least a hand's visible area may still be part of
+  // one (a person cut into pieces where the arm occludes him): safety keeps away from it.
+  float min_obstacle_area_m2 = 0.01f;
   // Self-filter: points within this distance of the arm's capsules are the robot, not a person.
   float self_filter_margin_m = 0.05f;
   // Tracked candidate: the one whose centroid is within this of the last tracked centroid.

@@ -22,6 +22,7 @@ int Segmentation::run(const std::array<std::uint16_t, kGridCells>& depth_mm,
                       const PerceptionConfig& config) {
   labels_.fill(0);
   candidates_ = 0;
+  has_obstacle_ = false;
   for (int cell = 0; cell < kGridCells; ++cell) {
     if (mask[cell] != kCellForeground || labels_[cell] != 0) continue;
     const Component c =
@@ -34,6 +35,7 @@ int Segmentation::run(const std::array<std::uint16_t, kGridCells>& depth_mm,
       ++candidates_;
     } else {
       relabel(c.cells, kNoise);
+      keep_if_nearest_obstacle(c, config);
     }
   }
   return candidates_;
@@ -93,6 +95,13 @@ bool Segmentation::is_person(const Component& c, const PerceptionConfig& config)
   return c.area_m2 >= config.min_area_m2 && c.area_m2 <= config.max_area_m2 &&
          c.up_max_m - c.up_min_m >= config.min_extent_m &&
          c.lateral_max_m - c.lateral_min_m <= config.max_width_m;
+}
+
+void Segmentation::keep_if_nearest_obstacle(const Component& c, const PerceptionConfig& config) {
+  if (c.area_m2 < config.min_obstacle_area_m2) return;
+  if (has_obstacle_ && c.nearest_m >= nearest_obstacle_.nearest_m) return;
+  nearest_obstacle_ = c;
+  has_obstacle_ = true;
 }
 
 void Segmentation::relabel(int count, std::uint16_t label) {

@@ -2,7 +2,8 @@
 // Foreground cells -> connected components (4-neighbourhood on the cell grid) whose neighbouring
 // depths are continuous, each summarised by the statistics the person tests need. Components
 // pass as person candidates when their visible area, their extent along up and their width are a
-// person's; the others are noise, furniture moved into view, or too small to matter.
+// person's; the others are noise, furniture moved into view, a piece of a person the arm cuts
+// off (the nearest of those at least a hand's area is kept for safety), or too small to matter.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -46,6 +47,10 @@ class Segmentation {
           const DepthIntrinsics& intrinsics, const BodyFrame& body, const PerceptionConfig& config);
 
   int candidates() const { return candidates_; }
+  // Of the components that are no person but at least min_obstacle_area_m2: the one nearest the
+  // arm (valid == false: none). Part of a person the arm cuts off is such a component.
+  const Component& nearest_obstacle() const { return nearest_obstacle_; }
+  bool has_obstacle() const { return has_obstacle_; }
   const Component& candidate(int i) const { return components_[i]; }
   // Per cell: 0 (not foreground), kNoise (a rejected component) or a candidate's label 1..8.
   const std::array<std::uint16_t, kGridCells>& labels() const { return labels_; }
@@ -59,11 +64,14 @@ class Segmentation {
                   const PerceptionConfig& config);
   bool is_person(const Component& c, const PerceptionConfig& config) const;
   void relabel(int count, std::uint16_t label);
+  void keep_if_nearest_obstacle(const Component& c, const PerceptionConfig& config);
 
   std::array<std::uint16_t, kGridCells> labels_;
   std::array<std::int32_t, kGridCells> queue_;
   std::array<Component, kMaxCandidates> components_;
   int candidates_;
+  Component nearest_obstacle_;
+  bool has_obstacle_;
 };
 
 }  // namespace aca::perception

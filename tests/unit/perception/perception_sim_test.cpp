@@ -73,6 +73,7 @@ TEST_F(PerceptionSim, EmptySceneIsNeverAPerson) {
     EXPECT_EQ(r.candidates, 0) << "frame " << i;
     EXPECT_FALSE(r.skeleton.person_detected);
     EXPECT_LT(r.foreground_cells, kGridCells / 200) << "noise must stay in the background";
+    EXPECT_FALSE(r.untracked_nearest.valid) << "frame " << i;
   }
 }
 
@@ -82,6 +83,7 @@ TEST_F(PerceptionSim, TheArmAloneIsRemovedBySelfFilter) {
   EXPECT_GT(r.robot_cells, 500);
   EXPECT_EQ(r.candidates, 0);
   EXPECT_FALSE(r.has_nearest);
+  EXPECT_FALSE(r.untracked_nearest.valid);  // nothing for safety to keep away from
   // Without the arm's capsules the same frame has the arm as a foreground blob.
   const PerceptionResult& unfiltered =
       g_perception.process(render(scene_.arm, {}), {}, base_from_kinect_);
@@ -207,6 +209,29 @@ TEST_F(PerceptionSim, AByteCopyOfTheLastFrameIsARepeat) {
   EXPECT_FALSE(again.skeleton.person_detected);
   EXPECT_FALSE(again.has_nearest);
   EXPECT_EQ(process(scene_.arm, scene_.human).verdict, FrameVerdict::kProcessed);
+}
+
+// What the arm leaves visible of a person may be no person candidate at all (here one limb
+// alone): it still counts for safety, as an untracked obstacle, but not as a person.
+TEST_F(PerceptionSim, APieceOfAPersonIsAnObstacleButNoPerson) {
+  learn_empty();
+  const sim::Cylinder* limb = &scene_.human[0];
+  double limb_d = 1e9;
+  for (const sim::Cylinder& cyl : scene_.human) {
+    for (const Capsule& cap : arm_) {
+      const double d =
+          (0.5 * (cyl.a_base_m + cyl.b_base_m) - 0.5 * (cap.a_base_m + cap.b_base_m)).norm();
+      if (d < limb_d && (cyl.b_base_m - cyl.a_base_m).norm() > 0.2) limb_d = d, limb = &cyl;
+    }
+  }
+  const std::vector<sim::Cylinder> piece{*limb};
+  const PerceptionResult& r = process(scene_.arm, piece);
+  EXPECT_EQ(r.candidates, 0);
+  EXPECT_FALSE(r.skeleton.person_detected);
+  EXPECT_FALSE(r.has_nearest);
+  ASSERT_TRUE(r.untracked_nearest.valid);
+  EXPECT_FALSE(r.tracked_nearest.valid);
+  EXPECT_LT(r.untracked_nearest.distance_m, 1.0);
 }
 
 TEST_F(PerceptionSim, FrameWithEveryReadingMissingSaysSo) {
