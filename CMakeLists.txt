@@ -66,7 +66,7 @@ aca_firmware_module(common)
 aca_firmware_module(robot DEPS firmware_common)
 aca_firmware_module(drives DEPS firmware_common)
 aca_firmware_module(tracking DEPS firmware_common)
-aca_firmware_module(perception DEPS firmware_common firmware_robot)
+aca_firmware_module(perception DEPS firmware_common firmware_robot firmware_tracking)
 aca_firmware_module(safety DEPS firmware_common firmware_robot firmware_tracking)
 aca_firmware_module(planning DEPS firmware_common firmware_robot firmware_safety)
 aca_firmware_module(control DEPS firmware_common firmware_robot firmware_tracking firmware_drives

@@ -49,6 +49,9 @@ struct CameraConfig {
   // the capture's own cycle. 3 ms models the box: the perception thread picks a frame up within
   // 1 ms and spends 1-2 ms on it. The box itself is measured, not modelled.
   double perception_latency_s = 0.003;
+  // Depth cameras: the skeleton is the body model fitted from the tracker's prediction (false:
+  // the first-detection initialisation in every frame; docs/perception.md).
+  bool model_fit = true;
 };
 
 struct Config {

@@ -11,8 +11,10 @@ namespace {
 
 // Perception's tunables are its defaults (docs/perception.md) but for the up direction, which
 // comes from the Kinect's mount: base +z seen in the Kinect frame.
-perception::PerceptionConfig perception_config(const Eigen::Isometry3d& base_from_kinect) {
+perception::PerceptionConfig perception_config(const CameraConfig& camera,
+                                               const Eigen::Isometry3d& base_from_kinect) {
   perception::PerceptionConfig c;
+  c.model_fit = camera.model_fit;
   c.up_kinect = (base_from_kinect.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();
   return c;
 }
@@ -52,7 +54,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_.q_meas_rad = start_q_;
   base_from_kinect_ = base_from_kinect(config.camera.mount);
   storage_->tracker.configure(config.tracking, base_from_kinect_);
-  storage_->perception.configure(perception_config(base_from_kinect_));
+  storage_->perception.configure(perception_config(config.camera, base_from_kinect_));
   storage_->perception_task.configure(robot_, base_from_kinect_, storage_->perception,
                                       io_.stopwatch);
   new_result_ = nullptr;
@@ -308,6 +310,8 @@ void ControlLoop::estimate_track_human() {
   }
   const HumanEstimate& h = tracker.predict_to(state_.now);
   human_ = h.tracked ? &h : nullptr;
+  // The perception task starts its next frame's body-model fit from this estimate.
+  if (io_.camera != nullptr) storage_->perception_task.publish_track(h);
 }
 
 // The expert system: the scene assessed (closest human-robot pair, approach speed, protective

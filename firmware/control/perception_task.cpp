@@ -1,10 +1,20 @@
 #include "firmware/control/perception_task.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <span>
 
 #include "firmware/robot/capsules.hpp"
 
 namespace aca {
+
+namespace {
+// A track older (or newer) than this at a frame's capture time is no start for the fit; within
+// it the joints are extrapolated at constant velocity for at most kMaxExtrapolationS (human
+// motion reverses within a few hundred ms: the tracker's own predictions decay at 0.1 s).
+constexpr double kMaxTrackAgeS = 0.2;
+constexpr double kMaxExtrapolationS = 0.1;
+}  // namespace
 
 void PerceptionTask::configure(const RobotModel& robot, const Eigen::Isometry3d& base_from_kinect,
                                perception::Perception& perception,
@@ -15,6 +25,7 @@ void PerceptionTask::configure(const RobotModel& robot, const Eigen::Isometry3d&
   base_from_kinect_ = base_from_kinect;
   mailbox_.reset();
   history_.clear();
+  track_.reset();
   frame_time_.reset();
   has_frame_ = false;
   last_frame_sequence_ = 0;
@@ -46,12 +57,37 @@ void PerceptionTask::process(const hal::DepthFrame& frame) {
   const int n = m.pose == PoseLookup::kEmpty ? 0 : arm_capsules(*robot_, q_rad, capsules);
   m.result = perception_->process(
       frame, std::span<const Capsule>(capsules.data(), static_cast<std::size_t>(n)),
-      base_from_kinect_);
+      base_from_kinect_, prior_at(frame.capture_time));
   m.index = published_ + 1;
   ++frames_;
   if (m.result.skeleton.person_detected) ++frames_with_person_;
   m.compute_ns = stopwatch_->ticks_ns() - start;
   frame_time_.add(m.compute_ns);
+}
+
+const perception::SkeletonPrior* PerceptionTask::prior_at(TimeNs capture_time) {
+  const TrackSnapshot* track = track_.acquire();
+  prior_.valid = false;
+  if (track == nullptr || !track->tracked) return nullptr;
+  const double age_s = to_seconds(capture_time - track->time_ns);
+  if (std::abs(age_s) > kMaxTrackAgeS) return nullptr;
+  const double dt_s = std::clamp(age_s, -kMaxExtrapolationS, kMaxExtrapolationS);
+  const Eigen::Isometry3d kinect_from_base = base_from_kinect_.inverse();
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    prior_.joint_kinect_m[j] =
+        kinect_from_base * (track->joint_base_m[j] + dt_s * track->velocity_base_mps[j]);
+  }
+  prior_.valid = true;
+  return &prior_;
+}
+
+void PerceptionTask::publish_track(const HumanEstimate& estimate) {
+  TrackSnapshot& s = track_.back();
+  s.tracked = estimate.tracked;
+  s.time_ns = estimate.time_ns;
+  s.joint_base_m = estimate.joint_base_m;
+  s.velocity_base_mps = estimate.velocity_base_mps;
+  track_.publish();
 }
 
 void PerceptionTask::publish() {

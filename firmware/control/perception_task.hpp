@@ -7,6 +7,7 @@
 //
 //   control thread, boot:  task.configure(robot, base_from_kinect, perception, stopwatch)
 //   control thread, cycle: task.history().push(now, q_meas);  m = task.take();  (new or null)
+//                          after the tracker's step: task.publish_track(estimate)
 //   perception thread:     while (running) if (!task.poll(camera)) sleep(~1 ms);
 //   lockstep sim:          after a cycle task.poll(camera, kStage); task.publish() when the
 //                          modelled latency has passed (platform/sim/sim_runner.cpp)
@@ -22,6 +23,7 @@
 #include "firmware/control/triple_buffer.hpp"
 #include "firmware/perception/perception.hpp"
 #include "firmware/robot/kinematics.hpp"
+#include "firmware/tracking/human_tracker.hpp"
 #include "hal/clock.hpp"
 #include "hal/depth_camera.hpp"
 
@@ -33,6 +35,14 @@ struct PerceptionMessage {
   perception::PerceptionResult result;   // result.skeleton.time_ns: the frame's capture time
   PoseLookup pose = PoseLookup::kEmpty;  // how the arm's pose at capture time was found
   TimeNs compute_ns = 0;                 // the task's time on this frame (never a decision input)
+};
+
+// The tracker's estimate as the task needs it for the model fit's start (base frame).
+struct TrackSnapshot {
+  bool tracked = false;
+  TimeNs time_ns = 0;
+  std::array<Eigen::Vector3d, kJointCount> joint_base_m{};
+  std::array<Eigen::Vector3d, kJointCount> velocity_base_mps{};
 };
 
 enum class Publish : std::uint8_t {
@@ -56,6 +66,11 @@ class PerceptionTask {
   // Consumer side: the newest message when it is newer than the last one taken, else nullptr.
   const PerceptionMessage* take();
   JointHistory& history() { return history_; }
+  // The tracker's newest estimate for the next frames' model fit (latest wins, never waits).
+  void publish_track(const HumanEstimate& estimate);
+  // Producer side (process() calls it per frame): the newest track extrapolated to
+  // capture_time in the Kinect frame; nullptr when there is none.
+  const perception::SkeletonPrior* prior_at(TimeNs capture_time);
 
   // Figures of the run (read after the producer stopped, or from the producer's thread).
   const CycleHistogram& frame_time() const { return frame_time_; }
@@ -71,6 +86,7 @@ class PerceptionTask {
   Eigen::Isometry3d base_from_kinect_ = Eigen::Isometry3d::Identity();
   TripleBuffer<PerceptionMessage> mailbox_;
   JointHistory history_;
+  TripleBuffer<TrackSnapshot> track_;  // control thread -> task
   CycleHistogram frame_time_;
   // Producer-owned.
   bool has_frame_ = false;
@@ -79,6 +95,7 @@ class PerceptionTask {
   std::uint64_t published_ = 0;
   std::uint64_t frames_ = 0;
   std::uint64_t frames_with_person_ = 0;
+  perception::SkeletonPrior prior_;
   // Consumer-owned.
   std::uint64_t taken_ = 0;
 };

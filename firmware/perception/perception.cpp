@@ -133,9 +133,28 @@ void Perception::find_nearest_points(PerceptionResult& r) const {
   r.nearest_kinect_m = all.p_kinect_m;
 }
 
+// The first-detection initialisation, replaced by the body model's fit when the tracker's
+// prediction is for this person (its joints' mean within the track gate of the candidate's
+// centroid) and the fit (from the prediction or from the initialisation) converges.
+void Perception::fit_skeleton(const Component& person, const SkeletonPrior* prior) {
+  SkeletonMeasurement& out = result_.skeleton;
+  skeleton_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, body_, config_, out);
+  result_.skeleton_source = SkeletonSource::kInitialisation;
+  if (config_.model_fit && prior != nullptr && prior->valid) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& j : prior->joint_kinect_m) mean += j / kJointCount;
+    const bool matches =
+        (mean.cast<float>() - person.centroid_kinect_m).norm() < config_.track_gate_m;
+    if (matches && model_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, *prior, out)) {
+      result_.skeleton_source = SkeletonSource::kModelFit;
+    }
+  }
+}
+
 const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
                                             std::span<const Capsule> capsules_base,
-                                            const Eigen::Isometry3d& base_from_kinect) {
+                                            const Eigen::Isometry3d& base_from_kinect,
+                                            const SkeletonPrior* prior) {
   PerceptionResult& r = result_;
   r.skeleton.time_ns = frame.capture_time;
   r.skeleton.sequence = ++sequence_;
@@ -144,6 +163,7 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   r.skeleton.confidence.fill(0.0f);
   r.candidates = 0;
   r.tracked = -1;
+  r.skeleton_source = SkeletonSource::kNone;
   r.has_nearest = false;
   r.tracked_nearest = r.untracked_nearest = NearestPoint{};
   r.foreground_cells = r.robot_cells = 0;
@@ -174,7 +194,7 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   if (has_track_) {
     const Component& person = segmentation_.candidate(r.tracked);
     track_centroid_kinect_m_ = person.centroid_kinect_m;
-    skeleton_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, body_, config_, r.skeleton);
+    fit_skeleton(person, prior);
     r.skeleton.person_detected = true;
   }
   update_background();

@@ -23,12 +23,20 @@
 #include "firmware/common/skeleton.hpp"
 #include "firmware/perception/arm_distance.hpp"
 #include "firmware/perception/background_model.hpp"
+#include "firmware/perception/body_model_fit.hpp"
 #include "firmware/perception/segmentation.hpp"
 #include "firmware/perception/skeleton_fit.hpp"
 #include "firmware/robot/capsule.hpp"
 #include "hal/depth_camera.hpp"
 
 namespace aca::perception {
+
+// Where the tracked candidate's skeleton came from.
+enum class SkeletonSource : std::uint8_t {
+  kNone,            // nobody detected
+  kInitialisation,  // first-detection initialisation (skeleton_fit.hpp): no usable prior
+  kModelFit,        // body model fitted from the tracker's prediction (body_model_fit.hpp)
+};
 
 enum class FrameVerdict : std::uint8_t {
   kLearning,    // background still being learned: nothing is detected yet
@@ -51,8 +59,9 @@ struct PerceptionResult {
   SkeletonMeasurement skeleton;  // person_detected: the tracked candidate's skeleton
   int candidates = 0;            // person candidates in this frame
   int tracked = -1;              // which candidate got the skeleton (index into candidate())
-  bool has_nearest = false;      // a person and an arm capsule were both present
-  double nearest_m = 0.0;        // min over all candidates' points of the distance to the arm
+  SkeletonSource skeleton_source = SkeletonSource::kNone;
+  bool has_nearest = false;  // a person and an arm capsule were both present
+  double nearest_m = 0.0;    // min over all candidates' points of the distance to the arm
   Eigen::Vector3d nearest_kinect_m = Eigen::Vector3d::Zero();  // that point
   NearestPoint tracked_nearest;    // the same, of the tracked candidate alone
   NearestPoint untracked_nearest;  // ... and of every other candidate or person-sized piece
@@ -66,13 +75,17 @@ class Perception {
   void configure(const PerceptionConfig& config);
   // Forgets the background and the track (a new scene or a moved camera).
   void reset();
+  // prior: the tracker's joints at the frame's capture time (or nullptr); with config.model_fit
+  // the body model is fitted from it when it matches the tracked candidate.
   const PerceptionResult& process(const hal::DepthFrame& frame,
                                   std::span<const Capsule> capsules_base,
-                                  const Eigen::Isometry3d& base_from_kinect);
+                                  const Eigen::Isometry3d& base_from_kinect,
+                                  const SkeletonPrior* prior = nullptr);
   const PerceptionResult& result() const { return result_; }
   const Segmentation& segmentation() const { return segmentation_; }
   const BackgroundModel& background() const { return background_; }
   const PerceptionConfig& config() const { return config_; }
+  const BodyModelFit& model_fit() const { return model_fit_; }
 
  private:
   int subsample(const hal::DepthFrame& frame);
@@ -82,6 +95,7 @@ class Perception {
   int choose_tracked() const;
   void find_nearest_points(PerceptionResult& r) const;
   void update_background();
+  void fit_skeleton(const Component& person, const SkeletonPrior* prior);
 
   PerceptionConfig config_;
   DepthIntrinsics intrinsics_;
@@ -91,6 +105,7 @@ class Perception {
   ArmDistance arm_;
   Segmentation segmentation_;
   SkeletonFit skeleton_fit_;
+  BodyModelFit model_fit_;
   std::array<std::uint16_t, kGridCells> depth_mm_;
   std::array<std::uint8_t, kGridCells> mask_;
   std::array<float, kGridCells> arm_distance_m_;

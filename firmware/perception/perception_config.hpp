@@ -29,6 +29,9 @@ struct PerceptionConfig {
   float track_gate_m = 0.6f;
   // Skeleton: stature assumed when the person's top or bottom is outside the image.
   float default_stature_m = 1.70f;
+  // Skeleton: fit the body model from the tracker's prediction when one is given
+  // (body_model_fit.hpp); false: the first-detection initialisation in every frame.
+  bool model_fit = true;
   // Up direction (against gravity) in the Kinect frame; for a mount, R_kinect_base * (0, 0, 1).
   Eigen::Vector3f up_kinect{0.0f, -1.0f, 0.0f};
 };

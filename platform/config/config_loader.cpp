@@ -37,6 +37,7 @@ void read_camera(Section& s, CameraConfig& out) {
   s.integer_as("device_index", out.device_index, 0, 16);
   s.real("stall_timeout_s", out.stall_timeout_s, 0.05, 5.0);
   s.boolean("empty_at_start", out.empty_at_start);
+  s.boolean("model_fit", out.model_fit);
   double latency_ms = out.perception_latency_s * 1e3;
   s.real("perception_latency_ms", latency_ms, 0.0, 30.0);
   out.perception_latency_s = latency_ms * 1e-3;

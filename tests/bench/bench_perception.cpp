@@ -4,7 +4,10 @@
 //   BM_PerceptionFrameCloseUp    the real recording's frame 120: a person 1 m from the camera
 //                                filling half the image (about 33k foreground cells, the worst
 //                                case for the per-point work), with the same 6 capsules;
-//   BM_PerceptionFrameEmpty      the simulated cell with nobody in it: the per-cell floor.
+//   BM_PerceptionFrameEmpty      the simulated cell with nobody in it: the per-cell floor;
+//   ...ModelFit                  the same frame with a tracker's prediction: the body model fit
+//                                (from the prediction and from the initialisation) on top. The
+//                                prediction is the frame's own initialisation (10-15 cm off).
 // Each learns the background from 30 empty frames first, then processes the same frame.
 #include <benchmark/benchmark.h>
 
@@ -35,16 +38,25 @@ std::vector<aca::Capsule> arm_capsules(const aca::sim::ExampleScene& scene) {
 }
 
 void run(benchmark::State& state, const std::vector<aca::Capsule>& arm,
-         const Eigen::Isometry3d& base_from_kinect,
-         const aca::perception::PerceptionConfig& config) {
+         const Eigen::Isometry3d& base_from_kinect, const aca::perception::PerceptionConfig& config,
+         bool with_prior = false) {
   g_perception.configure(config);
   for (int i = 0; i < config.learn_frames; ++i) {
     g_perception.process(g_learn_frame, arm, base_from_kinect);
   }
+  aca::perception::SkeletonPrior prior;
+  if (with_prior) {
+    prior.joint_kinect_m =
+        g_perception.process(g_bench_frame, arm, base_from_kinect).skeleton.joint_kinect_m;
+    prior.valid = true;
+  }
   for (auto _ : state) {
-    const auto& r = g_perception.process(g_bench_frame, arm, base_from_kinect);
+    const auto& r =
+        g_perception.process(g_bench_frame, arm, base_from_kinect, with_prior ? &prior : nullptr);
     benchmark::DoNotOptimize(&r);
   }
+  state.counters["model_fit"] =
+      g_perception.result().skeleton_source == aca::perception::SkeletonSource::kModelFit;
   state.counters["candidates"] = g_perception.result().candidates;
   state.counters["fg_cells"] = g_perception.result().foreground_cells;
 }
@@ -69,6 +81,12 @@ void BM_PerceptionFrame(benchmark::State& state) {
   sim_frames(true);
   run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
       sim_config());
+}
+
+void BM_PerceptionFrameModelFit(benchmark::State& state) {
+  sim_frames(true);
+  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+      sim_config(), true);
 }
 
 void BM_PerceptionFrameEmpty(benchmark::State& state) {
@@ -103,8 +121,19 @@ void BM_PerceptionFrameCloseUp(benchmark::State& state) {
       aca::perception::PerceptionConfig{});
 }
 
+void BM_PerceptionFrameCloseUpModelFit(benchmark::State& state) {
+  if (!load_recording_frame(0, g_learn_frame) || !load_recording_frame(120, g_bench_frame)) {
+    state.SkipWithError("shared/data/kinect/openiss-walkin not found");
+    return;
+  }
+  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+      aca::perception::PerceptionConfig{}, true);
+}
+
 BENCHMARK(BM_PerceptionFrame)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerceptionFrameModelFit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PerceptionFrameCloseUp)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerceptionFrameCloseUpModelFit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PerceptionFrameEmpty)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -135,5 +135,46 @@ TEST(PerceptionTask, ProducerThreadAndConsumerNeverGoBack) {
   EXPECT_EQ(last, static_cast<std::uint64_t>(kFrames));
 }
 
+// The tracker's estimate reaches the task latest-wins and is extrapolated to the frame's capture
+// time at constant velocity, moved into the Kinect frame; a lost or stale track is no prior.
+TEST(PerceptionTask, TrackIsExtrapolatedToTheCaptureTimeInTheKinectFrame) {
+  g_perception.configure(perception::PerceptionConfig{});
+  Eigen::Isometry3d base_from_kinect = Eigen::Isometry3d::Identity();
+  base_from_kinect.translate(Eigen::Vector3d(2.0, 1.0, 1.5));
+  base_from_kinect.rotate(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+  g_task.configure(g_robot, base_from_kinect, g_perception, &g_stopwatch);
+  EXPECT_EQ(g_task.prior_at(0), nullptr);  // nothing published yet
+  HumanEstimate h;
+  h.tracked = true;
+  h.time_ns = from_seconds(1.0);
+  for (int j = 0; j < kJointCount; ++j) {
+    h.joint_base_m[j] = Eigen::Vector3d(0.1 * j, -0.5, 1.0);
+    h.velocity_base_mps[j] = Eigen::Vector3d(1.0, 0.5, 0.0);
+  }
+  g_task.publish_track(h);
+  h.joint_base_m[0].x() += 5.0;  // a newer estimate wins
+  h.time_ns = from_seconds(1.01);
+  g_task.publish_track(h);
+  const perception::SkeletonPrior* p = g_task.prior_at(from_seconds(1.05));
+  ASSERT_NE(p, nullptr);
+  ASSERT_TRUE(p->valid);
+  for (int j = 0; j < kJointCount; ++j) {
+    const Eigen::Vector3d expected =
+        base_from_kinect.inverse() * (h.joint_base_m[j] + 0.04 * h.velocity_base_mps[j]);
+    EXPECT_LT((p->joint_kinect_m[j] - expected).norm(), 1e-9) << j;
+  }
+  // The horizon is bounded: 0.15 s late extrapolates 0.1 s only; 0.3 s late is no prior.
+  p = g_task.prior_at(from_seconds(1.16));
+  ASSERT_NE(p, nullptr);
+  EXPECT_LT((p->joint_kinect_m[3] -
+             base_from_kinect.inverse() * (h.joint_base_m[3] + 0.1 * h.velocity_base_mps[3]))
+                .norm(),
+            1e-9);
+  EXPECT_EQ(g_task.prior_at(from_seconds(1.31)), nullptr);
+  h.tracked = false;
+  g_task.publish_track(h);
+  EXPECT_EQ(g_task.prior_at(from_seconds(1.02)), nullptr);
+}
+
 }  // namespace
 }  // namespace aca

@@ -2,8 +2,11 @@
 // person, seen from the paper's camera pose, with the renderer's sensor noise.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <initializer_list>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "firmware/common/camera_pose.hpp"
@@ -43,8 +46,9 @@ class PerceptionSim : public ::testing::Test {
     return g_frame;
   }
   const PerceptionResult& process(std::span<const sim::Capsule> arm,
-                                  std::span<const sim::Cylinder> human) {
-    return g_perception.process(render(arm, human), arm_, base_from_kinect_);
+                                  std::span<const sim::Cylinder> human,
+                                  const SkeletonPrior* prior = nullptr) {
+    return g_perception.process(render(arm, human), arm_, base_from_kinect_, prior);
   }
   void learn_empty() {
     for (int i = 0; i < g_perception.config().learn_frames; ++i) {
@@ -53,8 +57,9 @@ class PerceptionSim : public ::testing::Test {
   }
 
  public:
-  const PerceptionResult& process_frame(const std::vector<sim::Cylinder>& human) {
-    return process(scene_.arm, human);
+  const PerceptionResult& process_frame(const std::vector<sim::Cylinder>& human,
+                                        const SkeletonPrior* prior = nullptr) {
+    return process(scene_.arm, human, prior);
   }
 
  protected:
@@ -95,40 +100,80 @@ TEST_F(PerceptionSim, TheArmAloneIsRemovedBySelfFilter) {
 // a horizontal distance d from it (at 1 m its head is above the image: the camera looks down).
 struct JointErrors {
   bool detected = false;
+  SkeletonSource source = SkeletonSource::kNone;
   std::array<double, kJointCount> error_m{};
   std::array<float, kJointCount> confidence{};
+  std::array<bool, kJointCount> visible{};
+  std::array<Eigen::Vector3d, kJointCount> joint_kinect_m{};
 };
 
-JointErrors errors_at(PerceptionSim& t, double d, const Eigen::Isometry3d& base_from_kinect,
-                      const std::vector<Capsule>& arm) {
+sim::HumanTruth standing_truth(double d, const Eigen::Isometry3d& base_from_kinect) {
   const Eigen::Vector3d axis = base_from_kinect.linear() * Eigen::Vector3d::UnitZ();
   const Eigen::Vector2d dir = axis.head<2>().normalized();
   const Eigen::Vector2d cam = base_from_kinect.translation().head<2>();
   sim::ScriptedHumanSpec spec;
   spec.start_base_m = cam + (d + 0.3) * dir;
   spec.waypoints.push_back({cam + d * dir, 1.0, 10.0});  // walks towards the camera, then stands
-  const sim::HumanTruth truth = sim::ScriptedHuman(spec).at(2.0);
+  return sim::ScriptedHuman(spec).at(2.0);
+}
+
+// The body model's cylinders of the truth (the renderer's person), but for the bones ending at
+// the joints in `hidden` (a part of the body the camera does not see).
+std::vector<sim::Cylinder> body_of(const sim::HumanTruth& truth,
+                                   std::initializer_list<Joint> hidden = {}) {
   std::array<BodyCylinder, kBoneCount> bones;
   body_cylinders(truth.joint_base_m, bones);
   std::vector<sim::Cylinder> cylinders;
-  for (const BodyCylinder& b : bones) cylinders.push_back({b.a_base_m, b.b_base_m, b.radius_m});
-  const PerceptionResult& r = t.process_frame(cylinders);
+  for (int child = 1; child < kJointCount; ++child) {
+    if (std::find(hidden.begin(), hidden.end(), static_cast<Joint>(child)) != hidden.end())
+      continue;
+    const BodyCylinder& b = bones[child - 1];
+    cylinders.push_back({b.a_base_m, b.b_base_m, b.radius_m});
+  }
+  return cylinders;
+}
+
+// The truth in the Kinect frame plus offset_m: a tracker's prediction that is off by that much.
+SkeletonPrior prior_of(const sim::HumanTruth& truth, const Eigen::Isometry3d& base_from_kinect,
+                       const std::array<Eigen::Vector3d, kJointCount>& offset_m) {
+  SkeletonPrior prior;
+  prior.valid = true;
+  for (int j = 0; j < kJointCount; ++j)
+    prior.joint_kinect_m[j] = base_from_kinect.inverse() * truth.joint_base_m[j] + offset_m[j];
+  return prior;
+}
+
+JointErrors errors_of(const PerceptionResult& r, const sim::HumanTruth& truth,
+                      const Eigen::Isometry3d& base_from_kinect) {
   JointErrors e;
   e.detected = r.skeleton.person_detected;
+  e.source = r.skeleton_source;
   for (int j = 0; j < kJointCount; ++j) {
     e.error_m[j] =
         (r.skeleton.joint_kinect_m[j] - base_from_kinect.inverse() * truth.joint_base_m[j]).norm();
     e.confidence[j] = r.skeleton.confidence[j];
+    e.visible[j] = r.skeleton.visible[j];
+    e.joint_kinect_m[j] = r.skeleton.joint_kinect_m[j];
   }
-  (void)arm;
   return e;
+}
+
+// Standing at d; with prior_offset_m the skeleton is fitted from the truth plus that offset.
+JointErrors errors_at(PerceptionSim& t, double d, const Eigen::Isometry3d& base_from_kinect,
+                      const std::array<Eigen::Vector3d, kJointCount>* prior_offset_m = nullptr) {
+  const sim::HumanTruth truth = standing_truth(d, base_from_kinect);
+  SkeletonPrior prior;
+  if (prior_offset_m != nullptr) prior = prior_of(truth, base_from_kinect, *prior_offset_m);
+  const PerceptionResult& r =
+      t.process_frame(body_of(truth), prior_offset_m != nullptr ? &prior : nullptr);
+  return errors_of(r, truth, base_from_kinect);
 }
 
 TEST_F(PerceptionSim, SkeletonOfAStandingPersonAt1To3Metres) {
   learn_empty();
   const double distances[] = {1.0, 2.0, 3.0};
   std::array<JointErrors, 3> e;
-  for (int i = 0; i < 3; ++i) e[i] = errors_at(*this, distances[i], base_from_kinect_, arm_);
+  for (int i = 0; i < 3; ++i) e[i] = errors_at(*this, distances[i], base_from_kinect_);
   std::printf("  joint            error (m) / confidence at 1 m, 2 m, 3 m\n");
   for (int j = 0; j < kJointCount; ++j) {
     std::printf("  %-16s", kJointName[j]);
@@ -262,6 +307,187 @@ TEST_F(PerceptionSim, ProcessingAFrameDoesNotAllocate) {
   memory::disarm_allocation_counter();
   EXPECT_EQ(after, before);
   EXPECT_TRUE(g_perception.result().skeleton.person_detected);
+}
+
+// --- The body model fit from a tracker's prediction (body_model_fit.hpp) ---------------------
+
+// A prediction's error: the whole body shifted by `by`, or each joint off by norm_m in a
+// direction of its own.
+std::array<Eigen::Vector3d, kJointCount> shifted(const Eigen::Vector3d& by) {
+  std::array<Eigen::Vector3d, kJointCount> offset;
+  offset.fill(by);
+  return offset;
+}
+// The truth's pose bent: every bone turned by angle_rad about an axis of its own (the bone
+// lengths stay, as in a tracker's prediction; the errors add up along the limbs), then the
+// whole body shifted by `by`; returned as offsets from the truth (Kinect frame).
+std::array<Eigen::Vector3d, kJointCount> bent(const sim::HumanTruth& truth,
+                                              const Eigen::Isometry3d& base_from_kinect,
+                                              double angle_rad, const Eigen::Vector3d& by,
+                                              unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::array<Eigen::Vector3d, kJointCount> p, q;
+  for (int j = 0; j < kJointCount; ++j) p[j] = base_from_kinect.inverse() * truth.joint_base_m[j];
+  q[0] = p[0];
+  for (int j = 1; j < kJointCount; ++j) {
+    const int parent = kJointParent[j];
+    const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    q[j] = q[parent] + Eigen::AngleAxisd(angle_rad, axis) * (p[j] - p[parent]);
+  }
+  std::array<Eigen::Vector3d, kJointCount> offset;
+  for (int j = 0; j < kJointCount; ++j) offset[j] = q[j] - p[j] + by;
+  return offset;
+}
+
+constexpr std::array<Joint, 7> kTorso = {
+    Joint::kHead,      Joint::kShoulderCenter, Joint::kRightShoulder, Joint::kLeftShoulder,
+    Joint::kHipCenter, Joint::kRightHip,       Joint::kLeftHip};
+constexpr std::array<Joint, 4> kArms = {Joint::kRightElbow, Joint::kRightWrist, Joint::kLeftElbow,
+                                        Joint::kLeftWrist};
+constexpr std::array<Joint, 4> kLegs = {Joint::kRightKnee, Joint::kRightFoot, Joint::kLeftKnee,
+                                        Joint::kLeftFoot};
+
+// Mean error over the group's joints (visible ones only when only_visible).
+double group_error(const JointErrors& e, std::span<const Joint> group, bool only_visible) {
+  double sum = 0.0;
+  int n = 0;
+  for (Joint j : group) {
+    if (only_visible && !e.visible[index(j)]) continue;
+    sum += e.error_m[index(j)];
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+TEST_F(PerceptionSim, ModelFitConvergesFromAPerturbedPrediction) {
+  learn_empty();
+  const double distances[] = {1.0, 2.0, 3.0};
+  const auto shift = shifted(Eigen::Vector3d(0.08, 0.03, 0.085));  // 12 cm
+  std::printf(
+      "  mean error (mm) torso / arms / legs: initialisation | fit from 12 cm shift |"
+      " fit from bones bent by 8.6 deg + 7 cm shift (visible joints)\n");
+  for (int i = 0; i < 3; ++i) {
+    const double d = distances[i];
+    const JointErrors init = errors_at(*this, d, base_from_kinect_);
+    const JointErrors fit = errors_at(*this, d, base_from_kinect_, &shift);
+    const auto scatter = bent(standing_truth(d, base_from_kinect_), base_from_kinect_, 0.15,
+                              Eigen::Vector3d(-0.05, 0.0, 0.05), 11u + i);
+    const JointErrors fit2 = errors_at(*this, d, base_from_kinect_, &scatter);
+    std::printf("  %.0f m  %3.0f / %3.0f / %3.0f | %3.0f / %3.0f / %3.0f | %3.0f / %3.0f / %3.0f\n",
+                d, 1e3 * group_error(init, kTorso, false), 1e3 * group_error(init, kArms, false),
+                1e3 * group_error(init, kLegs, false), 1e3 * group_error(fit, kTorso, true),
+                1e3 * group_error(fit, kArms, true), 1e3 * group_error(fit, kLegs, true),
+                1e3 * group_error(fit2, kTorso, true), 1e3 * group_error(fit2, kArms, true),
+                1e3 * group_error(fit2, kLegs, true));
+    for (int j = 0; j < kJointCount; ++j) {
+      std::printf("    %-16s %.3f | %.3f %s %.1f | %.3f %s %.1f\n", kJointName[j], init.error_m[j],
+                  fit.error_m[j], fit.visible[j] ? "v" : "-", fit.confidence[j], fit2.error_m[j],
+                  fit2.visible[j] ? "v" : "-", fit2.confidence[j]);
+    }
+    // From the shifted prediction: back onto the body wherever it is seen.
+    ASSERT_EQ(fit.source, SkeletonSource::kModelFit) << d << " m";
+    if (d > 1.5) {
+      for (int j = 0; j < kJointCount; ++j) {
+        if (fit.visible[j]) {
+          EXPECT_LT(fit.error_m[j], 0.08) << kJointName[j] << " at " << d << " m";
+        }
+      }
+      EXPECT_LT(group_error(fit, kTorso, true), 0.04) << d << " m";
+      EXPECT_LT(group_error(fit, kArms, true), 0.04) << d << " m";
+    } else {  // the head is above the image: the torso's height is less certain
+      EXPECT_LT(group_error(fit, kTorso, true), 0.07) << d << " m";
+      EXPECT_LT(group_error(fit, kArms, true), 0.04) << d << " m";
+    }
+    // From the bent one too, the torso and the arms end up nearer than the initialisation's.
+    ASSERT_EQ(fit2.source, SkeletonSource::kModelFit) << d << " m";
+    EXPECT_LT(group_error(fit2, kTorso, true), group_error(init, kTorso, false)) << d << " m";
+    EXPECT_LT(group_error(fit2, kArms, true), group_error(init, kArms, false)) << d << " m";
+  }
+}
+
+// The left arm hidden from the camera (not rendered): its elbow and wrist have no points, so
+// they keep the prediction exactly and are invisible; the rest is still fitted.
+TEST_F(PerceptionSim, ModelFitLeavesJointsWithoutPointsAtThePrediction) {
+  learn_empty();
+  const sim::HumanTruth truth = standing_truth(2.0, base_from_kinect_);
+  const SkeletonPrior prior =
+      prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d(0.06, 0.0, 0.08)));
+  const PerceptionResult& r =
+      process_frame(body_of(truth, {Joint::kLeftElbow, Joint::kLeftWrist}), &prior);
+  ASSERT_EQ(r.skeleton_source, SkeletonSource::kModelFit);
+  ASSERT_TRUE(g_perception.model_fit().report().from_prediction);
+  for (Joint j : {Joint::kLeftElbow, Joint::kLeftWrist}) {
+    EXPECT_FALSE(r.skeleton.visible[index(j)]) << kJointName[index(j)];
+    EXPECT_EQ(r.skeleton.confidence[index(j)], 0.0f);
+    EXPECT_LT((r.skeleton.joint_kinect_m[index(j)] - prior.joint_kinect_m[index(j)]).norm(), 1e-6)
+        << kJointName[index(j)];
+  }
+  const JointErrors e = errors_of(r, truth, base_from_kinect_);
+  for (Joint j : {Joint::kRightElbow, Joint::kRightWrist, Joint::kShoulderCenter}) {
+    EXPECT_TRUE(e.visible[index(j)]) << kJointName[index(j)];
+    EXPECT_LT(e.error_m[index(j)], 0.05) << kJointName[index(j)];
+  }
+}
+
+// A prediction that is not this person (1 m away: outside the centroid gate) is not used; one
+// that is 0.4 m to the side fits worse than the fit from the frame's initialisation, which wins;
+// a candidate the body model cannot explain (a pillar 0.9 m wide) keeps the initialisation.
+TEST_F(PerceptionSim, ModelFitFallsBackWhenThePriorIsFarOff) {
+  learn_empty();
+  const sim::HumanTruth truth = standing_truth(2.0, base_from_kinect_);
+  const std::vector<sim::Cylinder> body = body_of(truth);
+  const SkeletonPrior far = prior_of(truth, base_from_kinect_, shifted({1.0, 0.0, 0.0}));
+  EXPECT_EQ(process_frame(body, &far).skeleton_source, SkeletonSource::kInitialisation);
+  const SkeletonPrior aside = prior_of(truth, base_from_kinect_, shifted({0.4, 0.0, 0.0}));
+  const PerceptionResult& r = process_frame(body, &aside);
+  EXPECT_EQ(r.skeleton_source, SkeletonSource::kModelFit);
+  EXPECT_FALSE(g_perception.model_fit().report().from_prediction);
+  EXPECT_LT((r.skeleton.joint_kinect_m[index(Joint::kHipCenter)] -
+             base_from_kinect_.inverse() * truth.joint_base_m[index(Joint::kHipCenter)])
+                .norm(),
+            0.15);
+  SkeletonPrior invalid = prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d::Zero()));
+  invalid.valid = false;
+  EXPECT_EQ(process_frame(body, &invalid).skeleton_source, SkeletonSource::kInitialisation);
+  EXPECT_EQ(process_frame(body, nullptr).skeleton_source, SkeletonSource::kInitialisation);
+  const Eigen::Vector3d foot = truth.joint_base_m[index(Joint::kHipCenter)];
+  const std::vector<sim::Cylinder> pillar = {
+      {Eigen::Vector3d(foot.x(), foot.y(), 0.05), Eigen::Vector3d(foot.x(), foot.y(), 1.75), 0.45}};
+  const SkeletonPrior on_pillar =
+      prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d::Zero()));
+  const PerceptionResult& p = process_frame(pillar, &on_pillar);
+  ASSERT_TRUE(p.skeleton.person_detected);
+  const FitReport& report = g_perception.model_fit().report();
+  std::printf("  pillar: %d points, %d inliers, %d on the trunk, mean residual %.3f m\n",
+              report.points, report.inliers, report.torso_points, report.mean_residual_m);
+  EXPECT_EQ(p.skeleton_source, SkeletonSource::kInitialisation);
+  EXPECT_NE(g_perception.model_fit().report().verdict, FitVerdict::kConverged);
+}
+
+TEST_F(PerceptionSim, ModelFitSwitchedOffUsesTheInitialisation) {
+  PerceptionConfig config = g_perception.config();
+  config.model_fit = false;
+  g_perception.configure(config);
+  learn_empty();
+  const sim::HumanTruth truth = standing_truth(2.0, base_from_kinect_);
+  const SkeletonPrior prior = prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d::Zero()));
+  EXPECT_EQ(process_frame(body_of(truth), &prior).skeleton_source, SkeletonSource::kInitialisation);
+}
+
+TEST_F(PerceptionSim, ProcessingAFrameWithTheModelFitDoesNotAllocate) {
+  learn_empty();
+  const sim::HumanTruth truth = standing_truth(2.0, base_from_kinect_);
+  const SkeletonPrior prior =
+      prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d(0.05, 0.0, 0.05)));
+  render(scene_.arm, body_of(truth));
+  memory::arm_allocation_counter();
+  const std::uint64_t before = memory::counted_allocations();
+  for (int i = 0; i < 3; ++i) g_perception.process(g_frame, arm_, base_from_kinect_, &prior);
+  const std::uint64_t after = memory::counted_allocations();
+  memory::disarm_allocation_counter();
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(g_perception.result().skeleton_source, SkeletonSource::kModelFit);
 }
 
 }  // namespace

@@ -1,0 +1,277 @@
+#include "firmware/perception/body_model_fit.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace aca::perception {
+namespace {
+
+constexpr int kIterations = 24;
+constexpr int kRigidIterations = 3;    // the first ones move the whole body as one
+constexpr float kConvergedM = 0.001f;  // stop when no joint moves more than this
+// Outlier gate on a point's distance to the nearest cylinder surface: wide at first (the
+// prediction may be 10-15 cm off), shrinking by kGateShrink per iteration down to a few
+// depth-noise sigmas (14 mm at 3 m), reached at the 5th iteration.
+constexpr float kGateFirstM = 0.25f, kGateLastM = 0.08f, kGateShrink = 0.7f;
+// A joint is observed when the weights of its points (1 - t resp. t along each of its bones)
+// sum to this; fewer and it keeps the prediction.
+constexpr float kMinSupport = 6.0f;
+// Tikhonov damping of every joint's move, in point weights: a joint without points stays put.
+constexpr double kDamping = 2.0;
+// Divergence: the fit is refused (the caller falls back to the initialisation) when...
+constexpr int kMinPoints = 100;             // ... the candidate has fewer points;
+constexpr float kMaxMeanResidualM = 0.04f;  // ... its inliers lie farther from the surface;
+constexpr float kMinInlierFraction = 0.8f;  // ... fewer of its points are near the model;
+constexpr int kMinTorsoPoints = 30;         // ... the trunk has fewer points.
+constexpr int kLengthSweeps = 4;
+constexpr int kTrunk = index(Joint::kHipCenter);  // the trunk bone: shoulder centre -> hip centre
+
+constexpr int parent_of(int joint) {
+  return kJointParent[static_cast<std::size_t>(joint)];
+}
+
+}  // namespace
+
+// Every stride-th cell of the candidate in scan order: an even subsample of its surface.
+void BodyModelFit::collect_points(const std::array<std::uint16_t, kGridCells>& depth_mm,
+                                  const std::array<std::uint16_t, kGridCells>& labels,
+                                  const Component& person, const GridRays& rays) {
+  const int stride = std::max(1, (person.cells + kMaxFitPoints - 1) / kMaxFitPoints);
+  count_ = 0;
+  int seen = 0;
+  const int first = person.row_min * kGridWidth, last = (person.row_max + 1) * kGridWidth;
+  for (int cell = first; cell < last && count_ < kMaxFitPoints; ++cell) {
+    if (labels[cell] != person.label || seen++ % stride != 0) continue;
+    points_[count_++] = rays.point(cell, depth_mm[cell] * 1e-3f);
+  }
+}
+
+void BodyModelFit::set_bones() {
+  for (int j = 1; j < kJointCount; ++j) {
+    Bone& b = bone_[j];
+    b.a = joint_[parent_of(j)];
+    b.ab = joint_[j] - b.a;
+    b.inv_len2 = 1.0f / std::max(b.ab.squaredNorm(), 1e-6f);
+    b.radius_m = static_cast<float>(bone_radius(j, length_m_[j]));
+  }
+}
+
+// Point p on bone `child` at t in [0, 1]: the visible surface is in front of the axis, so the
+// axis belongs at radius r behind p, along the radial direction that faces the camera (the
+// camera is at the origin: facing it means pointing against p). The move is across the bone
+// only (along its axis a cylinder says nothing) and is shared by the two joints as (1-t, t).
+void BodyModelFit::add_correction(const Eigen::Vector3f& p, int child, float t,
+                                  const Eigen::Vector3f& axis) {
+  const Bone& b = bone_[child];
+  const Eigen::Vector3f c = b.a + t * b.ab;
+  Eigen::Vector3f radial = p - c;
+  radial -= radial.dot(axis) * axis;
+  if (radial.dot(p) >= 0.0f || radial.squaredNorm() < 1e-8f) {
+    radial = -p;  // the axis is in front of the point: it belongs behind it, seen from the camera
+    radial -= radial.dot(axis) * axis;
+  }
+  Eigen::Vector3f move = p - radial.normalized() * b.radius_m - c;
+  move -= move.dot(axis) * axis;
+  const double wa = 1.0 - t, wb = t;
+  BoneSums& sum = sums_[child];
+  sum.aa += wa * wa;
+  sum.ab += wa * wb;
+  sum.bb += wb * wb;
+  sum.ra += wa * move.cast<double>();
+  sum.rb += wb * move.cast<double>();
+  support_[parent_of(child)] += static_cast<float>(wa);
+  support_[child] += static_cast<float>(wb);
+}
+
+// Point residual: P (wa da + wb db) - move, P the projection across the bone (along it a
+// cylinder says nothing: e.g. the trunk's points leave its height to the shoulders and hips).
+void BodyModelFit::solve_moves(bool rigid) {
+  normal_ = Normal::Identity() * kDamping;
+  rhs_.setZero();
+  if (rigid) {
+    Eigen::Matrix3d a = Eigen::Matrix3d::Identity() * kDamping;
+    Eigen::Vector3d r = Eigen::Vector3d::Zero();
+    for (int j = 1; j < kJointCount; ++j) {
+      const BoneSums& sum = sums_[j];
+      const Eigen::Vector3d axis = (bone_[j].ab * std::sqrt(bone_[j].inv_len2)).cast<double>();
+      a += (sum.aa + 2.0 * sum.ab + sum.bb) *
+           (Eigen::Matrix3d::Identity() - axis * axis.transpose());
+      r += sum.ra + sum.rb;
+    }
+    const Eigen::Vector3d shift = a.ldlt().solve(r);
+    for (int j = 0; j < kJointCount; ++j) move_.segment<3>(3 * j) = shift;
+    return;
+  }
+  for (int j = 1; j < kJointCount; ++j) {
+    const BoneSums& sum = sums_[j];
+    if (sum.aa + sum.bb == 0.0) continue;
+    const Eigen::Vector3d axis = (bone_[j].ab * std::sqrt(bone_[j].inv_len2)).cast<double>();
+    const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - axis * axis.transpose();
+    const int a = 3 * parent_of(j), b = 3 * j;
+    normal_.block<3, 3>(a, a) += sum.aa * across;
+    normal_.block<3, 3>(b, b) += sum.bb * across;
+    normal_.block<3, 3>(a, b) += sum.ab * across;
+    normal_.block<3, 3>(b, a) += sum.ab * across;
+    rhs_.segment<3>(a) += sum.ra;
+    rhs_.segment<3>(b) += sum.rb;
+  }
+  move_ = normal_.ldlt().solve(rhs_);
+}
+
+float BodyModelFit::iterate(float gate_m, bool rigid) {
+  set_bones();
+  for (BoneSums& sum : sums_)
+    sum = BoneSums{0.0, 0.0, 0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  support_.fill(0.0f);
+  int inliers = 0, torso = 0;
+  float residual = 0.0f;
+  for (int i = 0; i < count_; ++i) {
+    const Eigen::Vector3f& p = points_[i];
+    int best = -1;
+    float best_s = gate_m, best_t = 0.0f;
+    for (int j = 1; j < kJointCount; ++j) {
+      const Bone& b = bone_[j];
+      const float t = (p - b.a).dot(b.ab) * b.inv_len2;
+      const float s = std::abs((p - b.a - std::clamp(t, 0.0f, 1.0f) * b.ab).norm() - b.radius_m);
+      if (s < best_s) {
+        best_s = s;
+        best = j;
+        best_t = t;
+      }
+    }
+    if (best < 0) continue;
+    ++inliers;
+    residual += best_s;
+    torso += best == kTrunk ? 1 : 0;
+    // Beyond the bone's ends a point lies on a cap (or on a body part the model lacks): it
+    // keeps its bone from taking it, but says nothing about where the axis is.
+    if (best_t < 0.0f || best_t > 1.0f) continue;
+    add_correction(p, best, best_t, bone_[best].ab * std::sqrt(bone_[best].inv_len2));
+  }
+  report_.inliers = inliers;
+  report_.torso_points = torso;
+  report_.mean_residual_m = inliers > 0 ? residual / inliers : 1e9f;
+  solve_moves(rigid);
+  float largest = 0.0f;
+  for (int j = 0; j < kJointCount; ++j) {
+    if (!rigid && support_[j] < kMinSupport) continue;  // unobserved: keeps the prediction
+    const Eigen::Vector3f m = move_.segment<3>(3 * j).cast<float>();
+    joint_[j] += m;
+    largest = std::max(largest, m.norm());
+  }
+  impose_lengths();
+  return largest;
+}
+
+// Gauss-Seidel sweeps over the bones whose two joints are both observed, each end moved by half
+// the length error. An unobserved joint keeps the prediction (it is reported invisible, so the
+// tracker ignores it): it must not hold its observed neighbour back.
+void BodyModelFit::impose_lengths() {
+  for (int sweep = 0; sweep < kLengthSweeps; ++sweep) {
+    for (int j = 1; j < kJointCount; ++j) {
+      const int pa = parent_of(j);
+      if (support_[pa] < kMinSupport || support_[j] < kMinSupport) continue;
+      const Eigen::Vector3f v = joint_[j] - joint_[pa];
+      const float len = v.norm();
+      if (len < 1e-4f) continue;
+      const Eigen::Vector3f half_excess = 0.5f * (len - length_m_[j]) / len * v;
+      joint_[pa] += half_excess;
+      joint_[j] -= half_excess;
+    }
+  }
+}
+
+FitVerdict BodyModelFit::verdict() const {
+  if (report_.mean_residual_m > kMaxMeanResidualM) return FitVerdict::kResidual;
+  if (report_.inliers < kMinInlierFraction * count_) return FitVerdict::kOutliers;
+  if (report_.torso_points < kMinTorsoPoints) return FitVerdict::kTorsoUnseen;
+  return FitVerdict::kConverged;
+}
+
+// The body model's nominal bone lengths. Neither the prediction's nor the initialisation's: the
+// tracker takes the fit's lengths back, so lengths from the prediction shrank frame by frame
+// (its joints never seen start at their parent), and the initialisation's legs are short when the
+// blob's bottom is cut off or hidden.
+void BodyModelFit::set_lengths() {
+  length_m_[0] = 0.0f;
+  for (int j = 1; j < kJointCount; ++j) {
+    length_m_[j] =
+        static_cast<float>(kBoneStatistics[static_cast<std::size_t>(j)].nominal_length_m);
+  }
+}
+
+void BodyModelFit::run_from(const std::array<Eigen::Vector3d, kJointCount>& start) {
+  for (int j = 0; j < kJointCount; ++j) joint_[j] = start[j].cast<float>();
+  float gate = kGateFirstM;
+  for (int it = 0; it < kIterations; ++it) {
+    report_.iterations = it + 1;
+    const bool rigid = it < kRigidIterations;
+    const bool last_gate = gate <= kGateLastM;
+    if (iterate(gate, rigid) < kConvergedM && last_gate && !rigid) break;
+    gate = std::max(kGateLastM, gate * kGateShrink);
+  }
+  chain_lengths();
+  report_.verdict = verdict();
+}
+
+// From the root outwards, each child moved along its bone to the bone's length: exact lengths
+// (the iterations' sweeps leave some error where the points pull bones short), and a joint's
+// position across its bone, which is what its points say, stays.
+void BodyModelFit::chain_lengths() {
+  for (int j = 1; j < kJointCount; ++j) {
+    const Eigen::Vector3f v = joint_[j] - joint_[parent_of(j)];
+    const float len = v.norm();
+    if (len > 1e-4f) joint_[j] = joint_[parent_of(j)] + v * (length_m_[j] / len);
+  }
+}
+
+// A converged fit beats one that is not; of two converged ones, the one explaining more points.
+bool BodyModelFit::better_than(const FitReport& other) const {
+  const bool ok = report_.verdict == FitVerdict::kConverged;
+  const bool other_ok = other.verdict == FitVerdict::kConverged;
+  if (ok != other_ok) return ok;
+  if (report_.inliers != other.inliers) return report_.inliers > other.inliers;
+  return report_.mean_residual_m < other.mean_residual_m;
+}
+
+bool BodyModelFit::fit(const std::array<std::uint16_t, kGridCells>& depth_mm,
+                       const std::array<std::uint16_t, kGridCells>& labels, const Component& person,
+                       const GridRays& rays, const SkeletonPrior& prior, SkeletonMeasurement& out) {
+  report_ = FitReport{};
+  collect_points(depth_mm, labels, person, rays);
+  report_.points = count_;
+  if (count_ < kMinPoints) return false;
+  // From the prediction, then from this frame's initialisation (out on entry): a prediction
+  // that went wrong (a fast turn, joints the tracker never saw) loses to the initialisation.
+  set_lengths();
+  run_from(prior.joint_kinect_m);
+  best_joint_ = joint_;
+  best_support_ = support_;
+  best_report_ = report_;
+  run_from(out.joint_kinect_m);
+  if (better_than(best_report_)) {
+    report_.from_prediction = false;
+  } else {
+    joint_ = best_joint_;
+    support_ = best_support_;
+    report_ = best_report_;
+    report_.from_prediction = true;
+  }
+  if (report_.verdict != FitVerdict::kConverged) return false;
+  // A joint without points is where its start put it (the rigid first iterations moved it).
+  const std::array<Eigen::Vector3d, kJointCount>& start =
+      report_.from_prediction ? prior.joint_kinect_m : out.joint_kinect_m;
+  report_.supported_joints = 0;
+  for (int j = 0; j < kJointCount; ++j) {
+    const bool seen = support_[j] >= kMinSupport;
+    report_.supported_joints += seen ? 1 : 0;
+    out.joint_kinect_m[j] = seen ? joint_[j].cast<double>() : start[j];
+    out.visible[j] = seen;
+    out.confidence[j] =
+        seen ? 0.6f + 0.3f * std::min(1.0f, support_[j] / (4.0f * kMinSupport)) : 0.0f;
+  }
+  return true;
+}
+
+}  // namespace aca::perception
