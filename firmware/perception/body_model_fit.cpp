@@ -7,7 +7,7 @@
 namespace aca::perception {
 namespace {
 
-constexpr int kIterations = 24;
+constexpr int kIterations = 16;
 constexpr int kRigidIterations = 3;    // the first ones move the whole body as one
 constexpr float kConvergedM = 0.001f;  // stop when no joint moves more than this
 // Outlier gate on a point's distance to the nearest cylinder surface: wide at first (the

@@ -37,7 +37,7 @@ struct SkeletonPrior {
   std::array<Eigen::Vector3d, kJointCount> joint_kinect_m{};
 };
 
-inline constexpr int kMaxFitPoints = 2048;
+inline constexpr int kMaxFitPoints = 1024;  // 2048 doubled the time per frame (10 ms)
 
 enum class FitVerdict : std::uint8_t {
   kConverged,
