@@ -13,8 +13,9 @@
 // learn the background; foreground = cells in front of the background; the self-filter drops
 // foreground within self_filter_margin_m of the arm's capsules; connected components with depth
 // continuity; size / extent / width tests -> person candidates; the tracked candidate gets the
-// skeleton (SkeletonFit); the nearest distance is over all candidates, so a second person near
-// the arm is never missed.
+// skeleton (SkeletonFit's initialisation, replaced by BodyModelFit's fit of the body model when
+// the tracker's prediction is given); the nearest distance is over all candidates, so a second
+// person near the arm is never missed.
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
