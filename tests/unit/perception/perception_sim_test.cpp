@@ -50,6 +50,13 @@ class PerceptionSim : public ::testing::Test {
                                   const SkeletonPrior* prior = nullptr) {
     return g_perception.process(render(arm, human), arm_, base_from_kinect_, prior);
   }
+  // The same content again would be a stuck stream (FrameVerdict::kRepeated): change one
+  // reading by 1 mm, without allocating, to process "a new frame" of the same scene.
+  static void touch_frame() {
+    int cell = 0;
+    while (g_frame.depth_mm[static_cast<std::size_t>(pixel_of_cell(cell))] == hal::kNoDepth) ++cell;
+    g_frame.depth_mm[static_cast<std::size_t>(pixel_of_cell(cell))] ^= 1;
+  }
   void learn_empty() {
     for (int i = 0; i < g_perception.config().learn_frames; ++i) {
       EXPECT_EQ(process({}, {}).verdict, FrameVerdict::kLearning);
@@ -293,14 +300,10 @@ TEST_F(PerceptionSim, FrameWithEveryReadingMissingSaysSo) {
 TEST_F(PerceptionSim, ProcessingAFrameDoesNotAllocate) {
   learn_empty();
   render(scene_.arm, scene_.human);
-  int cell = 0;  // a cell with a reading
-  while (g_frame.depth_mm[static_cast<std::size_t>(pixel_of_cell(cell))] == hal::kNoDepth) ++cell;
-  const int px = pixel_of_cell(cell);
   memory::arm_allocation_counter();
   const std::uint64_t before = memory::counted_allocations();
   for (int i = 0; i < 3; ++i) {
-    g_frame.depth_mm[static_cast<std::size_t>(px)] ^=
-        1;  // a new frame, not a repeat (one pixel, 1 mm)
+    touch_frame();
     g_perception.process(g_frame, arm_, base_from_kinect_);
   }
   const std::uint64_t after = memory::counted_allocations();
@@ -483,7 +486,10 @@ TEST_F(PerceptionSim, ProcessingAFrameWithTheModelFitDoesNotAllocate) {
   render(scene_.arm, body_of(truth));
   memory::arm_allocation_counter();
   const std::uint64_t before = memory::counted_allocations();
-  for (int i = 0; i < 3; ++i) g_perception.process(g_frame, arm_, base_from_kinect_, &prior);
+  for (int i = 0; i < 3; ++i) {
+    touch_frame();
+    g_perception.process(g_frame, arm_, base_from_kinect_, &prior);
+  }
   const std::uint64_t after = memory::counted_allocations();
   memory::disarm_allocation_counter();
   EXPECT_EQ(after, before);
