@@ -267,9 +267,10 @@ void ControlLoop::perceive_depth() {
 // The verdict's reaction. Learning: nothing can be detected yet (may_start() holds the start
 // unless the scene was declared empty). A frame without a single reading says nothing about the
 // cell (a covered lens, a dead emitter): a camera fault, the same SAFE_STOP as a stalled
-// stream. A processed frame feeds the UKF exactly as a skeleton sensor's measurement (detected
-// or not), and its nearest depth point is the safety assessment's skeleton-free distance until
-// the next frame.
+// stream. A repeated frame (a stuck stream) is nothing new: the stall timer runs on. A processed
+// frame feeds the UKF exactly as a skeleton sensor's measurement (detected or not); the tracked
+// person's nearest depth point is the safety assessment's skeleton-free distance, everyone
+// else's nearest point the untracked one, both until the next frame.
 void ControlLoop::take_perception(const perception::PerceptionResult& r) {
   if (r.verdict == perception::FrameVerdict::kRepeated) return;
   DepthView& depth = state_.depth;
