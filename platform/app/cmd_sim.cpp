@@ -119,6 +119,12 @@ int cmd_sim(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", args.ok() ? config.error.c_str() : args.error().c_str());
       return 2;
     }
+    if (request.only >= static_cast<std::int64_t>(request.count)) {
+      std::fprintf(stderr, "aca sim: --only %lld is not a run of --suite %llu (0..N-1)\n",
+                   static_cast<long long>(request.only),
+                   static_cast<unsigned long long>(request.count));
+      return 2;
+    }
     Config suite_config = *config.config;
     if (!apply_strategy(args, suite_config)) return 2;
     return run_suite(suite_config, request);

@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "tests/support/bad_input_cases.hpp"
+#include "tests/support/command_output.hpp"
 #include "tests/support/paths.hpp"
 
 namespace aca {
@@ -59,6 +62,28 @@ TEST(SimCommand, BadCameraExitsTwo) {
                               &err),
             2);
   EXPECT_NE(err.find("--camera must be skeleton or depth"), std::string::npos) << err;
+}
+
+// One run of a suite alone: the same line as in the whole suite, and its trace; a run the suite
+// does not have, or a number that is none, is refused.
+TEST(SimCommand, SuiteRunAloneMatchesTheSuiteAndOutOfRangeIsRefused) {
+  const std::string suite = test::aca_binary() + " sim --suite 3 --seed 4";
+  const test::CommandOutput whole = test::run_with_output(suite);
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+  const std::string csv = test::binary_dir() + "/suite_only.csv";
+  const test::CommandOutput alone = test::run_with_output(suite + " --only 2 --telemetry " + csv);
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const std::string line = alone.output.substr(0, alone.output.find('\n'));
+  EXPECT_EQ(line.rfind("suite 4/2 ", 0), 0u) << alone.output;
+  EXPECT_NE(whole.output.find(line), std::string::npos) << whole.output << "\n---\n" << line;
+  std::ifstream trace(csv);
+  EXPECT_EQ(
+      std::count(std::istreambuf_iterator<char>(trace), std::istreambuf_iterator<char>(), '\n'),
+      1 + 5000);  // header + 20 s of 4 ms cycles
+  std::string err;
+  EXPECT_EQ(test::run_command(suite + " --only 3", &err), 2);
+  EXPECT_NE(err.find("--only 3 is not a run of --suite 3"), std::string::npos) << err;
+  EXPECT_EQ(test::run_command(suite + " --only x", &err), 2);
 }
 
 TEST(SimCommand, UnknownOptionExitsTwo) {
