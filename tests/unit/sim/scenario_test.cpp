@@ -67,7 +67,8 @@ TEST(SimCommand, BadCameraExitsTwo) {
 // One run of a suite alone: the same line as in the whole suite, and its trace; a run the suite
 // does not have, or a number that is none, is refused.
 TEST(SimCommand, SuiteRunAloneMatchesTheSuiteAndOutOfRangeIsRefused) {
-  const std::string suite = test::aca_binary() + " sim --suite 3 --seed 4";
+  const std::string suite = test::aca_binary() + " sim --suite 3 --seed 4 --config " +
+                            test::source_dir() + "/config/sim.toml";
   const test::CommandOutput whole = test::run_with_output(suite);
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
   const std::string csv = test::binary_dir() + "/suite_only.csv";
