@@ -6,12 +6,13 @@
 #   make bench      Google Benchmark suite -> build/bench.json
 #   make cycletime  cycle-time report of the real loop on the simulated platform
 #   make format     clang-format every source file
+#   make config-doc regenerate docs/config.md from the config readers
 JOBS ?= $(shell nproc)
 BUILD ?= build
 DEBUG_BUILD ?= build-debug
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure test test-release test-debug run debug bench cycletime format clean
+.PHONY: all deps configure test test-release test-debug run debug bench cycletime format config-doc clean
 
 all: $(BUILD)/aca
 
@@ -37,7 +38,7 @@ test-release: $(BUILD)/aca
 # The sanitizer build runs the suites not labelled slow (the long simulations, the UKF's 10^6
 # steps, the fakenect replays at recorded pace: release-only, to keep CI well under 30 minutes).
 DEBUG_TESTS = aca test_config test_control test_memory test_drives test_sim_drives \
-  test_socketcan test_canlog test_robot test_safety test_calibration
+  test_socketcan test_canlog test_robot test_safety test_calibration test_core
 test-debug: deps $(DEBUG_BUILD)/CMakeCache.txt
 	cmake --build $(DEBUG_BUILD) -j $(JOBS) --target $(DEBUG_TESTS)
 	cd $(DEBUG_BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow
@@ -64,8 +65,11 @@ bench: $(BUILD)/aca
 cycletime: $(BUILD)/aca
 	$(BUILD)/aca cycletime --json $(BUILD)/cycletime.json --plot $(BUILD)/cycletime.png
 
+config-doc: $(BUILD)/aca
+	$(BUILD)/aca check-config --doc > docs/config.md
+
 format:
-	find firmware hal platform tests tools -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+	find core firmware hal platform tests tools -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD) $(DEBUG_BUILD)

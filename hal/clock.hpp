@@ -1,7 +1,7 @@
 #pragma once
 // Clock facade. The firmware reads time only through this interface, so the simulation can run
 // it on virtual time (lockstep) and the box on CLOCK_MONOTONIC.
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 
 namespace aca::hal {
 

@@ -1,7 +1,7 @@
 #pragma once
 // A sensor that delivers skeletons directly (the simulated skeleton sensor, or perception running
 // on its own thread). The control cycle polls it; a new sequence number means a new measurement.
-#include "firmware/common/skeleton.hpp"
+#include "core/skeleton.hpp"
 
 namespace aca::hal {
 

@@ -3,7 +3,7 @@
 
 Reads DIR/frame_NNN_depth.pgm (16-bit PGM, depth in mm) and the perceive JSON, projects the
 joints (Kinect frame, m) with the Kinect v1 intrinsics (57 x 43 deg FOV, principal point at the
-image centre, as firmware/perception/depth_intrinsics.hpp) and writes DIR/frame_NNN.png.
+image centre, as core/kinect_intrinsics.hpp) and writes DIR/frame_NNN.png.
 """
 import argparse
 import glob

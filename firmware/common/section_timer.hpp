@@ -4,7 +4,7 @@
 // perf counters, in spirit: the section is marked where it runs, the owner of the clock installs
 // the stopwatch around the code it times and takes the sum. Without a stopwatch (tests, tools) a
 // section costs one branch. One loop per process: the timers are not shared between threads.
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "hal/clock.hpp"
 
 namespace aca {

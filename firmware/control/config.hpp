@@ -4,12 +4,13 @@
 #include <array>
 #include <cstdint>
 
+#include "core/time.hpp"
 #include "firmware/common/camera_pose.hpp"
 #include "firmware/common/safety_params.hpp"
-#include "firmware/common/time.hpp"
 #include "firmware/drives/drive_config.hpp"
-#include "firmware/planning/plan.hpp"
+#include "firmware/planning/planning_config.hpp"
 #include "firmware/robot/robot_config.hpp"
+#include "firmware/safety/safety_config.hpp"
 #include "firmware/tracking/tracking_config.hpp"
 
 namespace aca {

@@ -1,6 +1,6 @@
 #include "firmware/control/control_loop.hpp"
 
-#include "firmware/common/rt_state.hpp"
+#include "core/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
 #include "firmware/robot/path_check.hpp"
 #include "firmware/safety/untracked_person.hpp"

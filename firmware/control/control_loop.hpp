@@ -12,8 +12,8 @@
 #include <cstdint>
 #include <optional>
 
-#include "firmware/common/arm.hpp"
-#include "firmware/common/skeleton.hpp"
+#include "core/arm.hpp"
+#include "core/skeleton.hpp"
 #include "firmware/control/avoidance_count.hpp"
 #include "firmware/control/config.hpp"
 #include "firmware/control/cycle_timing.hpp"
@@ -22,7 +22,7 @@
 #include "firmware/control/telemetry.hpp"
 #include "firmware/drives/drive_master.hpp"
 #include "firmware/perception/perception.hpp"
-#include "firmware/planning/avoidance_cycle.hpp"
+#include "firmware/planning/avoidance_controller.hpp"
 #include "firmware/robot/kinematics.hpp"
 #include "firmware/robot/path.hpp"
 #include "firmware/tracking/human_tracker.hpp"

@@ -15,8 +15,8 @@
 #include <atomic>
 #include <cstdint>
 
-#include "firmware/common/arm.hpp"
-#include "firmware/common/time.hpp"
+#include "core/arm.hpp"
+#include "core/time.hpp"
 
 namespace aca {
 

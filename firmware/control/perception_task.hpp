@@ -17,10 +17,10 @@
 // the frame-time histogram is 160 KB): it lives in ControlStorage.
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "firmware/control/cycle_timing.hpp"
 #include "firmware/control/joint_history.hpp"
-#include "firmware/control/triple_buffer.hpp"
+#include "core/triple_buffer.hpp"
 #include "firmware/perception/perception.hpp"
 #include "firmware/robot/kinematics.hpp"
 #include "firmware/tracking/human_tracker.hpp"

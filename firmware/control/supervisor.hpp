@@ -11,7 +11,7 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 
 namespace aca {
 

@@ -5,9 +5,9 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/arm.hpp"
-#include "firmware/common/time.hpp"
-#include "firmware/control/spsc_ring.hpp"
+#include "core/arm.hpp"
+#include "core/time.hpp"
+#include "core/spsc_ring.hpp"
 #include "firmware/control/stage.hpp"
 
 namespace aca {

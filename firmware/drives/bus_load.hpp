@@ -1,7 +1,7 @@
 #pragma once
 // CAN bus load of the cyclic traffic, for config validation: SYNC + one RPDO and one TPDO per
 // drive every cycle, plus the drives' heartbeats.
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "firmware/drives/drive_config.hpp"
 
 namespace aca {

@@ -5,7 +5,7 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/arm.hpp"
+#include "core/arm.hpp"
 
 namespace aca {
 

@@ -2,7 +2,7 @@
 // What the drive master reports as a fault, and when it saw it.
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 
 namespace aca {
 

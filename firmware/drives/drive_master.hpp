@@ -13,8 +13,8 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/arm.hpp"
-#include "firmware/common/time.hpp"
+#include "core/arm.hpp"
+#include "core/time.hpp"
 #include "firmware/drives/boot_plan.hpp"
 #include "firmware/drives/cia402.hpp"
 #include "firmware/drives/drive_config.hpp"

@@ -3,7 +3,7 @@
 // request/response encoding and a one-transfer-at-a-time client with a timeout.
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "firmware/drives/object_dictionary.hpp"
 #include "hal/can_port.hpp"
 

@@ -25,7 +25,7 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/skeleton.hpp"
+#include "core/skeleton.hpp"
 #include "firmware/perception/segmentation.hpp"
 #include "firmware/tracking/body_model.hpp"
 

@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "firmware/perception/depth_intrinsics.hpp"
+#include "core/kinect_intrinsics.hpp"
 #include "firmware/perception/perception_grid.hpp"
 
 namespace aca::perception {
@@ -13,7 +13,7 @@ struct GridRays {
   std::array<float, kGridWidth> x;
   std::array<float, kGridHeight> y;
 
-  void init(const DepthIntrinsics& k) {
+  void init(const KinectIntrinsics& k) {
     for (int c = 0; c < kGridWidth; ++c) x[c] = static_cast<float>((c * kGridStep - k.cx) / k.fx);
     for (int r = 0; r < kGridHeight; ++r) y[r] = static_cast<float>((r * kGridStep - k.cy) / k.fy);
   }
@@ -21,7 +21,7 @@ struct GridRays {
     return {x[cell % kGridWidth] * z_m, y[cell / kGridWidth] * z_m, z_m};
   }
   // Area (m^2) a cell covers at depth z: kGridStep^2 pixels of (z/fx) x (z/fy).
-  static float cell_area(const DepthIntrinsics& k, float z_m) {
+  static float cell_area(const KinectIntrinsics& k, float z_m) {
     return static_cast<float>(kGridStep * kGridStep / (k.fx * k.fy)) * z_m * z_m;
   }
 };

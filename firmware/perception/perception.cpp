@@ -6,7 +6,7 @@ namespace aca::perception {
 
 void Perception::configure(const PerceptionConfig& config) {
   config_ = config;
-  intrinsics_ = kinect_depth_intrinsics();
+  intrinsics_ = kinect_intrinsics();
   rays_.init(intrinsics_);
   body_.up = config.up_kinect.normalized();
   const Eigen::Vector3f x = Eigen::Vector3f::UnitX();

@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <span>
 
-#include "firmware/common/skeleton.hpp"
+#include "core/skeleton.hpp"
 #include "firmware/perception/arm_distance.hpp"
 #include "firmware/perception/background_model.hpp"
 #include "firmware/perception/body_model_fit.hpp"
@@ -99,7 +99,7 @@ class Perception {
   void fit_skeleton(const Component& person, const SkeletonPrior* prior);
 
   PerceptionConfig config_;
-  DepthIntrinsics intrinsics_;
+  KinectIntrinsics intrinsics_;
   GridRays rays_;
   BodyFrame body_;
   BackgroundModel background_;

@@ -18,7 +18,7 @@ bool continuous(std::uint16_t a_mm, std::uint16_t b_mm, const PerceptionConfig& 
 int Segmentation::run(const std::array<std::uint16_t, kGridCells>& depth_mm,
                       const std::array<std::uint8_t, kGridCells>& mask,
                       const std::array<float, kGridCells>& arm_distance_m, const GridRays& rays,
-                      const DepthIntrinsics& intrinsics, const BodyFrame& body,
+                      const KinectIntrinsics& intrinsics, const BodyFrame& body,
                       const PerceptionConfig& config) {
   labels_.fill(0);
   candidates_ = 0;
@@ -45,7 +45,7 @@ Component Segmentation::flood(int seed, std::uint16_t label,
                               const std::array<std::uint16_t, kGridCells>& depth,
                               const std::array<std::uint8_t, kGridCells>& mask,
                               const std::array<float, kGridCells>& arm_distance_m,
-                              const GridRays& rays, const DepthIntrinsics& intrinsics,
+                              const GridRays& rays, const KinectIntrinsics& intrinsics,
                               const BodyFrame& body, const PerceptionConfig& config) {
   Component c;
   c.up_min_m = c.lateral_min_m = 1e9f;

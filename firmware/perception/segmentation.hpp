@@ -44,7 +44,7 @@ class Segmentation {
   int run(const std::array<std::uint16_t, kGridCells>& depth_mm,
           const std::array<std::uint8_t, kGridCells>& mask,
           const std::array<float, kGridCells>& arm_distance_m, const GridRays& rays,
-          const DepthIntrinsics& intrinsics, const BodyFrame& body, const PerceptionConfig& config);
+          const KinectIntrinsics& intrinsics, const BodyFrame& body, const PerceptionConfig& config);
 
   int candidates() const { return candidates_; }
   // Of the components that are no person but at least min_obstacle_area_m2: the one nearest the
@@ -60,7 +60,7 @@ class Segmentation {
   Component flood(int seed, std::uint16_t label, const std::array<std::uint16_t, kGridCells>& depth,
                   const std::array<std::uint8_t, kGridCells>& mask,
                   const std::array<float, kGridCells>& arm_distance_m, const GridRays& rays,
-                  const DepthIntrinsics& intrinsics, const BodyFrame& body,
+                  const KinectIntrinsics& intrinsics, const BodyFrame& body,
                   const PerceptionConfig& config);
   bool is_person(const Component& c, const PerceptionConfig& config) const;
   void relabel(int count, std::uint16_t label);

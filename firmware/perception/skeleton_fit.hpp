@@ -14,7 +14,7 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/skeleton.hpp"
+#include "core/skeleton.hpp"
 #include "firmware/perception/segmentation.hpp"
 
 namespace aca::perception {

@@ -21,14 +21,12 @@
 
 namespace aca {
 
-enum class Strategy : std::uint8_t { kExpert, kFlacco };
-
 struct PlanInput {
   SceneInput scene;                             // robot state, human, depth point, path ahead
   Situation situation;                          // assess(safety, scene) of this cycle
   AvoidAction action = AvoidAction::kContinue;  // the rule table's decision (expert only)
   PoseTarget target;  // the working path's point (RETURN: the rejoin point)
-  double dt_s = 0.004;
+  double dt_s = 0.0;  // the loop period, set by the caller every cycle
   double now_s = 0.0;
 };
 

@@ -2,8 +2,12 @@
 // Configuration of the planners (APF and the Flacco 2012 baseline). Every value is an ASSUMPTION
 // (the paper gives none), chosen for the GRB3016 at a 4 ms cycle and explained in
 // docs/avoidance.md. Read from [planning.apf] / [planning.flacco] (platform/config).
+#include <cstdint>
 
 namespace aca {
+
+// Which planner the loop runs: the paper's rule table + APF, or the Flacco 2012 baseline.
+enum class Strategy : std::uint8_t { kExpert, kFlacco };
 
 struct ApfConfig {
   double attract_gain_per_s = 3.0;    // EE position error -> EE velocity

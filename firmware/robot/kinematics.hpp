@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 #include <array>
 
-#include "firmware/common/arm.hpp"
+#include "core/arm.hpp"
 #include "firmware/robot/robot_config.hpp"
 
 namespace aca {

@@ -9,7 +9,7 @@
 #include <Eigen/Geometry>
 #include <array>
 
-#include "firmware/common/arm.hpp"
+#include "core/arm.hpp"
 
 namespace aca {
 

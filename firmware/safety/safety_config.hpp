@@ -45,7 +45,7 @@ struct SeparationConfig {
   // its jitter plus perception (SDK skeleton 146 + 24 ms; depth stream 100 + 24 ms and at most a
   // 33 ms frame period of perception), docs/kinect_sim.md "Latency". Measure it on the box.
   double sensor_latency_s = 0.17;
-  double cycle_s = 0.004;       // one control cycle of reaction
+  double cycle_s = 0.004;       // one control cycle of reaction: loop.period_ms (set at load)
   double intrusion_c_m = 0.05;  // C: body parts the cylinders do not cover (fingers, hair)
   double z_d_sigma = 3.0;       // Z_d = z_d_sigma * tracked joint position sigma ...
   double z_d_min_m = 0.02;      // ... but at least the Kinect depth noise at 2-3 m

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <array>
 
-#include "firmware/common/skeleton.hpp"
+#include "core/skeleton.hpp"
 
 namespace aca {
 

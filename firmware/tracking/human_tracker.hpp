@@ -10,8 +10,8 @@
 #include <Eigen/Geometry>
 #include <array>
 
-#include "firmware/common/skeleton.hpp"
-#include "firmware/common/time.hpp"
+#include "core/skeleton.hpp"
+#include "core/time.hpp"
 #include "firmware/tracking/body_model.hpp"
 #include "firmware/tracking/joint_tracker.hpp"
 #include "firmware/tracking/tracking_config.hpp"

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "firmware/tracking/skeleton_model.hpp"
 #include "firmware/tracking/tracking_config.hpp"
 #include "firmware/tracking/ukf.hpp"

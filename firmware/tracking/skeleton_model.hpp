@@ -15,7 +15,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "firmware/common/skeleton.hpp"
+#include "core/skeleton.hpp"
 #include "firmware/tracking/euler_rotation.hpp"
 
 namespace aca::tracking {
@@ -26,7 +26,7 @@ inline constexpr std::array<bool, kJointCount> kSkeletonLimb = {false, false, fa
                                                                 false, true,  true,  false, false,
                                                                 true,  true,  false, true,  true};
 
-// The 15-joint tree of the paper's Fig. 2 (firmware/common/skeleton.hpp), rooted at the head.
+// The 15-joint tree of the paper's Fig. 2 (core/skeleton.hpp), rooted at the head.
 struct Skeleton15Tree {
   static constexpr int kJoints = kJointCount;
   static constexpr std::array<std::int8_t, kJointCount> kParent = kJointParent;

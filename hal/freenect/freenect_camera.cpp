@@ -5,10 +5,10 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "firmware/common/rt_state.hpp"
-#include "firmware/perception/kinect_disparity.hpp"
+#include "core/rt_state.hpp"
+#include "core/kinect_disparity.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
-#include "firmware/control/triple_buffer.hpp"
+#include "core/triple_buffer.hpp"
 
 namespace aca::hal {
 namespace {
@@ -24,7 +24,7 @@ std::atomic<bool> g_in_use{false};
 
 void fill_raw_table() {
   for (int raw = 0; raw < kRawValues; ++raw) {
-    const double mm = perception::raw_to_mm(static_cast<std::uint16_t>(raw));
+    const double mm = raw_to_mm(static_cast<std::uint16_t>(raw));
     // Depths beyond what 16 bits hold (raw values near the model's pole) are no reading too.
     g_raw_to_mm[raw] = mm >= 0.5 && mm < 65535.0 ? static_cast<std::uint16_t>(mm + 0.5) : kNoDepth;
   }

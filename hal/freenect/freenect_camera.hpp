@@ -2,7 +2,7 @@
 // hal::DepthCamera over libfreenect (Kinect v1), also playing fakenect recordings.
 //
 // The depth stream runs in FREENECT_DEPTH_11BIT; every raw disparity is converted to depth in mm
-// with perception::raw_to_mm (firmware/perception/kinect_disparity.hpp) through a 2048-entry
+// with raw_to_mm (core/kinect_disparity.hpp) through a 2048-entry
 // table, 2047 and raw values without a finite depth -> kNoDepth. libfreenect's USB event pump
 // (freenect_process_events_timeout, 100 ms) runs on its own thread; its depth callback converts
 // straight into the back slot of a lock-free triple buffer (static, no allocation after open),

@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "firmware/common/arm.hpp"
+#include "core/arm.hpp"
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "firmware/common/camera_pose.hpp"
-#include "firmware/perception/kinect_disparity.hpp"
+#include "core/kinect_disparity.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
 #include "platform/app/commands.hpp"
 #include "platform/calibration/kinect_extrinsics.hpp"
@@ -56,7 +56,7 @@ bool load_views(const std::string& path, std::vector<calibration::CalibrationVie
     calibration::CalibrationView view;
     view.depth_mm.resize(raw.size());
     for (std::size_t i = 0; i < raw.size(); ++i)
-      view.depth_mm[i] = static_cast<std::uint16_t>(std::lround(perception::raw_to_mm(raw[i])));
+      view.depth_mm[i] = static_cast<std::uint16_t>(std::lround(raw_to_mm(raw[i])));
     for (int j = 0; j < 6; ++j) view.q_rad[j] = q_deg[j] / kDegPerRad;
     views.push_back(std::move(view));
   });

@@ -10,6 +10,7 @@
 #include "platform/app/commands.hpp"
 #include "platform/box/box_runner.hpp"
 #include "platform/config/config_loader.hpp"
+#include "platform/sim/paced_cell.hpp"
 
 namespace aca::app {
 namespace {
@@ -139,7 +140,7 @@ int cmd_cycletime(int argc, char** argv) {
   options.max_cycles = cycles;
   options.use_rt = args.has("rt");
   config.config->rt.enabled = options.use_rt;
-  options.scenario = &scenario.scenario;
+  options.cell = sim::paced_cell_for(*config.config, &scenario.scenario);
   const box::BoxRun run = box::run_realtime(*config.config, options);
   if (options.use_rt && !run.rt.refused.empty()) {
     std::fprintf(stderr, "aca cycletime: --rt: %s", run.rt.refused.c_str());

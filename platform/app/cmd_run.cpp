@@ -7,6 +7,7 @@
 #include "platform/app/commands.hpp"
 #include "platform/box/box_runner.hpp"
 #include "platform/config/config_loader.hpp"
+#include "platform/sim/paced_cell.hpp"
 
 namespace aca::app {
 namespace {
@@ -33,6 +34,7 @@ int cmd_run(int argc, char** argv) {
   options.dry_run = args.has("dry-run");
   options.use_rt = !args.has("no-rt");
   options.telemetry_csv = args.get("telemetry");
+  options.cell = sim::paced_cell_for(*config.config, nullptr);
   if (args.has("duration")) {
     char* end = nullptr;
     options.duration_s = std::strtod(args.get("duration").c_str(), &end);

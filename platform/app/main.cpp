@@ -21,10 +21,12 @@ constexpr Command kCommands[] = {
      "SHARD.json... [--report FILE]  merge the shards of a suite"},
     {"run", aca::app::cmd_run, "--config FILE [--dry-run] ...  run the controller in real time"},
     {"cycletime", aca::app::cmd_cycletime, "[--cycles N] [--rt] ...  measure the cycle time"},
+#if ACA_WITH_FREENECT
     {"perceive", aca::app::cmd_perceive,
      "--recording DIR [--json OUT] [--png DIR]  depth perception"},
     {"calibrate", aca::app::cmd_calibrate,
      "--views FILE --config FILE  Kinect pose from arm views"},
+#endif
 };
 
 void usage() {

@@ -4,14 +4,11 @@
 #include <csignal>
 #include <thread>
 
-#include "hal/freenect/freenect_camera.hpp"
 #include "hal/posix/monotonic_clock.hpp"
-#include "hal/socketcan/socketcan_port.hpp"
 #include "platform/box/depth_relay.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
 #include "platform/report/telemetry_csv.hpp"
-#include "platform/sim/sim_world.hpp"
 #include "platform/storage/control_storage.hpp"
 
 namespace aca::box {
@@ -28,15 +25,9 @@ struct BoxContext {
   const BoxOptions* options = nullptr;
   BoxRun* run = nullptr;
   hal::MonotonicClock clock;
-  hal::SocketCanPort socketcan{clock};
-  // Simulated devices for the backends the config sets to sim (a dry run on a host, or a
-  // commissioning run with real Kinect and simulated drives).
-  sim::Scenario no_scenario;
-  sim::SimWorld world;
-  hal::FreenectCamera freenect{clock};
-  DepthRelay relay;  // sim_depth: the world's frames, handed to the perception thread
-  bool relay_world_depth = false;
-  hal::DepthCamera* camera = nullptr;  // what the perception thread polls (depth cameras)
+  DepthRelay relay;  // the cell's simulated Kinect, handed to the perception thread
+  hal::DepthCamera* cell_depth = nullptr;  // the cell's simulated Kinect, relayed
+  hal::DepthCamera* camera = nullptr;      // what the perception thread polls (depth cameras)
   ControlLoop loop;
   std::atomic<bool> loop_done{false};
   std::atomic<bool> perception_ready{false};  // the loop booted: the task is configured
@@ -45,49 +36,29 @@ struct BoxContext {
   TimeNs finished = 0;
 };
 
-// The depth camera (the simulated Kinect when the config or the scenario selects it, else a
-// Kinect through libfreenect) or the simulated skeleton sensor.
-bool wired_camera(BoxContext& c, ControlIo& io, std::string& error) {
-  c.camera = nullptr;
-  c.relay_world_depth = false;
-  if (c.world.depth_camera() != nullptr) {
-    c.relay.reset();
-    c.relay_world_depth = true;
-    c.camera = &c.relay;
-  } else if (c.config->camera.backend == CameraBackend::kFreenect) {
-    hal::FreenectOptions options;
-    options.device_index = c.config->camera.device_index;
-    options.stall_timeout_ns = from_seconds(c.config->camera.stall_timeout_s);
-    if (!c.freenect.open(options)) {
-      error = std::string("camera: ") + c.freenect.error();
-      return false;
-    }
-    c.camera = &c.freenect;
-  } else {
-    io.skeleton = &c.world.skeleton_sensor();
-    return true;
-  }
-  io.camera = c.camera;
-  return true;
-}
-
+// The devices: the config's real backends, the simulated cell's for the rest. The cell's depth
+// camera renders on this thread, in the cell's step; the relay hands its frames to the perception
+// thread.
 bool wired(BoxContext& c, ControlIo& io, std::string& error) {
   io.clock = &c.clock;
   io.stopwatch = &c.clock;
-  c.world.boot(*c.config, c.options->scenario != nullptr ? *c.options->scenario : c.no_scenario,
-               c.clock.now(), ControlLoop::path_start(*c.config));
-  if (c.config->drives.bus.backend == CanBackend::kSocketCan) {
-    char reason[160] = {};
-    if (!c.socketcan.open(c.config->drives.bus.interface.data(), c.config->drives.bus.node_ids,
-                          reason, sizeof reason)) {
-      error = std::string("CAN interface ") + c.config->drives.bus.interface.data() + ": " + reason;
-      return false;
-    }
-    io.can = &c.socketcan;
-  } else {
-    io.can = &c.world.can_port();
+  wiring::PacedCell* cell = c.options->cell;
+  wiring::CellDevices devices;
+  if (cell != nullptr) {
+    cell->boot(c.clock.now());
+    devices = cell->devices();
   }
-  return wired_camera(c, io, error);
+  c.cell_depth = devices.depth;
+  if (c.cell_depth != nullptr) {
+    c.relay.reset();
+    devices.depth = &c.relay;
+  }
+  if (!wiring::wire_devices(*c.config, cell != nullptr ? &devices : nullptr,
+                            wiring::Backends::kFromConfig, c.clock, io, error)) {
+    return false;
+  }
+  c.camera = io.camera;
+  return true;
 }
 
 void control_thread(void* arg) {
@@ -114,8 +85,10 @@ void control_thread(void* arg) {
   std::uint64_t cycles_after_stop = 0;
   while (cycles_after_stop < kStopCycles) {
     c.clock.sleep_until(next);
-    c.world.step_to(c.clock.now());
-    if (c.relay_world_depth) c.relay.forward(*c.world.depth_camera());
+    if (c.options->cell != nullptr) {
+      c.options->cell->step_to(c.clock.now());
+      if (c.cell_depth != nullptr) c.relay.forward(*c.cell_depth);
+    }
     const bool limit =
         (end > 0 && next - c.started >= end) ||
         (c.options->max_cycles > 0 && c.loop.cycles() + kStopCycles >= c.options->max_cycles);
@@ -177,6 +150,7 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   context.perception_ready = false;
   context.perception_stop = false;
   context.camera = nullptr;
+  context.cell_depth = nullptr;
   g_stop_requested = false;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -197,7 +171,7 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   context.loop_done = true;
   context.perception_stop = true;
   perception.join();
-  context.freenect.close();
+  wiring::release_devices();
   if (logger.joinable()) logger.join();
   const std::uint64_t allocations = memory::counted_allocations() - before;
   if (!started || !run.error.empty()) return run;

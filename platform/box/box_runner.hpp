@@ -1,10 +1,12 @@
 #pragma once
-// Runs the control loop in real time: the box's way (and `aca run` on a host). The control thread
-// gets the painted stack and the RT settings; it wakes with clock_nanosleep(TIMER_ABSTIME) at
-// each period boundary and counts overruns; a logger thread drains the telemetry ring; with a
-// depth camera (camera.backend = freenect, or the simulated sim_depth Kinect) a perception
-// thread at normal priority runs the perception task (firmware/control/perception_task.hpp),
-// started before the loop and stopped after it.
+// Runs the control loop in real time: the box's way (and `aca run` on a host). It only paces the
+// loop: the control thread gets the painted stack and the RT settings; it wakes with
+// clock_nanosleep(TIMER_ABSTIME) at each period boundary and counts overruns; a logger thread
+// drains the telemetry ring; with a depth camera (camera.backend = freenect, or the simulated
+// sim_depth Kinect) a perception thread at normal priority runs the perception task
+// (firmware/control/perception_task.hpp), started before the loop and stopped after it. The
+// devices come from platform/wiring; a simulated cell, when the config names simulated devices,
+// is the caller's (platform/sim), stepped here before every cycle.
 #include <cstdint>
 #include <string>
 
@@ -12,7 +14,7 @@
 #include "firmware/control/perception_task.hpp"
 #include "platform/box/rt_settings.hpp"
 #include "platform/report/run_report.hpp"
-#include "platform/sim/scenario.hpp"
+#include "platform/wiring/device_wiring.hpp"
 
 namespace aca::box {
 
@@ -22,8 +24,9 @@ struct BoxOptions {
   bool dry_run = false;          // boot and run, but never start (drives stay disabled)
   bool use_rt = true;            // apply config.rt (SCHED_FIFO, affinity, mlockall)
   std::string telemetry_csv;
-  // What the simulated devices (backends set to sim) play; nullptr: an empty cell.
-  const sim::Scenario* scenario = nullptr;
+  // The simulated cell that serves the devices the config does not name as real; nullptr when
+  // every device is real.
+  wiring::PacedCell* cell = nullptr;
 };
 
 struct BoxRun {

@@ -1,7 +1,7 @@
 #include "platform/box/depth_relay.hpp"
 
-#include "firmware/common/rt_state.hpp"
-#include "firmware/control/triple_buffer.hpp"
+#include "core/rt_state.hpp"
+#include "core/triple_buffer.hpp"
 
 namespace aca::box {
 namespace {

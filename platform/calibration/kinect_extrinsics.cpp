@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "firmware/perception/depth_intrinsics.hpp"
+#include "core/kinect_intrinsics.hpp"
 #include "firmware/robot/capsules.hpp"
 #include "firmware/safety/segment_distance.hpp"
 
@@ -30,7 +30,7 @@ std::vector<std::uint16_t> farthest_readings(std::span<const CalibrationView> vi
 std::vector<ArmPoint> arm_points(std::span<const CalibrationView> views,
                                  const CalibrationOptions& o) {
   const std::vector<std::uint16_t> background = farthest_readings(views);
-  const perception::DepthIntrinsics k = perception::kinect_depth_intrinsics();
+  const KinectIntrinsics k = kinect_intrinsics();
   std::vector<ArmPoint> points;
   for (std::size_t v = 0; v < views.size(); ++v) {
     for (int row = 0; row < k.height; row += o.pixel_stride) {
@@ -41,7 +41,7 @@ std::vector<ArmPoint> arm_points(std::span<const CalibrationView> views,
         const double z = mm * 1e-3;
         if (background[static_cast<std::size_t>(i)] * 1e-3 - z < o.foreground_m) continue;
         points.push_back(
-            {perception::back_project(k, col, row, static_cast<float>(z)).cast<double>(),
+            {back_project(k, col, row, static_cast<float>(z)).cast<double>(),
              static_cast<int>(v)});
       }
     }

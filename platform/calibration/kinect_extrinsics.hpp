@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "firmware/common/arm.hpp"
+#include "core/arm.hpp"
 #include "firmware/robot/kinematics.hpp"
 
 namespace aca::calibration {

@@ -6,7 +6,7 @@
 #include <atomic>
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "hal/can_port.hpp"
 
 namespace aca::canlog {

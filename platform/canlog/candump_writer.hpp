@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <cstdio>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "platform/canlog/can_log_ring.hpp"
 
 namespace aca::canlog {

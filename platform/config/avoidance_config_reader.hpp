@@ -12,6 +12,7 @@ void read_safety_tuning(Section& safety, const SafetyParams& params, RuleTableCo
                         SeparationConfig& separation, SpeedFilterConfig& speed_filter);
 
 // Reads [planning.apf], [planning.flacco] and [planning] on_path_tolerance_m.
-void read_planning_config(Section& planning, const SafetyParams& params, PlanningConfig& out);
+void read_planning_config(Section& planning, const SafetyParams& params,
+                          const RuleTableConfig& rules, PlanningConfig& out);
 
 }  // namespace aca::config

@@ -15,37 +15,63 @@ namespace {
 
 void read_loop(Section& s, LoopConfig& out) {
   double period_ms = to_seconds(out.period_ns) * 1e3;
-  s.real("period_ms", period_ms, 0.25, 100.0);
+  s.doc("control period; refused when the CAN bus load exceeds 70 %")
+      .real("period_ms", period_ms, 0.25, 100.0);
   out.period_ns = from_seconds(period_ms * 1e-3);
-  s.integer_as("overrun_stop_cycles", out.overrun_stop_cycles, 0, 1000);
+  s.doc(
+       "consecutive overruns that stop the arm (SAFE_STOP, `deadline_missed`); 0 counts only (the "
+       "sim)")
+      .integer_as("overrun_stop_cycles", out.overrun_stop_cycles, 0, 1000);
   s.finish();
 }
 
 void read_rt(Section& s, RtConfig& out) {
-  s.boolean("enabled", out.enabled);
-  s.integer_as("priority", out.priority, 1, 99);
-  s.integer_as("cpu", out.cpu, -1, 1023);
-  s.integer_as("stack_bytes", out.stack_bytes, 1 << 20, 64 << 20);
+  s.doc("try SCHED_FIFO, affinity and mlockall (refusals are reported; the loop runs best-effort)")
+      .boolean("enabled", out.enabled);
+  s.doc("SCHED_FIFO priority of the control thread").integer_as("priority", out.priority, 1, 99);
+  s.doc("CPU the control thread is pinned to (-1: none)").integer_as("cpu", out.cpu, -1, 1023);
+  s.doc("the control thread's preallocated, prefaulted, painted stack")
+      .integer_as("stack_bytes", out.stack_bytes, 1 << 20, 64 << 20);
   s.finish();
 }
 
 void read_camera(Section& s, CameraConfig& out) {
-  s.choice("backend", out.backend,
-           {{"sim_depth", CameraBackend::kSimDepth},
-            {"sim_skeleton", CameraBackend::kSimSkeleton},
-            {"freenect", CameraBackend::kFreenect}});
-  s.integer_as("device_index", out.device_index, 0, 16);
-  s.real("stall_timeout_s", out.stall_timeout_s, 0.05, 5.0);
-  s.boolean("empty_at_start", out.empty_at_start);
-  s.boolean("model_fit", out.model_fit);
+  s.doc(
+       "which device serves the camera (aca sim: a scenario's [sensor] camera overrides it; aca "
+       "run: freenect is a Kinect, or a fakenect recording, see config/fakenect_walkin.toml)")
+      .choice("backend", out.backend,
+              {{"sim_depth", CameraBackend::kSimDepth},
+               {"sim_skeleton", CameraBackend::kSimSkeleton},
+               {"freenect", CameraBackend::kFreenect}});
+  s.doc("libfreenect device index").integer_as("device_index", out.device_index, 0, 16);
+  s.doc(
+       "the newest frame's capture is this old (now less its capture time, so the sensor's latency "
+       "counts): the camera is stalled (SAFE_STOP)")
+      .real("stall_timeout_s", out.stall_timeout_s, 0.05, 5.0);
+  s.doc(
+       "depth cameras: nobody is in view while the background is learned, so the arm may run then; "
+       "false: it waits for the background")
+      .boolean("empty_at_start", out.empty_at_start);
+  s.doc(
+       "depth cameras: the skeleton is the body model fitted from the tracker's prediction; false: "
+       "a fresh detection every frame")
+      .boolean("model_fit", out.model_fit);
   double latency_ms = out.perception_latency_s * 1e3;
-  s.real("perception_latency_ms", latency_ms, 0.0, 30.0);
+  s.doc(
+       "lockstep sim only: a depth frame's perception result reaches the loop this long after the "
+       "frame is processed")
+      .real("perception_latency_ms", latency_ms, 0.0, 30.0);
   out.perception_latency_s = latency_ms * 1e-3;
   Section mount = s.sub("mount");
-  mount.vec3("position_base_m", out.mount.position_base_m, -10.0, 10.0);
+  mount.doc("Kinect position in the robot base frame")
+      .vec3("position_base_m", out.mount.position_base_m, -10.0, 10.0);
   double rpy_deg[3] = {out.mount.roll_rad * 180.0 / M_PI, out.mount.pitch_rad * 180.0 / M_PI,
                        out.mount.yaw_rad * 180.0 / M_PI};
-  mount.reals("rpy_deg", rpy_deg, 3, -360.0, 360.0);
+  mount
+      .doc(
+          "roll, pitch (positive = tilted down), yaw of the Kinect; see "
+          "`firmware/common/camera_pose.hpp`")
+      .reals("rpy_deg", rpy_deg, 3, -360.0, 360.0);
   out.mount.roll_rad = rpy_deg[0] * M_PI / 180.0;
   out.mount.pitch_rad = rpy_deg[1] * M_PI / 180.0;
   out.mount.yaw_rad = rpy_deg[2] * M_PI / 180.0;
@@ -54,9 +80,9 @@ void read_camera(Section& s, CameraConfig& out) {
 }
 
 void read_safety(Section& s, SafetyParams& out) {
-  s.real("v_h_danger_mps", out.v_h_danger_mps, 0.01, 2.0);
-  s.real("v_r_max_mps", out.v_r_max_mps, 0.01, 5.0);
-  s.real("d_hr_min_m", out.d_hr_min_m, 0.05, 2.0);
+  s.doc("the paper's dangerous human speed").real("v_h_danger_mps", out.v_h_danger_mps, 0.01, 2.0);
+  s.doc("end-effector speed limit").real("v_r_max_mps", out.v_r_max_mps, 0.01, 5.0);
+  s.doc("minimum human-robot distance").real("d_hr_min_m", out.d_hr_min_m, 0.05, 2.0);
 }
 
 // Checks that span sections.
@@ -72,17 +98,12 @@ void validate(Section& root, const Config& config) {
   }
 }
 
-}  // namespace
-
-LoadResult load_config(const std::string& path) {
-  ErrorSink errors(path);
-  const toml::table table = parse_file(path, errors);
-  if (!errors.ok()) return {std::nullopt, errors.message()};
-
-  Config config;
-  Section root(errors, table, "");
+// Every section of the file into config, in the order docs/config.md lists them.
+void read_config(Section& root, Config& config) {
   Section loop = root.sub("loop");
   read_loop(loop, config.loop);
+  // The guard's reaction time counts one control cycle: the loop's period, never a copy of it.
+  config.separation.cycle_s = to_seconds(config.loop.period_ns);
   Section rt = root.sub("rt");
   read_rt(rt, config.rt);
   Section camera = root.sub("camera");
@@ -98,17 +119,44 @@ LoadResult load_config(const std::string& path) {
   read_drive_config(drives, config.drives);
   drives.finish();
   Section planning = root.sub("planning");
-  planning.choice("strategy", config.strategy,
-                  {{"expert", Strategy::kExpert}, {"flacco", Strategy::kFlacco}});
-  read_planning_config(planning, config.safety, config.planning);
+  planning
+      .doc(
+          "the paper's rule table + APF, or the Flacco 2012 baseline (aca sim --strategy "
+          "overrides)")
+      .choice("strategy", config.strategy,
+              {{"expert", Strategy::kExpert}, {"flacco", Strategy::kFlacco}});
+  read_planning_config(planning, config.safety, config.rules, config.planning);
   planning.finish();
   Section tracking = root.sub("tracking");
   read_tracking_config(tracking, config.tracking);
   tracking.finish();
   root.finish();
+}
+
+}  // namespace
+
+LoadResult load_config(const std::string& path) {
+  ErrorSink errors(path);
+  const toml::table table = parse_file(path, errors);
+  if (!errors.ok()) return {std::nullopt, errors.message()};
+
+  Config config;
+  Section root(errors, table, "");
+  read_config(root, config);
   if (errors.ok()) validate(root, config);
   if (!errors.ok()) return {std::nullopt, errors.message()};
   return {config, ""};
+}
+
+ParameterCatalog describe_config() {
+  ParameterCatalog catalog;
+  ErrorSink errors("(defaults)");
+  errors.describe_into(&catalog);
+  const toml::table empty;
+  Config config;
+  Section root(errors, empty, "");
+  read_config(root, config);
+  return catalog;
 }
 
 }  // namespace aca::config

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "firmware/control/config.hpp"
+#include "platform/config/parameter_catalog.hpp"
 
 namespace aca::config {
 
@@ -16,5 +17,8 @@ struct LoadResult {
 };
 
 LoadResult load_config(const std::string& path);
+
+// Every key the loader reads, with its default, range and meaning (docs/config.md).
+ParameterCatalog describe_config();
 
 }  // namespace aca::config

@@ -8,25 +8,28 @@ namespace aca::config {
 namespace {
 
 void read_bus(Section& bus, CanBusConfig& out) {
-  bus.choice("backend", out.backend,
-             {{"sim", CanBackend::kSim}, {"socketcan", CanBackend::kSocketCan}});
+  bus.doc("CAN backend: the simulated bus and drives, or a SocketCAN interface")
+      .choice("backend", out.backend,
+              {{"sim", CanBackend::kSim}, {"socketcan", CanBackend::kSocketCan}});
   std::string interface(out.interface.data());
-  bus.text("interface", interface);
+  bus.doc("SocketCAN interface").text("interface", interface);
   if (interface.empty() || interface.size() >= out.interface.size()) {
     bus.error_at("interface", "must be 1 to 15 characters");
   } else {
     out.interface.fill('\0');
     std::memcpy(out.interface.data(), interface.data(), interface.size());
   }
-  bus.integer_as("bitrate_bps", out.bitrate_bps, 10'000, 1'000'000);
+  bus.doc("bus bit rate (for the load check)")
+      .integer_as("bitrate_bps", out.bitrate_bps, 10'000, 1'000'000);
   double ids[kArmJoints];
   for (int j = 0; j < kArmJoints; ++j) ids[j] = out.node_ids[static_cast<std::size_t>(j)];
-  bus.reals("node_ids", ids, kArmJoints, 1, 127);
+  bus.doc("CANopen node id of each joint's drive").reals("node_ids", ids, kArmJoints, 1, 127);
   for (int j = 0; j < kArmJoints; ++j) {
     if (ids[j] != static_cast<int>(ids[j])) bus.error_at("node_ids", "must be integers");
     out.node_ids[static_cast<std::size_t>(j)] = static_cast<std::uint8_t>(ids[j]);
   }
-  bus.real("heartbeat_period_s", out.heartbeat_period_s, 0.01, 10.0);
+  bus.doc("the drives' heartbeat producer time")
+      .real("heartbeat_period_s", out.heartbeat_period_s, 0.01, 10.0);
   bus.finish();
 }
 
@@ -45,22 +48,23 @@ void read_joint_array(Section& s, std::string_view key, DriveConfig& out, double
 
 void read_joints(Section& s, DriveConfig& out) {
   read_joint_array(
-      s, "gear_ratio", out, 1.0, 1000.0, false,
-      [](const JointDriveConfig& c) { return c.gear_ratio; },
+      s.doc("motor revolutions per joint revolution, each joint"), "gear_ratio", out, 1.0, 1000.0,
+      false, [](const JointDriveConfig& c) { return c.gear_ratio; },
       [](JointDriveConfig& c, double v) { c.gear_ratio = v; });
   read_joint_array(
-      s, "encoder_counts_per_rev", out, 16, 1 << 24, true,
+      s.doc("motor encoder counts per motor revolution, each joint"), "encoder_counts_per_rev", out,
+      16, 1 << 24, true,
       [](const JointDriveConfig& c) { return static_cast<double>(c.encoder_counts_per_rev); },
       [](JointDriveConfig& c, double v) {
         c.encoder_counts_per_rev = static_cast<std::int32_t>(v);
       });
   read_joint_array(
-      s, "direction", out, -1, 1, true,
-      [](const JointDriveConfig& c) { return static_cast<double>(c.direction); },
+      s.doc("motor sense against the D-H joint sense (1 or -1), each joint"), "direction", out, -1,
+      1, true, [](const JointDriveConfig& c) { return static_cast<double>(c.direction); },
       [](JointDriveConfig& c, double v) { c.direction = static_cast<std::int8_t>(v); });
   read_joint_array(
-      s, "offset_rad", out, -2 * M_PI, 2 * M_PI, false,
-      [](const JointDriveConfig& c) { return c.offset_rad; },
+      s.doc("joint angle at encoder count 0, each joint"), "offset_rad", out, -2 * M_PI, 2 * M_PI,
+      false, [](const JointDriveConfig& c) { return c.offset_rad; },
       [](JointDriveConfig& c, double v) { c.offset_rad = v; });
   for (const JointDriveConfig& c : out.joints) {
     if (c.direction == 0) s.error_at("direction", "must be 1 or -1");
@@ -78,12 +82,16 @@ void read_drive_config(Section& section, DriveConfig& out) {
   read_bus(bus, out.bus);
   Section joints = section.sub("joints");
   read_joints(joints, out);
-  section.real("sdo_timeout_s", out.sdo_timeout_s, 0.001, 1.0);
-  section.integer_as("sdo_retries", out.sdo_retries, 0, 10);
-  section.real("transition_timeout_s", out.transition_timeout_s, 0.01, 5.0);
-  section.real("heartbeat_timeout_s", out.heartbeat_timeout_s, 0.01, 30.0);
-  section.real("boot_timeout_s", out.boot_timeout_s, 0.1, 60.0);
-  section.real("following_error_window_rad", out.following_error_window_rad, 1e-4, 1.0);
+  section.doc("one SDO round trip").real("sdo_timeout_s", out.sdo_timeout_s, 0.001, 1.0);
+  section.doc("retries after an SDO timeout").integer_as("sdo_retries", out.sdo_retries, 0, 10);
+  section.doc("each CiA 402 transition")
+      .real("transition_timeout_s", out.transition_timeout_s, 0.01, 5.0);
+  section.doc("heartbeat consumer time")
+      .real("heartbeat_timeout_s", out.heartbeat_timeout_s, 0.01, 30.0);
+  section.doc("reset communication -> every drive started")
+      .real("boot_timeout_s", out.boot_timeout_s, 0.1, 60.0);
+  section.doc("joint side; written to 0x6065 in counts")
+      .real("following_error_window_rad", out.following_error_window_rad, 1e-4, 1.0);
   if (out.heartbeat_timeout_s <= out.bus.heartbeat_period_s * 1.5) {
     section.error_at("heartbeat_timeout_s",
                      "must exceed 1.5 x drives.bus.heartbeat_period_s (one late heartbeat is no "

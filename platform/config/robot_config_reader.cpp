@@ -27,20 +27,24 @@ void read_dh(Section& s, DhTable& dh) {
     d(j) = row.d_m;
     offset(j) = row.theta_offset_rad;
   }
-  joints(s, "a_m", a, 1.0, -5.0, 5.0);
-  joints(s, "alpha_deg", alpha, kDeg, -360.0, 360.0);
-  joints(s, "d_m", d, 1.0, -5.0, 5.0);
-  joints(s, "theta_offset_deg", offset, kDeg, -360.0, 360.0);
+  joints(s.doc("D-H link length a of each joint"), "a_m", a, 1.0, -5.0, 5.0);
+  joints(s.doc("D-H link twist alpha of each joint"), "alpha_deg", alpha, kDeg, -360.0, 360.0);
+  joints(s.doc("D-H link offset d of each joint"), "d_m", d, 1.0, -5.0, 5.0);
+  joints(s.doc("D-H joint angle offset of each joint"), "theta_offset_deg", offset, kDeg, -360.0,
+         360.0);
   for (int j = 0; j < kArmJoints; ++j)
     dh[static_cast<std::size_t>(j)] = {a(j), alpha(j), d(j), offset(j)};
   s.finish();
 }
 
 void read_limits(Section& s, JointLimits& l) {
-  joints(s, "q_min_deg", l.q_min_rad, kDeg, -720.0, 720.0);
-  joints(s, "q_max_deg", l.q_max_rad, kDeg, -720.0, 720.0);
-  joints(s, "qd_max_degps", l.qd_max_radps, kDeg, 1.0, 2000.0);
-  joints(s, "qdd_max_degps2", l.qdd_max_radps2, kDeg, 1.0, 20000.0);
+  joints(s.doc("lower position limit of each joint"), "q_min_deg", l.q_min_rad, kDeg, -720.0,
+         720.0);
+  joints(s.doc("upper position limit of each joint"), "q_max_deg", l.q_max_rad, kDeg, -720.0,
+         720.0);
+  joints(s.doc("speed limit of each joint"), "qd_max_degps", l.qd_max_radps, kDeg, 1.0, 2000.0);
+  joints(s.doc("acceleration limit of each joint"), "qdd_max_degps2", l.qdd_max_radps2, kDeg, 1.0,
+         20000.0);
   for (int j = 0; j < kArmJoints; ++j) {
     if (l.q_min_rad(j) >= l.q_max_rad(j)) {
       s.error_at(s.has("q_max_deg") ? "q_max_deg" : "q_min_deg",
@@ -52,27 +56,34 @@ void read_limits(Section& s, JointLimits& l) {
 }
 
 void read_ik(Section& s, IkParams& p) {
-  s.real("position_gain_per_s", p.position_gain_per_s, 0.1, 1000.0);
-  s.real("orientation_gain_per_s", p.orientation_gain_per_s, 0.1, 1000.0);
-  s.real("damping_max", p.damping_max, 1e-4, 1.0);
-  s.real("singular_threshold", p.singular_threshold, 1e-4, 1.0);
+  s.doc("CLIK feedback gain on the position error")
+      .real("position_gain_per_s", p.position_gain_per_s, 0.1, 1000.0);
+  s.doc("... and on the orientation error")
+      .real("orientation_gain_per_s", p.orientation_gain_per_s, 0.1, 1000.0);
+  s.doc("lambda_max of the damped least squares").real("damping_max", p.damping_max, 1e-4, 1.0);
+  s.doc("sigma_min below which damping starts")
+      .real("singular_threshold", p.singular_threshold, 1e-4, 1.0);
   double margin_deg = p.joint_limit_margin_rad / kDeg;
-  s.real("joint_limit_margin_deg", margin_deg, 0.0, 10.0);
+  s.doc("the planner keeps the joints this far inside their position limits")
+      .real("joint_limit_margin_deg", margin_deg, 0.0, 10.0);
   p.joint_limit_margin_rad = margin_deg * kDeg;
-  s.integer_as("solve_max_iterations", p.solve_max_iterations, 1, 10000);
+  s.doc("Iterative solve (path set-up, tests): Newton-like steps of at most max_step_rad per joint")
+      .integer_as("solve_max_iterations", p.solve_max_iterations, 1, 10000);
   double step_deg = p.solve_max_step_rad / kDeg;
-  s.real("solve_max_step_deg", step_deg, 0.1, 90.0);
+  s.doc("iterative IK (path set-up): largest step per joint per iteration")
+      .real("solve_max_step_deg", step_deg, 0.1, 90.0);
   p.solve_max_step_rad = step_deg * kDeg;
-  s.real("solve_tolerance_m", p.solve_tolerance_m, 1e-9, 1e-2);
+  s.doc("iterative IK: position tolerance")
+      .real("solve_tolerance_m", p.solve_tolerance_m, 1e-9, 1e-2);
   double tol_deg = p.solve_tolerance_rad / kDeg;
-  s.real("solve_tolerance_deg", tol_deg, 1e-7, 1.0);
+  s.doc("iterative IK: orientation tolerance").real("solve_tolerance_deg", tol_deg, 1e-7, 1.0);
   p.solve_tolerance_rad = tol_deg * kDeg;
   s.finish();
 }
 
 // [[robot.capsule]]: when present, the tables replace the default set.
 void read_capsules(Section& robot, CapsuleSet& set) {
-  if (!robot.has("capsule")) return;
+  if (!robot.has("capsule") && !robot.describing()) return;
   CapsuleSet read;
   read.count = 0;
   robot.each("capsule", [&](Section& c) {
@@ -84,10 +95,14 @@ void read_capsules(Section& robot, CapsuleSet& set) {
       return;
     }
     CapsuleSpec& spec = read.capsules[static_cast<std::size_t>(read.count++)];
-    c.integer_as("link", spec.link, 0, kArmJoints, true);
-    c.vec3("a_m", spec.a_link_m, -3.0, 3.0, true);
-    c.vec3("b_m", spec.b_link_m, -3.0, 3.0, true);
-    c.real("radius_m", spec.radius_m, 0.005, 0.5, true);
+    c.doc("link the capsule is fixed to (for point_jacobian)")
+        .integer_as("link", spec.link, 0, kArmJoints, true);
+    c.doc("first end of the capsule's axis, in the link's frame")
+        .vec3("a_m", spec.a_link_m, -3.0, 3.0, true);
+    c.doc("second end of the capsule's axis, in the link's frame")
+        .vec3("b_m", spec.b_link_m, -3.0, 3.0, true);
+    c.doc("capsule radius (it must contain the link's envelope)")
+        .real("radius_m", spec.radius_m, 0.005, 0.5, true);
   });
   if (read.count > kMaxArmCapsules) read.count = kMaxArmCapsules;
   set = read;
@@ -95,7 +110,7 @@ void read_capsules(Section& robot, CapsuleSet& set) {
 
 // R = Rz(yaw) Ry(pitch) Rx(roll), as for the camera mount.
 void rotation(Section& s, std::string_view key, Eigen::Quaterniond& r) {
-  if (!s.has(key)) return;
+  if (!s.has(key) && !s.describing()) return;
   double rpy[3] = {0.0, 0.0, 0.0};
   s.reals(key, rpy, 3, -360.0, 360.0);
   r = Eigen::AngleAxisd(rpy[2] * kDeg, Eigen::Vector3d::UnitZ()) *
@@ -115,18 +130,21 @@ void check_segments(Section& path, const PathConfig& p) {
 }
 
 void read_path(Section& s, PathConfig& p) {
-  s.real("speed_mps", p.speed_mps, 0.01, 2.0);
-  s.real("accel_mps2", p.accel_mps2, 0.01, 20.0);
+  s.doc("EE cruise speed along a segment").real("speed_mps", p.speed_mps, 0.01, 2.0);
+  s.doc("EE acceleration / deceleration").real("accel_mps2", p.accel_mps2, 0.01, 20.0);
   double w_degps = p.angular_speed_radps / kDeg, dw_degps2 = p.angular_accel_radps2 / kDeg;
-  s.real("angular_speed_degps", w_degps, 1.0, 720.0);
-  s.real("angular_accel_degps2", dw_degps2, 1.0, 7200.0);
+  s.doc("flange cruise angular speed along a segment")
+      .real("angular_speed_degps", w_degps, 1.0, 720.0);
+  s.doc("flange angular acceleration and deceleration")
+      .real("angular_accel_degps2", dw_degps2, 1.0, 7200.0);
   p.angular_speed_radps = w_degps * kDeg;
   p.angular_accel_radps2 = dw_degps2 * kDeg;
-  s.real("dwell_s", p.dwell_s, 0.0, 60.0);
+  s.doc("standstill at every waypoint").real("dwell_s", p.dwell_s, 0.0, 60.0);
   Eigen::Quaterniond common = p.r_base[0];
   const bool has_common = s.has("rpy_deg");
-  rotation(s, "rpy_deg", common);
-  if (s.has("waypoint")) {
+  rotation(s.doc("flange orientation (roll, pitch, yaw) at every waypoint that gives none"),
+           "rpy_deg", common);
+  if (s.has("waypoint") || s.describing()) {
     PathConfig read = p;
     read.count = 0;
     s.each("waypoint", [&](Section& w) {
@@ -136,9 +154,11 @@ void read_path(Section& s, PathConfig& p) {
           w.error_here("at most " + std::to_string(kMaxPathWaypoints) + " waypoints");
         return;
       }
-      w.vec3("p_base_m", read.p_base_m[static_cast<std::size_t>(i)], -3.0, 3.0, true);
+      w.doc("waypoint position in the robot base frame")
+          .vec3("p_base_m", read.p_base_m[static_cast<std::size_t>(i)], -3.0, 3.0, true);
       read.r_base[static_cast<std::size_t>(i)] = common;
-      rotation(w, "rpy_deg", read.r_base[static_cast<std::size_t>(i)]);
+      rotation(w.doc("flange orientation (roll, pitch, yaw) at this waypoint"), "rpy_deg",
+               read.r_base[static_cast<std::size_t>(i)]);
     });
     if (read.count < 2) s.error_at("waypoint", "the path needs at least 2 waypoints");
     read.count = std::min(read.count, kMaxPathWaypoints);
@@ -153,7 +173,8 @@ void read_path(Section& s, PathConfig& p) {
 }  // namespace
 
 void read_robot_config(Section& section, RobotConfig& out) {
-  joints(section, "home_deg", out.home_q_rad, kDeg, -720.0, 720.0);
+  joints(section.doc("joint angles the arm boots at and returns to"), "home_deg", out.home_q_rad,
+         kDeg, -720.0, 720.0);
   Section dh = section.sub("dh");
   read_dh(dh, out.dh);
   Section limits = section.sub("limits");

@@ -7,7 +7,7 @@
 namespace aca::config {
 
 void ErrorSink::report(std::int64_t line, std::string_view key, std::string_view message) {
-  if (!message_.empty()) return;
+  if (!message_.empty() || catalog_ != nullptr) return;
   message_ =
       file_ + ":" + std::to_string(line) + ": " + std::string(key) + ": " + std::string(message);
 }
@@ -54,15 +54,37 @@ void Section::missing(std::string_view key) {
 
 namespace {
 
-std::string range_text(double min, double max) {
+std::string number_text(double v) {
   std::ostringstream s;
-  s << "must be within [" << min << ", " << max << "]";
+  s << v;
   return s.str();
+}
+
+std::string range_text(double min, double max) {
+  return "must be within [" + number_text(min) + ", " + number_text(max) + "]";
+}
+
+std::string interval_text(double min, double max) {
+  return number_text(min) + " to " + number_text(max);
+}
+
+std::string list_text(const double* values, int count) {
+  std::string text = "[";
+  for (int k = 0; k < count; ++k) text += (k > 0 ? ", " : "") + number_text(values[k]);
+  return text + "]";
 }
 
 }  // namespace
 
+void Section::describe(std::string_view key, std::string type, std::string default_value,
+                       std::string range) {
+  errors_.catalog()->push_back({full(key), std::move(type), unit_of(key), std::move(default_value),
+                                std::move(range), std::string(doc_)});
+  doc_ = {};
+}
+
 void Section::real(std::string_view key, double& out, double min, double max, bool required) {
+  if (describing()) return describe(key, "real", number_text(out), interval_text(min, max));
   const toml::node* node = mark(key);
   if (node == nullptr) {
     if (required) missing(key);
@@ -79,6 +101,10 @@ void Section::real(std::string_view key, double& out, double min, double max, bo
 
 void Section::integer(std::string_view key, std::int64_t& out, std::int64_t min, std::int64_t max,
                       bool required) {
+  if (describing()) {
+    return describe(key, "integer", std::to_string(out),
+                    std::to_string(min) + " to " + std::to_string(max));
+  }
   const toml::node* node = mark(key);
   if (node == nullptr) {
     if (required) missing(key);
@@ -94,6 +120,7 @@ void Section::integer(std::string_view key, std::int64_t& out, std::int64_t min,
 }
 
 void Section::boolean(std::string_view key, bool& out) {
+  if (describing()) return describe(key, "bool", out ? "true" : "false", "true, false");
   const toml::node* node = mark(key);
   if (node == nullptr) return;
   const auto* b = node->as_boolean();
@@ -102,6 +129,7 @@ void Section::boolean(std::string_view key, bool& out) {
 }
 
 void Section::text(std::string_view key, std::string& out, bool required) {
+  if (describing()) return describe(key, "text", "\"" + out + "\"", "");
   const toml::node* node = mark(key);
   if (node == nullptr) {
     if (required) missing(key);
@@ -114,6 +142,10 @@ void Section::text(std::string_view key, std::string& out, bool required) {
 
 void Section::reals(std::string_view key, double* out, int count, double min, double max,
                     bool required) {
+  if (describing()) {
+    return describe(key, "real[" + std::to_string(count) + "]", list_text(out, count),
+                    interval_text(min, max));
+  }
   const toml::node* node = mark(key);
   if (node == nullptr) {
     if (required) missing(key);

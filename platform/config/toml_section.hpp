@@ -12,6 +12,8 @@
 #include <string_view>
 #include <utility>
 
+#include "platform/config/parameter_catalog.hpp"
+
 namespace aca::config {
 
 // Collects the first error of a file; later errors are usually consequences of the first.
@@ -22,10 +24,15 @@ class ErrorSink {
   bool ok() const { return message_.empty(); }
   const std::string& message() const { return message_; }
   const std::string& file() const { return file_; }
+  // Describe mode: the readers run over an empty table and every getter adds its row to the
+  // catalog instead of reading; errors are not reported (the defaults are what is described).
+  void describe_into(ParameterCatalog* catalog) { catalog_ = catalog; }
+  ParameterCatalog* catalog() const { return catalog_; }
 
  private:
   std::string file_;
   std::string message_;
+  ParameterCatalog* catalog_ = nullptr;
 };
 
 class Section {
@@ -34,6 +41,11 @@ class Section {
   Section(ErrorSink& errors, const toml::table& table, std::string path);
 
   bool has(std::string_view key) const;
+  // The meaning of the next key read, for the parameter catalog (docs/config.md).
+  Section& doc(std::string_view meaning) {
+    doc_ = meaning;
+    return *this;
+  }
   // Absent keys leave out unchanged (its default) unless required; a present key of the wrong
   // type or out of [min, max] is an error.
   void real(std::string_view key, double& out, double min, double max, bool required = false);
@@ -57,6 +69,15 @@ class Section {
   template <typename Enum>
   void choice(std::string_view key, Enum& out,
               std::initializer_list<std::pair<std::string_view, Enum>> options) {
+    if (describing()) {
+      std::string names, current;
+      for (const auto& [option, value] : options) {
+        names += names.empty() ? "" : ", ";
+        names += option;
+        if (value == out) current = option;
+      }
+      return describe(key, "choice", current, names);
+    }
     std::string name;
     text(key, name);
     if (name.empty()) return;
@@ -80,6 +101,13 @@ class Section {
   template <typename Fn>
   int each(std::string_view key, Fn&& fn) {
     const toml::node* node = mark(key);
+    if (node == nullptr && describing()) {
+      // One element, with its defaults, stands for every element of the array.
+      static const toml::table kEmpty;
+      Section s(errors_, kEmpty, full(key) + "[]");
+      fn(s);
+      return 0;
+    }
     if (node == nullptr) return 0;
     const toml::array* array = node->as_array();
     if (array == nullptr) {
@@ -110,7 +138,13 @@ class Section {
   std::int64_t line_of(std::string_view key) const;
   ErrorSink& errors() { return errors_; }
 
+  // Describe mode (ErrorSink::describe_into): readers whose keys are read only when present ask
+  // this, so that the catalog has those keys too.
+  bool describing() const { return errors_.catalog() != nullptr; }
+
  private:
+  void describe(std::string_view key, std::string type, std::string default_value,
+                std::string range);
   const toml::node* mark(std::string_view key);
   void error_node(const toml::node& node, std::string_view key, std::string_view message);
   void missing(std::string_view key);
@@ -120,6 +154,7 @@ class Section {
   const toml::table& table_;
   std::string path_;
   std::set<std::string, std::less<>> read_;
+  std::string_view doc_;
 };
 
 // Parses a file; on a syntax error reports it into errors and returns an empty table.

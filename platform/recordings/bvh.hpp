@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "firmware/common/skeleton.hpp"
+#include "core/skeleton.hpp"
 
 namespace aca::recordings {
 

@@ -1,12 +1,12 @@
 #pragma once
 // Skeleton recordings loaded into the firmware's 15-joint measurement type, in the Kinect optical
-// frame (x right, y down, z forward, metres; firmware/common/skeleton.hpp). Boot/tool code: it
+// frame (x right, y down, z forward, metres; core/skeleton.hpp). Boot/tool code: it
 // allocates. Each loader documents its joint and axis mapping in its header comment and in
 // docs/tracking.md. Errors are one line, "FILE:LINE: message".
 #include <string>
 #include <vector>
 
-#include "firmware/common/skeleton.hpp"
+#include "core/skeleton.hpp"
 
 namespace aca::recordings {
 

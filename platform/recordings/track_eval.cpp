@@ -6,7 +6,7 @@
 #include <sstream>
 #include <vector>
 
-#include "firmware/common/rt_state.hpp"
+#include "core/rt_state.hpp"
 #include "firmware/tracking/human_tracker.hpp"
 
 namespace aca::recordings {

@@ -1,6 +1,6 @@
 #include "platform/report/run_report.hpp"
 
-#include "firmware/common/rt_state.hpp"
+#include "core/rt_state.hpp"
 
 namespace aca::report {
 

@@ -7,7 +7,7 @@
 
 #include "platform/sim/human/recorded_human.hpp"
 #include "platform/sim/human/scripted_human.hpp"
-#include "platform/sim/kinect/intrinsics.hpp"
+#include "core/kinect_intrinsics.hpp"
 #include "platform/sim/sensor_latency.hpp"
 
 namespace aca::sim {

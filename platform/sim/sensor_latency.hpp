@@ -10,7 +10,7 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "platform/sim/kinect/noise.hpp"
 
 namespace aca::sim {

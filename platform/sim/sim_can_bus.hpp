@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-#include "firmware/common/time.hpp"
+#include "core/time.hpp"
 #include "hal/can_port.hpp"
 
 namespace aca::sim {

@@ -4,7 +4,7 @@
 // and ground truth.
 #include <array>
 
-#include "firmware/common/arm.hpp"
+#include "core/arm.hpp"
 #include "firmware/drives/drive_config.hpp"
 #include "platform/sim/sim_can_bus.hpp"
 #include "platform/sim/sim_drive.hpp"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "firmware/common/rt_state.hpp"
+#include "core/rt_state.hpp"
 #include "firmware/safety/separation_guard.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "platform/canlog/candump_writer.hpp"
@@ -15,6 +15,7 @@
 #include "platform/sim/sim_world.hpp"
 #include "platform/sim/virtual_clock.hpp"
 #include "platform/storage/control_storage.hpp"
+#include "platform/wiring/device_wiring.hpp"
 
 namespace aca::sim {
 namespace {
@@ -150,14 +151,14 @@ void control_thread(void* arg) {
   io.clock = &c.clock;
   io.stopwatch = &c.stopwatch;
   canlog::LoggingCanPort logged(c.world.can_port(), c.clock, g_can_log);
-  io.can = c.canlog != nullptr ? static_cast<hal::CanPort*>(&logged) : &c.world.can_port();
   SimDepthCamera* depth = c.world.depth_camera();
-  if (depth != nullptr) {
-    io.camera = depth;
-    depth->set_recorder(c.recorder);
-  } else {
-    io.skeleton = &c.world.skeleton_sensor();
-  }
+  if (depth != nullptr) depth->set_recorder(c.recorder);
+  const wiring::CellDevices cell{
+      c.canlog != nullptr ? static_cast<hal::CanPort*>(&logged) : &c.world.can_port(), depth,
+      &c.world.skeleton_sensor()};
+  std::string error;
+  // Every device is the cell's: nothing here can fail.
+  wiring::wire_devices(*c.config, &cell, wiring::Backends::kAllSimulated, c.clock, io, error);
   const Eigen::Isometry3d base_from_camera = base_from_kinect(c.config->camera.mount);
   c.loop.boot(*c.config, io, platform::control_storage());
   c.loop.command(SupervisorEvent::kStart);

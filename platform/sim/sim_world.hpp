@@ -10,7 +10,7 @@
 #include "firmware/tracking/body_model.hpp"
 #include "platform/sim/human/human_truth.hpp"
 #include "platform/sim/human/truth_body.hpp"
-#include "platform/sim/kinect/sim_depth_camera.hpp"
+#include "platform/sim/sim_depth_camera.hpp"
 #include "platform/sim/scenario.hpp"
 #include "platform/sim/sim_drive_set.hpp"
 #include "platform/sim/sim_skeleton_sensor.hpp"

@@ -1,6 +1,6 @@
 #include "platform/storage/control_storage.hpp"
 
-#include "firmware/common/rt_state.hpp"
+#include "core/rt_state.hpp"
 
 namespace aca::platform {
 namespace {

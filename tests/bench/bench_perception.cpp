@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "firmware/common/camera_pose.hpp"
-#include "firmware/common/rt_state.hpp"
-#include "firmware/perception/kinect_disparity.hpp"
+#include "core/rt_state.hpp"
+#include "core/kinect_disparity.hpp"
 #include "firmware/perception/perception.hpp"
 #include "platform/sim/kinect/example_scene.hpp"
 #include "tests/support/paths.hpp"
@@ -64,7 +64,7 @@ void run(benchmark::State& state, const std::vector<aca::Capsule>& arm,
 void sim_frames(bool with_person) {
   const Eigen::Isometry3d pose = aca::base_from_kinect(aca::CameraMount{});
   auto renderer = std::make_unique<aca::sim::KinectRenderer>(
-      aca::sim::KinectResolution::k640x480, aca::sim::default_cell_background(), pose, 3);
+      aca::KinectResolution::k640x480, aca::sim::default_cell_background(), pose, 3);
   const aca::sim::ExampleScene scene = aca::sim::example_scene();
   renderer->render({}, g_learn_frame.depth_mm);
   renderer->render(with_person ? scene.scene() : aca::sim::KinectScene{}, g_bench_frame.depth_mm);
@@ -106,7 +106,7 @@ bool load_recording_frame(int n, aca::hal::DepthFrame& frame) {
   std::vector<std::uint16_t> raw(aca::hal::kDepthPixels);
   file.read(reinterpret_cast<char*>(raw.data()), aca::hal::kDepthPixels * 2);
   for (int i = 0; i < aca::hal::kDepthPixels; ++i) {
-    const double mm = aca::perception::raw_to_mm(raw[i]);
+    const double mm = aca::raw_to_mm(raw[i]);
     frame.depth_mm[i] = mm > 0.0 ? static_cast<std::uint16_t>(mm + 0.5) : aca::hal::kNoDepth;
   }
   return static_cast<bool>(file);

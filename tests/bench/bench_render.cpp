@@ -13,12 +13,12 @@
 
 #include "firmware/common/camera_pose.hpp"
 #include "platform/sim/kinect/example_scene.hpp"
-#include "platform/sim/kinect/sim_depth_camera.hpp"
+#include "platform/sim/sim_depth_camera.hpp"
 
 namespace {
 
 using aca::sim::KinectRenderer;
-using aca::sim::KinectResolution;
+using aca::KinectResolution;
 
 KinectResolution resolution_of(std::int64_t width) {
   return width == 640 ? KinectResolution::k640x480 : KinectResolution::k320x240;

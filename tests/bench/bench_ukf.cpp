@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "firmware/common/rt_state.hpp"
+#include "core/rt_state.hpp"
 #include "firmware/tracking/skeleton_model.hpp"
 #include "firmware/tracking/ukf.hpp"
 #include "platform/memory/alloc_counter.hpp"

@@ -2,7 +2,7 @@
 // (CMakeLists.txt, test link_budget_exceeded, WILL_FAIL).
 #include <array>
 
-#include "firmware/common/rt_state.hpp"
+#include "core/rt_state.hpp"
 
 ACA_RT_STATE std::array<char, 128 * 1024> g_oversized_state;
 

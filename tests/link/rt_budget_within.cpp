@@ -2,7 +2,7 @@
 // rt_budget_exceeded.cpp, so the WILL_FAIL test cannot pass for an unrelated reason.
 #include <array>
 
-#include "firmware/common/rt_state.hpp"
+#include "core/rt_state.hpp"
 
 ACA_RT_STATE std::array<char, 32 * 1024> g_state;
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
-#include "firmware/perception/kinect_disparity.hpp"
+#include "core/kinect_disparity.hpp"
 
 namespace aca::sim {
 
@@ -42,7 +42,7 @@ bool FakenectWriter::write(const hal::DepthFrame& frame) {
   for (int i = 0; i < hal::kDepthPixels; ++i) {
     const std::uint16_t mm = frame.depth_mm[i];
     const std::uint16_t raw =
-        mm == hal::kNoDepth ? perception::kRawNoReading : perception::mm_to_raw(mm);
+        mm == hal::kNoDepth ? kRawNoReading : mm_to_raw(mm);
     out[2 * i] = static_cast<unsigned char>(raw & 0xFF);  // little-endian, as fakenect expects
     out[2 * i + 1] = static_cast<unsigned char>(raw >> 8);
   }

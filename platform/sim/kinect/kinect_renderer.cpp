@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "firmware/perception/kinect_disparity.hpp"
+#include "core/kinect_disparity.hpp"
 #include "platform/sim/kinect/ray_cast.hpp"
 
 namespace aca::sim {
@@ -73,7 +73,7 @@ KinectRenderer::KinectRenderer(KinectResolution resolution, const KinectBackgrou
                                const Eigen::Isometry3d& base_from_kinect, std::uint64_t seed)
     : k_(kinect_intrinsics(resolution)), background_(background), rng_(seed) {
   for (int raw = 0; raw < static_cast<int>(raw_to_mm_lut_.size()); ++raw) {
-    const double mm = perception::raw_to_mm(static_cast<std::uint16_t>(raw));
+    const double mm = raw_to_mm(static_cast<std::uint16_t>(raw));
     raw_to_mm_lut_[raw] = static_cast<std::uint16_t>(std::min(std::lround(mm), 65535L));
   }
   for (int col = 0; col < k_.width; ++col) ray_x_[col] = static_cast<float>((col - k_.cx) / k_.fx);
@@ -118,12 +118,12 @@ void KinectRenderer::precompute_background() {
 
 KinectRenderer::PixelModel KinectRenderer::pixel_model(float z_m, bool dropped) {
   if (dropped || !(z_m >= kMinRangeM && z_m <= kMaxRangeM)) {
-    return PixelModel{static_cast<float>(perception::kRawNoReading), 0.0f};
+    return PixelModel{static_cast<float>(kRawNoReading), 0.0f};
   }
   // d0 = (C0 - 1/z) / 0.00307 and sigma_d = sigma_z * |dd/dz| = sigma_z / (0.00307 z^2).
-  const double step = -perception::kDisparityC1;
+  const double step = -kDisparityC1;
   const double z = z_m;
-  return PixelModel{static_cast<float>((perception::kDisparityC0 - 1.0 / z) / step),
+  return PixelModel{static_cast<float>((kDisparityC0 - 1.0 / z) / step),
                     static_cast<float>(kinect_sigma_z_m(z) / (step * z * z))};
 }
 
@@ -301,7 +301,7 @@ void KinectRenderer::apply_sensor_model(std::span<std::uint16_t> out_mm) {
         const PixelModel& m = model[col + j];
         const float d =
             m.d0 + 0.5f + m.sigma_d * normal_[static_cast<std::uint32_t>(bits >> (16 * j))];
-        const int raw = std::min(static_cast<int>(d), int{perception::kRawNoReading});
+        const int raw = std::min(static_cast<int>(d), int{kRawNoReading});
         const std::uint16_t mm = raw_to_mm_lut_[static_cast<std::size_t>(raw)];
         for (int b = 0; b < block; ++b) out[(col + j) * block + b] = mm;
       }

@@ -4,7 +4,7 @@
 // screen-space bounding rectangle only, then applies the sensor model:
 //   - readings only where the true depth z lies in [0.8 m, 4.0 m] (nearer or farther: kNoDepth);
 //   - axial noise sigma_z(z) of Nguyen et al. 2012 (noise.hpp), drawn in disparity space;
-//   - 11-bit disparity quantisation (firmware/perception/kinect_disparity.hpp), output in mm;
+//   - 11-bit disparity quantisation (core/kinect_disparity.hpp), output in mm;
 //   - no reading on both pixels of every depth discontinuity (silhouette edges).
 // Depth is z along the optical axis (not the ray length), as the Kinect reports it.
 // All buffers are members (about 3 MB): allocate the renderer once at boot; render() never
@@ -16,7 +16,7 @@
 #include <Eigen/Geometry>
 
 #include "platform/sim/kinect/background.hpp"
-#include "platform/sim/kinect/intrinsics.hpp"
+#include "core/kinect_intrinsics.hpp"
 #include "platform/sim/kinect/noise.hpp"
 #include "platform/sim/kinect/primitives.hpp"
 

@@ -1,0 +1,25 @@
+#include "platform/sim/paced_cell.hpp"
+
+namespace aca::sim {
+
+void PacedCell::configure(const Config& config, const Scenario* scenario) {
+  config_ = &config;
+  scenario_ = scenario != nullptr ? scenario : &empty_;
+}
+
+void PacedCell::boot(TimeNs now) {
+  world_.boot(*config_, *scenario_, now, ControlLoop::path_start(*config_));
+}
+
+wiring::CellDevices PacedCell::devices() {
+  return {&world_.can_port(), world_.depth_camera(), &world_.skeleton_sensor()};
+}
+
+wiring::PacedCell* paced_cell_for(const Config& config, const Scenario* scenario) {
+  if (scenario == nullptr && !wiring::names_simulated_device(config)) return nullptr;
+  static PacedCell cell;
+  cell.configure(config, scenario);
+  return &cell;
+}
+
+}  // namespace aca::sim

@@ -1,0 +1,102 @@
+#include "platform/wiring/device_wiring.hpp"
+
+#include <optional>
+
+#include "hal/socketcan/socketcan_port.hpp"
+#if ACA_WITH_FREENECT
+#include "hal/freenect/freenect_camera.hpp"
+#endif
+
+namespace aca::wiring {
+namespace {
+
+// The real backends: static like the rest of the box's devices, built at boot on its clock.
+std::optional<hal::SocketCanPort> g_socketcan;
+#if ACA_WITH_FREENECT
+std::optional<hal::FreenectCamera> g_freenect;
+#endif
+
+bool wire_can(const Config& config, const CellDevices* cell, Backends backends, hal::Clock& clock,
+              ControlIo& io, std::string& error) {
+  if (backends == Backends::kFromConfig && config.drives.bus.backend == CanBackend::kSocketCan) {
+    g_socketcan.emplace(clock);
+    char reason[160] = {};
+    if (!g_socketcan->open(config.drives.bus.interface.data(), config.drives.bus.node_ids, reason,
+                           sizeof reason)) {
+      error = std::string("CAN interface ") + config.drives.bus.interface.data() + ": " + reason;
+      return false;
+    }
+    io.can = &*g_socketcan;
+    return true;
+  }
+  if (cell == nullptr || cell->can == nullptr) {
+    error = "drives.bus.backend = \"sim\" needs the simulated cell";
+    return false;
+  }
+  io.can = cell->can;
+  return true;
+}
+
+bool wire_freenect(const Config& config, hal::Clock& clock, ControlIo& io, std::string& error) {
+#if ACA_WITH_FREENECT
+  g_freenect.emplace(clock);
+  hal::FreenectOptions options;
+  options.device_index = config.camera.device_index;
+  options.stall_timeout_ns = from_seconds(config.camera.stall_timeout_s);
+  if (!g_freenect->open(options)) {
+    error = std::string("camera: ") + g_freenect->error();
+    return false;
+  }
+  io.camera = &*g_freenect;
+  return true;
+#else
+  (void)config, (void)clock, (void)io;
+  error = "camera.backend = \"freenect\": this aca was built without libfreenect";
+  return false;
+#endif
+}
+
+// The cell's simulated Kinect when it renders depth, else a Kinect through libfreenect when the
+// config names one, else the cell's simulated skeleton sensor.
+bool wire_camera(const Config& config, const CellDevices* cell, Backends backends,
+                 hal::Clock& clock, ControlIo& io, std::string& error) {
+  if (cell != nullptr && cell->depth != nullptr) {
+    io.camera = cell->depth;
+    return true;
+  }
+  if (backends == Backends::kFromConfig && config.camera.backend == CameraBackend::kFreenect) {
+    return wire_freenect(config, clock, io, error);
+  }
+  if (cell == nullptr || cell->skeleton == nullptr) {
+    error = "camera.backend = \"sim_skeleton\" needs the simulated cell";
+    return false;
+  }
+  io.skeleton = cell->skeleton;
+  return true;
+}
+
+}  // namespace
+
+bool wire_devices(const Config& config, const CellDevices* cell, Backends backends,
+                  hal::Clock& clock, ControlIo& io, std::string& error) {
+  io.can = nullptr;
+  io.camera = nullptr;
+  io.skeleton = nullptr;
+  return wire_can(config, cell, backends, clock, io, error) &&
+         wire_camera(config, cell, backends, clock, io, error);
+}
+
+bool names_simulated_device(const Config& config) {
+  return config.drives.bus.backend == CanBackend::kSim ||
+         config.camera.backend != CameraBackend::kFreenect;
+}
+
+void release_devices() {
+#if ACA_WITH_FREENECT
+  if (g_freenect) g_freenect->close();
+  g_freenect.reset();
+#endif
+  g_socketcan.reset();
+}
+
+}  // namespace aca::wiring

@@ -1,0 +1,1 @@
+aca_test_suite(core LIBS core Threads::Threads)

@@ -1,0 +1,503 @@
+// Perception on frames of the simulated Kinect (platform/sim/kinect): the example scene's arm and
+// person, seen from the paper's camera pose, with the renderer's sensor noise.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <initializer_list>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "firmware/common/camera_pose.hpp"
+#include "core/rt_state.hpp"
+#include "firmware/perception/perception.hpp"
+#include "firmware/tracking/body_model.hpp"
+#include "platform/memory/alloc_counter.hpp"
+#include "platform/sim/human/scripted_human.hpp"
+#include "platform/sim/kinect/example_scene.hpp"
+
+namespace aca::perception {
+namespace {
+
+ACA_RT_STATE Perception g_perception;
+ACA_RT_STATE hal::DepthFrame g_frame;
+
+class PerceptionSim : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    mount_ = CameraMount{};
+    base_from_kinect_ = base_from_kinect(mount_);
+    renderer_ = std::make_unique<sim::KinectRenderer>(
+        KinectResolution::k640x480, sim::default_cell_background(), base_from_kinect_, 7);
+    PerceptionConfig config;
+    config.up_kinect =
+        (base_from_kinect_.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();
+    g_perception.configure(config);
+    for (const sim::Capsule& c : scene_.arm)
+      arm_.push_back(Capsule{c.a_base_m, c.b_base_m, c.radius_m});
+  }
+
+  const hal::DepthFrame& render(std::span<const sim::Capsule> arm,
+                                std::span<const sim::Cylinder> human) {
+    renderer_->render(sim::KinectScene{arm, human}, g_frame.depth_mm);
+    ++g_frame.sequence;
+    g_frame.capture_time += 33'333'333;
+    return g_frame;
+  }
+  const PerceptionResult& process(std::span<const sim::Capsule> arm,
+                                  std::span<const sim::Cylinder> human,
+                                  const SkeletonPrior* prior = nullptr) {
+    return g_perception.process(render(arm, human), arm_, base_from_kinect_, prior);
+  }
+  // The same content again would be a stuck stream (FrameVerdict::kRepeated): change one
+  // reading by 1 mm, without allocating, to process "a new frame" of the same scene.
+  static void touch_frame() {
+    int cell = 0;
+    while (g_frame.depth_mm[static_cast<std::size_t>(pixel_of_cell(cell))] == hal::kNoDepth) ++cell;
+    g_frame.depth_mm[static_cast<std::size_t>(pixel_of_cell(cell))] ^= 1;
+  }
+  void learn_empty() {
+    for (int i = 0; i < g_perception.config().learn_frames; ++i) {
+      EXPECT_EQ(process({}, {}).verdict, FrameVerdict::kLearning);
+    }
+  }
+
+ public:
+  const PerceptionResult& process_frame(const std::vector<sim::Cylinder>& human,
+                                        const SkeletonPrior* prior = nullptr) {
+    return process(scene_.arm, human, prior);
+  }
+
+ protected:
+  CameraMount mount_;
+  Eigen::Isometry3d base_from_kinect_;
+  std::unique_ptr<sim::KinectRenderer> renderer_;
+  sim::ExampleScene scene_ = sim::example_scene();
+  std::vector<Capsule> arm_;
+};
+
+TEST_F(PerceptionSim, EmptySceneIsNeverAPerson) {
+  learn_empty();
+  for (int i = 0; i < 30; ++i) {
+    const PerceptionResult& r = process({}, {});
+    ASSERT_EQ(r.verdict, FrameVerdict::kProcessed);
+    EXPECT_EQ(r.candidates, 0) << "frame " << i;
+    EXPECT_FALSE(r.skeleton.person_detected);
+    EXPECT_LT(r.foreground_cells, kGridCells / 200) << "noise must stay in the background";
+    EXPECT_FALSE(r.untracked_nearest.valid) << "frame " << i;
+  }
+}
+
+TEST_F(PerceptionSim, TheArmAloneIsRemovedBySelfFilter) {
+  learn_empty();
+  const PerceptionResult& r = process(scene_.arm, {});
+  EXPECT_GT(r.robot_cells, 500);
+  EXPECT_EQ(r.candidates, 0);
+  EXPECT_FALSE(r.has_nearest);
+  EXPECT_FALSE(r.untracked_nearest.valid);  // nothing for safety to keep away from
+  // Without the arm's capsules the same frame has the arm as a foreground blob.
+  const PerceptionResult& unfiltered =
+      g_perception.process(render(scene_.arm, {}), {}, base_from_kinect_);
+  EXPECT_EQ(unfiltered.robot_cells, 0);
+  EXPECT_GT(unfiltered.foreground_cells, 500);
+}
+
+// Per-joint error against the scripted human's ground truth, standing and facing the camera at
+// a horizontal distance d from it (at 1 m its head is above the image: the camera looks down).
+struct JointErrors {
+  bool detected = false;
+  SkeletonSource source = SkeletonSource::kNone;
+  std::array<double, kJointCount> error_m{};
+  std::array<float, kJointCount> confidence{};
+  std::array<bool, kJointCount> visible{};
+  std::array<Eigen::Vector3d, kJointCount> joint_kinect_m{};
+};
+
+sim::HumanTruth standing_truth(double d, const Eigen::Isometry3d& base_from_kinect) {
+  const Eigen::Vector3d axis = base_from_kinect.linear() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector2d dir = axis.head<2>().normalized();
+  const Eigen::Vector2d cam = base_from_kinect.translation().head<2>();
+  sim::ScriptedHumanSpec spec;
+  spec.start_base_m = cam + (d + 0.3) * dir;
+  spec.waypoints.push_back({cam + d * dir, 1.0, 10.0});  // walks towards the camera, then stands
+  return sim::ScriptedHuman(spec).at(2.0);
+}
+
+// The model fit's own body of the truth (the renderer's person): one cylinder per bone, joint to
+// joint, with the body model's radii (the safety model's hands past the wrists are not in the
+// fit's model), but for the bones ending at the joints in `hidden` (a part of the body the
+// camera does not see). The fit on the cell's fuller body is measured in the sim
+// (docs/perception.md).
+std::vector<sim::Cylinder> body_of(const sim::HumanTruth& truth,
+                                   std::initializer_list<Joint> hidden = {}) {
+  std::vector<sim::Cylinder> cylinders;
+  for (int child = 1; child < kJointCount; ++child) {
+    if (std::find(hidden.begin(), hidden.end(), static_cast<Joint>(child)) != hidden.end())
+      continue;
+    const Eigen::Vector3d& a =
+        truth.joint_base_m[static_cast<std::size_t>(kJointParent[static_cast<std::size_t>(child)])];
+    const Eigen::Vector3d& b = truth.joint_base_m[static_cast<std::size_t>(child)];
+    cylinders.push_back({a, b, bone_radius(child, (b - a).norm())});
+  }
+  return cylinders;
+}
+
+// The truth in the Kinect frame plus offset_m: a tracker's prediction that is off by that much.
+SkeletonPrior prior_of(const sim::HumanTruth& truth, const Eigen::Isometry3d& base_from_kinect,
+                       const std::array<Eigen::Vector3d, kJointCount>& offset_m) {
+  SkeletonPrior prior;
+  prior.valid = true;
+  for (int j = 0; j < kJointCount; ++j)
+    prior.joint_kinect_m[j] = base_from_kinect.inverse() * truth.joint_base_m[j] + offset_m[j];
+  return prior;
+}
+
+JointErrors errors_of(const PerceptionResult& r, const sim::HumanTruth& truth,
+                      const Eigen::Isometry3d& base_from_kinect) {
+  JointErrors e;
+  e.detected = r.skeleton.person_detected;
+  e.source = r.skeleton_source;
+  for (int j = 0; j < kJointCount; ++j) {
+    e.error_m[j] =
+        (r.skeleton.joint_kinect_m[j] - base_from_kinect.inverse() * truth.joint_base_m[j]).norm();
+    e.confidence[j] = r.skeleton.confidence[j];
+    e.visible[j] = r.skeleton.visible[j];
+    e.joint_kinect_m[j] = r.skeleton.joint_kinect_m[j];
+  }
+  return e;
+}
+
+// Standing at d; with prior_offset_m the skeleton is fitted from the truth plus that offset.
+JointErrors errors_at(PerceptionSim& t, double d, const Eigen::Isometry3d& base_from_kinect,
+                      const std::array<Eigen::Vector3d, kJointCount>* prior_offset_m = nullptr) {
+  const sim::HumanTruth truth = standing_truth(d, base_from_kinect);
+  SkeletonPrior prior;
+  if (prior_offset_m != nullptr) prior = prior_of(truth, base_from_kinect, *prior_offset_m);
+  const PerceptionResult& r =
+      t.process_frame(body_of(truth), prior_offset_m != nullptr ? &prior : nullptr);
+  return errors_of(r, truth, base_from_kinect);
+}
+
+TEST_F(PerceptionSim, SkeletonOfAStandingPersonAt1To3Metres) {
+  learn_empty();
+  const double distances[] = {1.0, 2.0, 3.0};
+  std::array<JointErrors, 3> e;
+  for (int i = 0; i < 3; ++i) e[i] = errors_at(*this, distances[i], base_from_kinect_);
+  std::printf("  joint            error (m) / confidence at 1 m, 2 m, 3 m\n");
+  for (int j = 0; j < kJointCount; ++j) {
+    std::printf("  %-16s", kJointName[j]);
+    for (int i = 0; i < 3; ++i) std::printf("  %.3f / %.1f", e[i].error_m[j], e[i].confidence[j]);
+    std::printf("\n");
+  }
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(e[i].detected) << distances[i] << " m";
+  // At 2 and 3 m the whole person is in view: the torso joints within 15 cm.
+  for (int i = 1; i < 3; ++i) {
+    for (Joint j : {Joint::kHead, Joint::kShoulderCenter, Joint::kHipCenter, Joint::kRightShoulder,
+                    Joint::kLeftShoulder, Joint::kRightHip, Joint::kLeftHip}) {
+      EXPECT_LT(e[i].error_m[index(j)], 0.15) << kJointName[index(j)] << " at " << distances[i];
+    }
+  }
+}
+
+TEST_F(PerceptionSim, NearestPointOfAPersonNextToTheArm) {
+  learn_empty();
+  const PerceptionResult& r = process(scene_.arm, scene_.human);
+  ASSERT_EQ(r.candidates, 1);
+  ASSERT_TRUE(r.skeleton.person_detected);
+  // The surfaces' true distance bounds it from below (the camera sees only the front of the
+  // body, so the measured point can only be farther, up to a body's depth).
+  double true_min = 1e9;
+  for (const sim::Cylinder& cyl : scene_.human) {
+    for (const Capsule& cap : arm_) {
+      for (int k = 0; k <= 50; ++k) {  // the bone axis, densely sampled
+        const Eigen::Vector3d p = cyl.a_base_m + (cyl.b_base_m - cyl.a_base_m) * (k / 50.0);
+        const Eigen::Vector3d ab = cap.b_base_m - cap.a_base_m;
+        const double t = std::clamp((p - cap.a_base_m).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+        true_min =
+            std::min(true_min, (p - cap.a_base_m - t * ab).norm() - cap.radius_m - cyl.radius_m);
+      }
+    }
+  }
+  ASSERT_TRUE(r.has_nearest);
+  std::printf("  nearest %.3f m, true surface distance %.3f m\n", r.nearest_m, true_min);
+  EXPECT_GT(r.nearest_m, true_min - 0.03);
+  EXPECT_LT(r.nearest_m, true_min + 0.30);
+}
+
+TEST_F(PerceptionSim, TwoPeopleAreTwoCandidatesAndTheNearestCounts) {
+  learn_empty();
+  std::vector<sim::Cylinder> two(scene_.human.begin(), scene_.human.end());
+  const Eigen::Vector3d shift(-1.0, 1.2, 0.0);  // a second person farther along the cell
+  for (const sim::Cylinder& c : scene_.human)
+    two.push_back({c.a_base_m + shift, c.b_base_m + shift, c.radius_m});
+  const PerceptionResult& both = process(scene_.arm, two);
+  EXPECT_EQ(both.candidates, 2);
+  ASSERT_TRUE(both.has_nearest);
+  const double nearest_both = both.nearest_m;
+  // Split by whom it belongs to: the tracked candidate's, and the other's; the minimum of both
+  // is the overall nearest.
+  ASSERT_TRUE(both.tracked_nearest.valid);
+  ASSERT_TRUE(both.untracked_nearest.valid);
+  EXPECT_DOUBLE_EQ(std::min(both.tracked_nearest.distance_m, both.untracked_nearest.distance_m),
+                   nearest_both);
+  EXPECT_NE(both.tracked_nearest.p_kinect_m, both.untracked_nearest.p_kinect_m);
+  const PerceptionResult& one = process(scene_.arm, scene_.human);
+  ASSERT_TRUE(one.has_nearest);
+  EXPECT_LE(nearest_both, one.nearest_m + 1e-6);
+  EXPECT_TRUE(one.tracked_nearest.valid);
+  EXPECT_FALSE(one.untracked_nearest.valid);
+  EXPECT_DOUBLE_EQ(one.tracked_nearest.distance_m, one.nearest_m);
+}
+
+// A stuck stream delivers the last frame again under new numbers: perception says so instead of
+// seeing the person where he was, and the next real frame is processed normally.
+TEST_F(PerceptionSim, AByteCopyOfTheLastFrameIsARepeat) {
+  learn_empty();
+  render(scene_.arm, scene_.human);
+  EXPECT_EQ(g_perception.process(g_frame, arm_, base_from_kinect_).verdict,
+            FrameVerdict::kProcessed);
+  ++g_frame.sequence;
+  g_frame.capture_time += 33'333'333;
+  const PerceptionResult& again = g_perception.process(g_frame, arm_, base_from_kinect_);
+  EXPECT_EQ(again.verdict, FrameVerdict::kRepeated);
+  EXPECT_FALSE(again.skeleton.person_detected);
+  EXPECT_FALSE(again.has_nearest);
+  EXPECT_EQ(process(scene_.arm, scene_.human).verdict, FrameVerdict::kProcessed);
+}
+
+// What the arm leaves visible of a person may be no person candidate at all (here one limb
+// alone): it still counts for safety, as an untracked obstacle, but not as a person.
+TEST_F(PerceptionSim, APieceOfAPersonIsAnObstacleButNoPerson) {
+  learn_empty();
+  const sim::Cylinder* limb = &scene_.human[0];
+  double limb_d = 1e9;
+  for (const sim::Cylinder& cyl : scene_.human) {
+    for (const Capsule& cap : arm_) {
+      const double d =
+          (0.5 * (cyl.a_base_m + cyl.b_base_m) - 0.5 * (cap.a_base_m + cap.b_base_m)).norm();
+      if (d < limb_d && (cyl.b_base_m - cyl.a_base_m).norm() > 0.2) limb_d = d, limb = &cyl;
+    }
+  }
+  const std::vector<sim::Cylinder> piece{*limb};
+  const PerceptionResult& r = process(scene_.arm, piece);
+  EXPECT_EQ(r.candidates, 0);
+  EXPECT_FALSE(r.skeleton.person_detected);
+  EXPECT_FALSE(r.has_nearest);
+  ASSERT_TRUE(r.untracked_nearest.valid);
+  EXPECT_FALSE(r.tracked_nearest.valid);
+  EXPECT_LT(r.untracked_nearest.distance_m, 1.0);
+}
+
+TEST_F(PerceptionSim, FrameWithEveryReadingMissingSaysSo) {
+  learn_empty();
+  g_frame.depth_mm.fill(hal::kNoDepth);
+  const PerceptionResult& r = g_perception.process(g_frame, arm_, base_from_kinect_);
+  EXPECT_EQ(r.verdict, FrameVerdict::kNoReadings);
+  EXPECT_FALSE(r.skeleton.person_detected);
+  EXPECT_FALSE(r.has_nearest);
+  // The model survives: the next real frame is processed normally.
+  EXPECT_EQ(process(scene_.arm, scene_.human).candidates, 1);
+}
+
+TEST_F(PerceptionSim, ProcessingAFrameDoesNotAllocate) {
+  learn_empty();
+  render(scene_.arm, scene_.human);
+  memory::arm_allocation_counter();
+  const std::uint64_t before = memory::counted_allocations();
+  for (int i = 0; i < 3; ++i) {
+    touch_frame();
+    g_perception.process(g_frame, arm_, base_from_kinect_);
+  }
+  const std::uint64_t after = memory::counted_allocations();
+  memory::disarm_allocation_counter();
+  EXPECT_EQ(after, before);
+  EXPECT_TRUE(g_perception.result().skeleton.person_detected);
+}
+
+// --- The body model fit from a tracker's prediction (body_model_fit.hpp) ---------------------
+
+// A prediction's error: the whole body shifted by `by`, or each joint off by norm_m in a
+// direction of its own.
+std::array<Eigen::Vector3d, kJointCount> shifted(const Eigen::Vector3d& by) {
+  std::array<Eigen::Vector3d, kJointCount> offset;
+  offset.fill(by);
+  return offset;
+}
+// The truth's pose bent: every bone turned by angle_rad about an axis of its own (the bone
+// lengths stay, as in a tracker's prediction; the errors add up along the limbs), then the
+// whole body shifted by `by`; returned as offsets from the truth (Kinect frame).
+std::array<Eigen::Vector3d, kJointCount> bent(const sim::HumanTruth& truth,
+                                              const Eigen::Isometry3d& base_from_kinect,
+                                              double angle_rad, const Eigen::Vector3d& by,
+                                              unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::array<Eigen::Vector3d, kJointCount> p, q;
+  for (int j = 0; j < kJointCount; ++j) p[j] = base_from_kinect.inverse() * truth.joint_base_m[j];
+  q[0] = p[0];
+  for (int j = 1; j < kJointCount; ++j) {
+    const int parent = kJointParent[j];
+    const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    q[j] = q[parent] + Eigen::AngleAxisd(angle_rad, axis) * (p[j] - p[parent]);
+  }
+  std::array<Eigen::Vector3d, kJointCount> offset;
+  for (int j = 0; j < kJointCount; ++j) offset[j] = q[j] - p[j] + by;
+  return offset;
+}
+
+constexpr std::array<Joint, 7> kTorso = {
+    Joint::kHead,      Joint::kShoulderCenter, Joint::kRightShoulder, Joint::kLeftShoulder,
+    Joint::kHipCenter, Joint::kRightHip,       Joint::kLeftHip};
+constexpr std::array<Joint, 4> kArms = {Joint::kRightElbow, Joint::kRightWrist, Joint::kLeftElbow,
+                                        Joint::kLeftWrist};
+constexpr std::array<Joint, 4> kLegs = {Joint::kRightKnee, Joint::kRightFoot, Joint::kLeftKnee,
+                                        Joint::kLeftFoot};
+
+// Mean error over the group's joints (visible ones only when only_visible).
+double group_error(const JointErrors& e, std::span<const Joint> group, bool only_visible) {
+  double sum = 0.0;
+  int n = 0;
+  for (Joint j : group) {
+    if (only_visible && !e.visible[index(j)]) continue;
+    sum += e.error_m[index(j)];
+    ++n;
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+TEST_F(PerceptionSim, ModelFitConvergesFromAPerturbedPrediction) {
+  learn_empty();
+  const double distances[] = {1.0, 2.0, 3.0};
+  const auto shift = shifted(Eigen::Vector3d(0.08, 0.03, 0.085));  // 12 cm
+  std::printf(
+      "  mean error (mm) torso / arms / legs: initialisation | fit from 12 cm shift |"
+      " fit from bones bent by 8.6 deg + 7 cm shift (visible joints)\n");
+  for (int i = 0; i < 3; ++i) {
+    const double d = distances[i];
+    const JointErrors init = errors_at(*this, d, base_from_kinect_);
+    const JointErrors fit = errors_at(*this, d, base_from_kinect_, &shift);
+    const auto scatter = bent(standing_truth(d, base_from_kinect_), base_from_kinect_, 0.15,
+                              Eigen::Vector3d(-0.05, 0.0, 0.05), 11u + i);
+    const JointErrors fit2 = errors_at(*this, d, base_from_kinect_, &scatter);
+    std::printf("  %.0f m  %3.0f / %3.0f / %3.0f | %3.0f / %3.0f / %3.0f | %3.0f / %3.0f / %3.0f\n",
+                d, 1e3 * group_error(init, kTorso, false), 1e3 * group_error(init, kArms, false),
+                1e3 * group_error(init, kLegs, false), 1e3 * group_error(fit, kTorso, true),
+                1e3 * group_error(fit, kArms, true), 1e3 * group_error(fit, kLegs, true),
+                1e3 * group_error(fit2, kTorso, true), 1e3 * group_error(fit2, kArms, true),
+                1e3 * group_error(fit2, kLegs, true));
+    for (int j = 0; j < kJointCount; ++j) {
+      std::printf("    %-16s %.3f | %.3f %s %.1f | %.3f %s %.1f\n", kJointName[j], init.error_m[j],
+                  fit.error_m[j], fit.visible[j] ? "v" : "-", fit.confidence[j], fit2.error_m[j],
+                  fit2.visible[j] ? "v" : "-", fit2.confidence[j]);
+    }
+    // From the shifted prediction: back onto the body wherever it is seen.
+    ASSERT_EQ(fit.source, SkeletonSource::kModelFit) << d << " m";
+    if (d > 1.5) {
+      for (int j = 0; j < kJointCount; ++j) {
+        if (fit.visible[j]) {
+          EXPECT_LT(fit.error_m[j], 0.08) << kJointName[j] << " at " << d << " m";
+        }
+      }
+      EXPECT_LT(group_error(fit, kTorso, true), 0.04) << d << " m";
+      EXPECT_LT(group_error(fit, kArms, true), 0.04) << d << " m";
+    } else {  // the head is above the image: the torso's height is less certain
+      EXPECT_LT(group_error(fit, kTorso, true), 0.07) << d << " m";
+      EXPECT_LT(group_error(fit, kArms, true), 0.04) << d << " m";
+    }
+    // From the bent one too, the torso and the arms end up nearer than the initialisation's.
+    ASSERT_EQ(fit2.source, SkeletonSource::kModelFit) << d << " m";
+    EXPECT_LT(group_error(fit2, kTorso, true), group_error(init, kTorso, false)) << d << " m";
+    EXPECT_LT(group_error(fit2, kArms, true), group_error(init, kArms, false)) << d << " m";
+  }
+}
+
+// The left arm hidden from the camera (not rendered): its elbow and wrist have no points, so
+// they keep the prediction exactly and are invisible; the rest is still fitted.
+TEST_F(PerceptionSim, ModelFitLeavesJointsWithoutPointsAtThePrediction) {
+  learn_empty();
+  const sim::HumanTruth truth = standing_truth(2.0, base_from_kinect_);
+  const SkeletonPrior prior =
+      prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d(0.06, 0.0, 0.08)));
+  const PerceptionResult& r =
+      process_frame(body_of(truth, {Joint::kLeftElbow, Joint::kLeftWrist}), &prior);
+  ASSERT_EQ(r.skeleton_source, SkeletonSource::kModelFit);
+  ASSERT_TRUE(g_perception.model_fit().report().from_prediction);
+  for (Joint j : {Joint::kLeftElbow, Joint::kLeftWrist}) {
+    EXPECT_FALSE(r.skeleton.visible[index(j)]) << kJointName[index(j)];
+    EXPECT_EQ(r.skeleton.confidence[index(j)], 0.0f);
+    EXPECT_LT((r.skeleton.joint_kinect_m[index(j)] - prior.joint_kinect_m[index(j)]).norm(), 1e-6)
+        << kJointName[index(j)];
+  }
+  const JointErrors e = errors_of(r, truth, base_from_kinect_);
+  for (Joint j : {Joint::kRightElbow, Joint::kRightWrist, Joint::kShoulderCenter}) {
+    EXPECT_TRUE(e.visible[index(j)]) << kJointName[index(j)];
+    EXPECT_LT(e.error_m[index(j)], 0.05) << kJointName[index(j)];
+  }
+}
+
+// A prediction that is not this person (1 m away: outside the centroid gate) is not used; one
+// that is 0.4 m to the side fits worse than the fit from the frame's initialisation, which wins;
+// a candidate the body model cannot explain (a pillar 0.9 m wide) keeps the initialisation.
+TEST_F(PerceptionSim, ModelFitFallsBackWhenThePriorIsFarOff) {
+  learn_empty();
+  const sim::HumanTruth truth = standing_truth(2.0, base_from_kinect_);
+  const std::vector<sim::Cylinder> body = body_of(truth);
+  const SkeletonPrior far = prior_of(truth, base_from_kinect_, shifted({1.0, 0.0, 0.0}));
+  EXPECT_EQ(process_frame(body, &far).skeleton_source, SkeletonSource::kInitialisation);
+  const SkeletonPrior aside = prior_of(truth, base_from_kinect_, shifted({0.4, 0.0, 0.0}));
+  const PerceptionResult& r = process_frame(body, &aside);
+  EXPECT_EQ(r.skeleton_source, SkeletonSource::kModelFit);
+  EXPECT_FALSE(g_perception.model_fit().report().from_prediction);
+  EXPECT_LT((r.skeleton.joint_kinect_m[index(Joint::kHipCenter)] -
+             base_from_kinect_.inverse() * truth.joint_base_m[index(Joint::kHipCenter)])
+                .norm(),
+            0.15);
+  SkeletonPrior invalid = prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d::Zero()));
+  invalid.valid = false;
+  EXPECT_EQ(process_frame(body, &invalid).skeleton_source, SkeletonSource::kInitialisation);
+  EXPECT_EQ(process_frame(body, nullptr).skeleton_source, SkeletonSource::kInitialisation);
+  const Eigen::Vector3d foot = truth.joint_base_m[index(Joint::kHipCenter)];
+  const std::vector<sim::Cylinder> pillar = {
+      {Eigen::Vector3d(foot.x(), foot.y(), 0.05), Eigen::Vector3d(foot.x(), foot.y(), 1.75), 0.45}};
+  const SkeletonPrior on_pillar =
+      prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d::Zero()));
+  const PerceptionResult& p = process_frame(pillar, &on_pillar);
+  ASSERT_TRUE(p.skeleton.person_detected);
+  const FitReport& report = g_perception.model_fit().report();
+  std::printf("  pillar: %d points, %d inliers, %d on the trunk, mean residual %.3f m\n",
+              report.points, report.inliers, report.torso_points, report.mean_residual_m);
+  EXPECT_EQ(p.skeleton_source, SkeletonSource::kInitialisation);
+  EXPECT_NE(g_perception.model_fit().report().verdict, FitVerdict::kConverged);
+}
+
+TEST_F(PerceptionSim, ModelFitSwitchedOffUsesTheInitialisation) {
+  PerceptionConfig config = g_perception.config();
+  config.model_fit = false;
+  g_perception.configure(config);
+  learn_empty();
+  const sim::HumanTruth truth = standing_truth(2.0, base_from_kinect_);
+  const SkeletonPrior prior = prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d::Zero()));
+  EXPECT_EQ(process_frame(body_of(truth), &prior).skeleton_source, SkeletonSource::kInitialisation);
+}
+
+TEST_F(PerceptionSim, ProcessingAFrameWithTheModelFitDoesNotAllocate) {
+  learn_empty();
+  const sim::HumanTruth truth = standing_truth(2.0, base_from_kinect_);
+  const SkeletonPrior prior =
+      prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d(0.05, 0.0, 0.05)));
+  render(scene_.arm, body_of(truth));
+  memory::arm_allocation_counter();
+  const std::uint64_t before = memory::counted_allocations();
+  for (int i = 0; i < 3; ++i) {
+    touch_frame();
+    g_perception.process(g_frame, arm_, base_from_kinect_, &prior);
+  }
+  const std::uint64_t after = memory::counted_allocations();
+  memory::disarm_allocation_counter();
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(g_perception.result().skeleton_source, SkeletonSource::kModelFit);
+}
+
+}  // namespace
+}  // namespace aca::perception

@@ -1,0 +1,1 @@
+aca_test_suite(socketcan LIBS hal_socketcan hal_posix firmware_drives)

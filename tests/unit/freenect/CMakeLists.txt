@@ -1,1 +1,0 @@
-aca_test_suite(freenect LIBS aca_hal LABELS slow)

@@ -1,1 +1,0 @@
-aca_test_suite(socketcan LIBS aca_hal firmware_drives)
