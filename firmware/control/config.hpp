@@ -78,6 +78,15 @@ inline SafetyConfig safety_config(const Config& config) {
   s.params = config.safety;
   s.rules = config.rules;
   s.separation = config.separation;
+  // Derived, never keys of their own (one value each, shared with what they model): the cycle
+  // from the loop's period, T_s's deceleration from the drives' quick stop, the dropout gap from
+  // the tracker's.
+  s.separation.cycle_s = to_seconds(config.loop.period_ns);
+  for (int j = 0; j < kArmJoints; ++j) {
+    s.separation.stop_decel_radps2(j) =
+        config.drives.joints[static_cast<std::size_t>(j)].quick_stop_decel_radps2;
+  }
+  s.separation.dropout_gap_s = config.tracking.dropout_gap_s;
   s.speed_filter = config.speed_filter;
   return s;
 }

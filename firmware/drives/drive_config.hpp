@@ -26,11 +26,24 @@ struct JointDriveConfig {
   std::int32_t encoder_counts_per_rev = 131072;  // 17-bit absolute encoder
   std::int8_t direction = 1;                     // +1 or -1: motor sense vs the D-H joint sense
   double offset_rad = 0.0;                       // joint angle at encoder count 0
+  // Quick-stop deceleration (CiA 402 0x6085, joint side): what the drive brakes at on a quick
+  // stop or fault reaction. The separation guard's stopping time T_s uses the same value
+  // (safety_config()); it must not exceed the robot's qdd_max, at which the controller's own
+  // protective stop brakes (docs/drives.md). ASSUMPTION: the robot's deceleration limits.
+  double quick_stop_decel_radps2 = 10.0;
 };
+
+// The wrist drives brake faster, as the robot's limits allow (robot_config.hpp qdd_max).
+inline std::array<JointDriveConfig, kArmJoints> default_joint_drives() {
+  std::array<JointDriveConfig, kArmJoints> joints{};
+  constexpr std::array<double, kArmJoints> kQuickStop{10.0, 10.0, 10.0, 20.0, 20.0, 30.0};
+  for (std::size_t j = 0; j < joints.size(); ++j) joints[j].quick_stop_decel_radps2 = kQuickStop[j];
+  return joints;
+}
 
 struct DriveConfig {
   CanBusConfig bus;
-  std::array<JointDriveConfig, kArmJoints> joints{};
+  std::array<JointDriveConfig, kArmJoints> joints = default_joint_drives();
   double sdo_timeout_s = 0.05;               // one expedited SDO round trip
   std::int32_t sdo_retries = 2;              // retries after an SDO timeout (lost frames)
   double transition_timeout_s = 0.2;         // each CiA 402 state transition

@@ -108,9 +108,8 @@ PlanStep finish_step(const PlanInput& in, PlannerState& state, const LinkFrames&
     step.guard_scale = 0.0;
     step.guard_limited = true;
   } else {
-    const double t_react = safety.separation.cycle_s + safety.separation.sensor_latency_s;
-    const GuardResult g = guard_reachable_step(model, q, qd, state.last_qd_radps, in.dt_s,
-                                               s.obstacle, safety.params.d_hr_min_m, t_react);
+    const GuardResult g = guard_reachable_step(model, safety.separation, q, qd, state.last_qd_radps,
+                                               in.dt_s, s.obstacle, safety.params.d_hr_min_m);
     step.q_next_rad = g.q_next_rad;
     step.guard_scale = g.scale;
     step.guard_limited = g.limited;

@@ -6,6 +6,7 @@
 // [safety.speed_filter] (platform/config).
 
 #include "firmware/common/safety_params.hpp"
+#include "firmware/robot/robot_config.hpp"
 
 namespace aca {
 
@@ -36,16 +37,43 @@ struct RuleTableConfig {
   double reentry_dwell_s = 10.0;
 };
 
+// ISO/TS 15066:2016 5.5.4 speed and separation monitoring: S_p = S_h + S_r + S_s + C + Z_d + Z_r
+// (docs/avoidance.md maps each term to its clause and source). Read from [safety.separation];
+// cycle_s, stop_decel_radps2 and dropout_gap_s are not keys of their own: safety_config()
+// (firmware/control/config.hpp) derives them from loop.period_ms, the drives' quick-stop
+// deceleration and tracking.dropout_gap_s, so the guard and what it models cannot disagree.
 struct SeparationConfig {
-  // ISO/TS 15066 S_p = S_h + S_r + S_s + C + Z_d + Z_r (docs/avoidance.md).
-  double human_speed_mps = 1.6;          // ISO 13855 walking speed, used unless tracked speed
-  bool use_tracked_human_speed = false;  // true: max(tracked approach speed, min_human_speed)
-  double min_human_speed_mps = 0.3;      // floor for the tracked speed
-  // Sensing part of T_r, capture to the loop: the Kinect's end-to-end latency plus 3 sigma of
-  // its jitter plus perception (SDK skeleton 146 + 24 ms; depth stream 100 + 24 ms and at most a
-  // 33 ms frame period of perception), docs/kinect_sim.md "Latency". Measure it on the box.
+  // --- T_r = sensor_latency_s + perception_s + reaction_cycles * cycle_s + bus_s ------------
+  // Capture to the frame being available to the host, with 3 sigma of its jitter: the worse of
+  // the two inputs, the Kinect SDK skeleton's 146 + 3 x 8 ms (Livingston et al. 2012); the depth
+  // stream's 100 + 3 x 8 ms plus perception_s stays below it (docs/kinect_sim.md "Latency").
+  // Measure it on the box.
   double sensor_latency_s = 0.17;
-  double cycle_s = 0.004;       // one control cycle of reaction
+  // Frame available -> its result in the loop, beyond what sensor_latency_s holds (the SDK
+  // skeleton's figure includes the SDK's own perception; the depth path's 3 ms staging and at
+  // most one 33 ms frame fit in the 46 ms by which its latency is below the skeleton's).
+  double perception_s = 0.0;
+  // A result can arrive just after a cycle started: one cycle until it is read, one to compute
+  // and send the set-point.
+  int reaction_cycles = 2;
+  double cycle_s = 0.004;  // derived: loop.period_ms
+  // RPDOs + SYNC on the wire (7 frames of <= 135 bits at 1 Mbit/s: 0.95 ms), rounded up.
+  double bus_s = 0.001;
+  // --- T_s: the arm's stopping time at the drives' quick-stop deceleration ------------------
+  // derived: drives.quick_stop_decel_radps2 (the value the drives brake at, the sim's too)
+  JointVector stop_decel_radps2 = joint_vector(10.0, 10.0, 10.0, 20.0, 20.0, 30.0);
+  // --- v_h: the human's speed towards the robot ---------------------------------------------
+  // ISO 13855:2010 6.2.3 (K = 1600 mm/s, walking approach), which ISO/TS 15066 5.5.4.2 refers
+  // to: people nobody tracks, a track's first frames, after a dropout, whenever inconsistent.
+  double human_speed_mps = 1.6;
+  // A confirmed, consistent track: each joint's estimated speed towards the arm plus k sigma
+  // of it (the tracker's velocity covariance along that direction).
+  double velocity_sigma_k = 3.0;
+  int confirm_frames = 5;         // consecutive fused frames before the estimate counts
+  double max_nis_per_dof = 9.0;   // last update's mean normalised innovation (3 sigma squared)
+  double dropout_gap_s = 0.05;    // derived: tracking.dropout_gap_s (a track older than the
+                                  // latency, perception and this is in a dropout)
+  // --- C, Z_d, Z_r ---------------------------------------------------------------------------
   double intrusion_c_m = 0.05;  // C: body parts the cylinders do not cover (fingers, hair)
   double z_d_sigma = 3.0;       // Z_d = z_d_sigma * tracked joint position sigma ...
   double z_d_min_m = 0.02;      // ... but at least the Kinect depth noise at 2-3 m

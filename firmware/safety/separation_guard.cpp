@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "firmware/safety/segment_distance.hpp"
+
 namespace aca {
 namespace {
 
@@ -50,47 +52,167 @@ double separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
 }
 
 struct Margins {
-  double plain_m;  // separation at q
-  double grown_m;  // minus how far the people and the arm may still move
+  double plain_m = 0.0;  // separation at q
+  double grown_m = 0.0;  // separation minus S_p, the worst person
+  // What a retreat is judged on: the arm there, and each person's S_p.
+  ArmCapsules caps{};
+  int n = 0;
+  double sp_tracked_m = 0.0, sp_untracked_m = 0.0;
 };
 
-Margins margins(const RobotModel& model, const JointVector& q, const JointVector& qd,
-                const HumanObstacle& human, double t_react_s) {
+double point_to_capsule_m(const Capsule& c, const Eigen::Vector3d& p) {
+  const double t = closest_parameter(c.a_base_m, c.b_base_m, p);
+  return (p - (c.a_base_m + t * (c.b_base_m - c.a_base_m))).norm() - c.radius_m;
+}
+
+// A retreat: no link comes closer to any body part (or point) that is within d_min + S_p of it,
+// not only to the nearest one. The estimate lags the person, so the part the arm seems to
+// retreat from may not be the one it is nearest to in truth; a step that approaches none of the
+// parts in reach approaches none of them.
+bool retreats(const Margins& now, const Margins& next, const HumanObstacle& human, double d_min) {
+  const double zone_t = d_min + now.sp_tracked_m;
+  const double zone_u = d_min + now.sp_untracked_m;
+  bool any_near = false;
+  const auto keeps = [&any_near](double before, double after, double zone) {
+    if (before >= zone) return true;
+    any_near = true;
+    return after >= before - 1e-12;
+  };
+  for (int i = 0; i < now.n; ++i) {
+    const Capsule& c0 = now.caps[static_cast<std::size_t>(i)];
+    const Capsule& c1 = next.caps[static_cast<std::size_t>(i)];
+    if (human.cylinders != nullptr) {
+      for (const BodyCylinder& part : *human.cylinders) {
+        if (!keeps(capsule_distance(c0, part).distance_m, capsule_distance(c1, part).distance_m,
+                   zone_t)) {
+          return false;
+        }
+      }
+    }
+    if (human.has_depth_point &&
+        !keeps(point_to_capsule_m(c0, human.depth_point_base_m),
+               point_to_capsule_m(c1, human.depth_point_base_m), zone_t)) {
+      return false;
+    }
+    if (human.has_untracked_point &&
+        !keeps(point_to_capsule_m(c0, human.untracked_point_base_m),
+               point_to_capsule_m(c1, human.untracked_point_base_m), zone_u)) {
+      return false;
+    }
+  }
+  return any_near && next.plain_m > now.plain_m;
+}
+
+// Each person's separation minus its S_p at (q, qd): v_r = the arm's fastest capsule point
+// (every link must stop short of every person), T_s from qd.
+Margins margins(const RobotModel& model, const SeparationConfig& config, const JointVector& q,
+                const JointVector& qd, const HumanObstacle& human) {
+  Margins m;
   LinkFrames frames;
   forward_kinematics(model, q, frames);
-  ArmCapsules caps;
-  const int n = arm_capsules(model, frames, caps);
-  const double t_stop = stopping_time_s(model.limits(), qd);
-  const double v_arm = arm_point_speed(model, frames, caps, n, qd);
-  const double t_human = t_react_s + t_stop;
-  const double grow_arm = v_arm * (t_react_s + 0.5 * t_stop);
-  const double tracked = tracked_separation(caps, n, human);
-  const double untracked = untracked_separation(caps, n, human);
-  const double tracked_grown =
-      tracked - human.max_speed_mps * t_human - human.position_uncertainty_m;
-  const double untracked_grown = untracked - human.untracked_speed_mps * t_human;
-  return {std::min(tracked, untracked), std::min(tracked_grown, untracked_grown) - grow_arm};
+  m.n = arm_capsules(model, frames, m.caps);
+  const double t_stop = stopping_time_s(config.stop_decel_radps2, qd);
+  const double v_arm = arm_point_speed(model, frames, m.caps, m.n, qd);
+  const double tracked = tracked_separation(m.caps, m.n, human);
+  const double untracked = untracked_separation(m.caps, m.n, human);
+  m.sp_tracked_m = protective_separation(config, human.v_h_mps, v_arm, t_stop, human.z_d_m).total_m;
+  m.sp_untracked_m =
+      protective_separation(config, human.untracked_v_h_mps, v_arm, t_stop, human.untracked_z_d_m)
+          .total_m;
+  m.plain_m = std::min(tracked, untracked);
+  m.grown_m = std::min(tracked - m.sp_tracked_m, untracked - m.sp_untracked_m);
+  return m;
 }
 
 }  // namespace
 
-double stopping_time_s(const JointLimits& limits, const JointVector& qd) {
-  return (qd.cwiseAbs().array() / limits.qdd_max_radps2.array()).maxCoeff();
+double reaction_time_s(const SeparationConfig& c) {
+  return c.sensor_latency_s + c.perception_s + c.reaction_cycles * c.cycle_s + c.bus_s;
 }
 
-ProtectiveSeparation protective_separation(const SeparationConfig& c, double v_h_tracked,
-                                           double v_r, double t_stop_s, double sigma_m) {
+double stopping_time_s(const JointVector& stop_decel_radps2, const JointVector& qd) {
+  return (qd.cwiseAbs().array() / stop_decel_radps2.array()).maxCoeff();
+}
+
+const char* human_speed_source_name(HumanSpeedSource s) {
+  switch (s) {
+    case HumanSpeedSource::kTracked:
+      return "tracked";
+    case HumanSpeedSource::kUntracked:
+      return "untracked";
+    case HumanSpeedSource::kFirstFrames:
+      return "first_frames";
+    case HumanSpeedSource::kDropout:
+      return "dropout";
+    case HumanSpeedSource::kInconsistent:
+      return "inconsistent";
+  }
+  return "?";
+}
+
+HumanSpeedSource track_trust(const SeparationConfig& c, const HumanEstimate* h) {
+  if (h == nullptr || !h->tracked) return HumanSpeedSource::kUntracked;
+  if (h->consecutive_updates < c.confirm_frames) return HumanSpeedSource::kFirstFrames;
+  const double age_s = to_seconds(h->time_ns - h->measurement_time_ns);
+  if (age_s > c.sensor_latency_s + c.perception_s + c.dropout_gap_s) {
+    return HumanSpeedSource::kDropout;
+  }
+  if (h->last_gated_joints > 0 || h->last_nis_per_dof > c.max_nis_per_dof) {
+    return HumanSpeedSource::kInconsistent;
+  }
+  return HumanSpeedSource::kTracked;
+}
+
+double tracked_speed_towards_mps(const ArmCapsules& caps, int n, const HumanEstimate& h,
+                                 double sigma_k) {
+  double v = 0.0;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const Eigen::Vector3d& p = h.joint_base_m[j];
+    const DepthPointPair near = depth_point_distance(caps, n, p);
+    if (!near.valid) continue;
+    const Eigen::Vector3d to_arm = near.p_robot_base_m - p;
+    const double len = to_arm.norm();
+    const Eigen::Matrix3d& cov = h.velocity_cov_base_m2ps2[j];
+    double towards = 0.0, sd = 0.0;
+    if (len > 1e-9) {
+      const Eigen::Vector3d u = to_arm / len;
+      towards = h.velocity_base_mps[j].dot(u);
+      sd = std::sqrt(std::max(0.0, u.dot(cov * u)));
+    } else {  // on the arm's surface: any direction is towards it
+      towards = h.velocity_base_mps[j].norm();
+      sd = std::sqrt(std::max(0.0, cov.diagonal().maxCoeff()));
+    }
+    v = std::max(v, towards + sigma_k * sd);
+  }
+  return v;
+}
+
+HumanSpeed human_speed(const SeparationConfig& c, const HumanEstimate* h, const ArmCapsules& caps,
+                       int n) {
+  HumanSpeed s;
+  s.source = track_trust(c, h);
+  s.v_h_mps = s.source == HumanSpeedSource::kTracked
+                  ? tracked_speed_towards_mps(caps, n, *h, c.velocity_sigma_k)
+                  : c.human_speed_mps;
+  return s;
+}
+
+double position_uncertainty_m(const SeparationConfig& c, double sigma_m) {
+  return std::max(c.z_d_sigma * sigma_m, c.z_d_min_m);
+}
+
+ProtectiveSeparation protective_separation(const SeparationConfig& c, double v_h, double v_r,
+                                           double t_stop_s, double z_d_m) {
   ProtectiveSeparation p;
-  p.t_react_s = c.cycle_s + c.sensor_latency_s;
+  p.t_react_s = reaction_time_s(c);
   p.t_stop_s = t_stop_s;
-  p.v_h_mps =
-      c.use_tracked_human_speed ? std::max(v_h_tracked, c.min_human_speed_mps) : c.human_speed_mps;
+  p.v_h_mps = std::max(v_h, 0.0);
   p.v_r_mps = std::max(v_r, 0.0);
   p.s_h_m = p.v_h_mps * (p.t_react_s + p.t_stop_s);
   p.s_r_m = p.v_r_mps * p.t_react_s;
   p.s_s_m = 0.5 * p.v_r_mps * p.t_stop_s;
   p.c_m = c.intrusion_c_m;
-  p.z_d_m = std::max(c.z_d_sigma * sigma_m, c.z_d_min_m);
+  p.z_d_m = z_d_m;
   p.z_r_m = c.z_r_m;
   p.total_m = p.s_h_m + p.s_r_m + p.s_s_m + p.c_m + p.z_d_m + p.z_r_m;
   return p;
@@ -108,9 +230,9 @@ namespace {
 // The bisection shared by both guards: `step(scale, q_next, qd_next)` gives the candidate set-point
 // and velocity for a scale of the planner's step; the longest passing scale wins, 0 when none.
 template <typename Step>
-GuardResult bisect_guard(const RobotModel& model, const JointVector& q, const JointVector& qd,
-                         const HumanObstacle& human, double d_min_m, double t_react_s,
-                         Step&& step) {
+GuardResult bisect_guard(const RobotModel& model, const SeparationConfig& config,
+                         const JointVector& q, const JointVector& qd, const HumanObstacle& human,
+                         double d_min_m, Step&& step) {
   GuardResult g;
   JointVector qd_next;
   step(1.0, g.q_next_rad, qd_next);
@@ -119,15 +241,15 @@ GuardResult bisect_guard(const RobotModel& model, const JointVector& q, const Jo
     return g;
   }
   // The present configuration with the commanded speed (what happens if nothing changes).
-  const Margins now = margins(model, q, qd, human, t_react_s);
+  const Margins now = margins(model, config, q, qd, human);
   g.margin_now_m = now.grown_m;
   const auto passes = [&](double scale, double& margin) {
     JointVector q_c, qd_c;
     step(scale, q_c, qd_c);
-    const Margins m = margins(model, q_c, qd_c, human, t_react_s);
+    const Margins m = margins(model, config, q_c, qd_c, human);
     margin = m.grown_m;
-    // Safe with everything grown, or a step that increases the plain separation (retreat).
-    return m.grown_m >= d_min_m || (scale > 0.0 && m.plain_m > now.plain_m);
+    // Safe with S_p kept, or a step that approaches no body part in reach (retreat).
+    return m.grown_m >= d_min_m || (scale > 0.0 && retreats(now, m, human, d_min_m));
   };
   if (passes(1.0, g.margin_next_m)) return g;
   double lo = 0.0, hi = 1.0, lo_margin = g.margin_now_m;
@@ -143,6 +265,7 @@ GuardResult bisect_guard(const RobotModel& model, const JointVector& q, const Jo
   }
   g.scale = lo;
   g.limited = true;
+  g.protective_stop = lo == 0.0;
   g.margin_next_m = lo_margin;
   step(lo, g.q_next_rad, qd_next);
   return g;
@@ -150,10 +273,10 @@ GuardResult bisect_guard(const RobotModel& model, const JointVector& q, const Jo
 
 }  // namespace
 
-GuardResult guard_step(const RobotModel& model, const JointVector& q, const JointVector& q_next,
-                       const JointVector& qd, const HumanObstacle& human, double d_min_m,
-                       double t_react_s) {
-  return bisect_guard(model, q, qd, human, d_min_m, t_react_s,
+GuardResult guard_step(const RobotModel& model, const SeparationConfig& config,
+                       const JointVector& q, const JointVector& q_next, const JointVector& qd,
+                       const HumanObstacle& human, double d_min_m) {
+  return bisect_guard(model, config, q, qd, human, d_min_m,
                       [&](double scale, JointVector& q_c, JointVector& qd_c) {
                         q_c = q + scale * (q_next - q);
                         qd_c = scale * qd;
@@ -178,12 +301,13 @@ bool braking_at_limits(const JointLimits& limits, const JointVector& qd_last, co
   return true;
 }
 
-GuardResult guard_reachable_step(const RobotModel& model, const JointVector& q,
-                                 const JointVector& qd, const JointVector& qd_last, double dt_s,
-                                 const HumanObstacle& human, double d_min_m, double t_react_s) {
+GuardResult guard_reachable_step(const RobotModel& model, const SeparationConfig& config,
+                                 const JointVector& q, const JointVector& qd,
+                                 const JointVector& qd_last, double dt_s,
+                                 const HumanObstacle& human, double d_min_m) {
   const JointLimits& lim = model.limits();
   GuardResult g =
-      bisect_guard(model, q, qd, human, d_min_m, t_react_s,
+      bisect_guard(model, config, q, qd, human, d_min_m,
                    [&](double scale, JointVector& q_c, JointVector& qd_c) {
                      qd_c = reachable_velocity(lim, qd_last, scale * qd, dt_s);
                      q_c = (q + qd_c * dt_s).cwiseMax(lim.q_min_rad).cwiseMin(lim.q_max_rad);

@@ -1,32 +1,69 @@
 #pragma once
-// Separation monitoring: the ISO/TS 15066 protective separation distance, computed every cycle,
-// and the last check before a set-point goes out.
+// Speed and separation monitoring (ISO/TS 15066:2016, 5.5.4): the protective separation
+// distance, computed every cycle, and the last check on every set-point.
 //
-// S_p = S_h + S_r + S_s + C + Z_d + Z_r (ISO/TS 15066:2016, 5.5.4, constant-speed form):
-//   T_r = one control cycle + sensor latency (the time before the arm starts reacting),
-//   T_s = the arm's stopping time from its present joint speeds at the drives' deceleration
-//         limits (max_j |qd_j| / qdd_max_j),
-//   S_h = v_h (T_r + T_s): the human's travel while the arm reacts and stops (v_h = 1.6 m/s,
-//         ISO 13855, or the tracked approach speed when configured),
-//   S_r = v_r T_r: the arm's travel before it reacts (v_r = its speed towards the human),
-//   S_s = v_r T_s / 2: its stopping distance at constant deceleration,
-//   C   = intrusion distance (body parts the cylinders do not model),
-//   Z_d = position uncertainty of the human (z_d_sigma tracked sigmas, at least z_d_min),
-//   Z_r = position uncertainty of the robot.
+// S_p = S_h + S_r + S_s + C + Z_d + Z_r (5.5.4.2, constant-speed form), each term a function of
+// its own below (docs/avoidance.md: clause and source of every number):
+//   T_r = sensing latency + perception + reaction cycles + bus   (reaction_time_s)
+//   T_s = the arm's stopping time from its present joint speeds at the drives' quick-stop
+//         deceleration (stopping_time_s)
+//   S_h = v_h (T_r + T_s), v_h = the tracked speed towards the robot + k sigma while the track
+//         is confirmed and consistent, else the ISO 13855 1.6 m/s (human_speed)
+//   S_r = v_r T_r, S_s = v_r T_s / 2 (constant deceleration), v_r = the arm's speed
+//   C   = intrusion distance, Z_d = z_d_sigma tracked sigmas (>= z_d_min), Z_r = robot's.
 //
-// The guard: a set-point q_next is sent unchanged if, with the human grown by its position
-// uncertainty (1 sigma of the tracking, at least the depth noise) and how far any of its tracked
-// joints can move within T_r + T_s, and the arm grown by its stopping distance, every link stays at
-// least D_HR_min away -- or if the step does not reduce that margin (retreating is always allowed).
-// Otherwise the step is scaled down (bisection on the step length) to the longest step that passes,
-// and to zero when none does. Anyone untracked counts as one point grown at the ISO 13855 speed.
+// The guard holds every set-point so that each person's separation stays at least S_p (on top of
+// D_HR_min, the distance the cell and the paper protect): the planner's step is scaled down
+// (speed scaling, bisection on its length) and, when no scale passes, the arm brakes at the
+// drives' limits (protective stop) -- whatever the rule table and the planner ask. A retreat
+// passes: a step that increases the separation and brings no link closer to any body part (or
+// point) within D_HR_min + S_p of it.
 #include <Eigen/Core>
 
 #include "firmware/robot/capsules.hpp"
 #include "firmware/safety/human_robot_geometry.hpp"
 #include "firmware/safety/safety_config.hpp"
+#include "firmware/tracking/human_tracker.hpp"
 
 namespace aca {
+
+// T_r of ISO/TS 15066 5.5.4.2: capture to the drives acting on the reaction.
+double reaction_time_s(const SeparationConfig& config);
+
+// T_s: stopping time of the arm from qd at the drives' quick-stop deceleration (the slowest
+// joint decides).
+double stopping_time_s(const JointVector& stop_decel_radps2, const JointVector& qd_radps);
+
+// Where v_h came from.
+enum class HumanSpeedSource : std::uint8_t {
+  kTracked,       // confirmed, consistent track: estimate towards the robot + k sigma
+  kUntracked,     // nobody tracks the person (ISO 13855)
+  kFirstFrames,   // the track has fewer than confirm_frames consecutive updates (ISO 13855)
+  kDropout,       // the last measurement is older than the latency allows (ISO 13855)
+  kInconsistent,  // the last update's innovation or gate disagreed (ISO 13855)
+};
+const char* human_speed_source_name(HumanSpeedSource s);
+
+struct HumanSpeed {
+  double v_h_mps = 1.6;
+  HumanSpeedSource source = HumanSpeedSource::kUntracked;
+};
+
+// Whether the track may be believed, and if not why (the ISO speed then applies).
+HumanSpeedSource track_trust(const SeparationConfig& config, const HumanEstimate* human);
+
+// A tracked joint's speed towards the arm: its velocity along the unit vector to the nearest
+// point of the arm's capsules, plus k sigma of it along the same vector; the fastest joint,
+// never below 0 (base frame).
+double tracked_speed_towards_mps(const ArmCapsules& caps, int n, const HumanEstimate& human,
+                                 double sigma_k);
+
+// v_h for the person: the tracked figure if the track is trusted, the ISO speed otherwise.
+HumanSpeed human_speed(const SeparationConfig& config, const HumanEstimate* human,
+                       const ArmCapsules& caps, int n);
+
+// Z_d: z_d_sigma sigmas of the governing body part, at least the depth noise.
+double position_uncertainty_m(const SeparationConfig& config, double sigma_m);
 
 struct ProtectiveSeparation {
   double t_react_s = 0.0, t_stop_s = 0.0;
@@ -35,45 +72,43 @@ struct ProtectiveSeparation {
   double total_m = 0.0;
 };
 
-// Stopping time of the arm from qd at the joints' deceleration limits.
-double stopping_time_s(const JointLimits& limits, const JointVector& qd_radps);
+// S_p from its inputs: v_h (HumanSpeed), v_r (the arm's speed towards the human, clamped to
+// >= 0), T_s, Z_d.
+ProtectiveSeparation protective_separation(const SeparationConfig& config, double v_h_mps,
+                                           double v_r_mps, double t_stop_s, double z_d_m);
 
-// v_h_tracked: the tracked approach speed; v_r: the arm's speed towards the human (>= 0);
-// joint_sigma_m: largest tracked joint position standard deviation.
-ProtectiveSeparation protective_separation(const SeparationConfig& config, double v_h_tracked_mps,
-                                           double v_r_mps, double t_stop_s, double joint_sigma_m);
-
-// What the guard needs of the people: the tracked person's cylinders, fastest joint speed and
-// optional depth point; optionally the nearest point of anyone untracked, whose speed nobody
-// knows (it grows at untracked_speed_mps, the ISO 13855 walking speed).
+// What the guard needs of the people: the tracked person's cylinders and optional depth point
+// with their v_h and Z_d; optionally the nearest point of anyone untracked (v_h = the ISO speed,
+// Z_d = the depth noise).
 struct HumanObstacle {
   bool present = false;
   const BodyCylinders* cylinders = nullptr;
-  double max_speed_mps = 0.0;
-  double position_uncertainty_m = 0.0;  // how far the cylinders may be off the true body
+  double v_h_mps = 0.0;  // the tracked person's (or, untracked, the ISO) speed towards the arm
+  double z_d_m = 0.0;    // how far the cylinders may be off the true body
   bool has_depth_point = false;
   Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
   bool has_untracked_point = false;
   Eigen::Vector3d untracked_point_base_m = Eigen::Vector3d::Zero();
-  double untracked_speed_mps = 0.0;
+  double untracked_v_h_mps = 0.0;
+  double untracked_z_d_m = 0.0;
 };
 
 // Smallest surface distance of the arm at q to the people (cylinders and points).
 double arm_separation(const RobotModel& model, const JointVector& q, const HumanObstacle& human);
 
 struct GuardResult {
-  double scale = 1.0;          // applied to the step (1 = unchanged, 0 = held)
-  bool limited = false;        // scale < 1
-  double margin_now_m = 0.0;   // grown separation at q (minus nothing): >= d_min is safe
-  double margin_next_m = 0.0;  // at the set-point that goes out
+  double scale = 1.0;            // applied to the step (1 = unchanged, 0 = braking)
+  bool limited = false;          // scale < 1: speed scaling
+  bool protective_stop = false;  // no scale passed: braking at the drives' limits
+  double margin_now_m = 0.0;     // separation minus S_p at q: >= d_min is safe
+  double margin_next_m = 0.0;    // at the set-point that goes out
   JointVector q_next_rad = JointVector::Zero();
 };
 
-// q: present joints; q_next: the planner's set-point; qd: the commanded velocity (stopping time);
-// t_react_s: cycle + sensor latency.
-GuardResult guard_step(const RobotModel& model, const JointVector& q, const JointVector& q_next,
-                       const JointVector& qd_radps, const HumanObstacle& human, double d_min_m,
-                       double t_react_s);
+// The guard on a plain step: q, q_next, the commanded velocity qd (for T_s and v_r).
+GuardResult guard_step(const RobotModel& model, const SeparationConfig& config,
+                       const JointVector& q, const JointVector& q_next, const JointVector& qd_radps,
+                       const HumanObstacle& human, double d_min_m);
 
 // qd clipped, joint by joint, to what the drives can reach from qd_last in one cycle
 // (|qd - qd_last| <= qdd_max dt).
@@ -90,10 +125,11 @@ bool braking_at_limits(const JointLimits& limits, const JointVector& qd_last, co
 // reachable_velocity(qd_last, s qd), the set-point q + that dt (within the position limits). The
 // margins are judged on the velocity the arm will really have, so a stop the drives cannot make
 // in one cycle is neither sent (it would trip their following-error window) nor assumed: at
-// s = 0 the arm brakes at its limits. q_next_rad is the set-point to send.
-GuardResult guard_reachable_step(const RobotModel& model, const JointVector& q,
-                                 const JointVector& qd, const JointVector& qd_last, double dt_s,
-                                 const HumanObstacle& human, double d_min_m, double t_react_s);
+// s = 0 the arm brakes at its limits (the protective stop). q_next_rad is the set-point to send.
+GuardResult guard_reachable_step(const RobotModel& model, const SeparationConfig& config,
+                                 const JointVector& q, const JointVector& qd,
+                                 const JointVector& qd_last, double dt_s,
+                                 const HumanObstacle& human, double d_min_m);
 
 // Position sigma of a bone's two tracked joints (sqrt of their largest covariance diagonal
 // entry): Z_d of the body part that governs the separation. A hand the filter has lost must not

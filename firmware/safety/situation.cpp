@@ -70,8 +70,13 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
         path_clearance(in, h.cylinders, caps[static_cast<std::size_t>(ee)].radius_m);
     s.impedes_path = s.path_clearance_m < config.rules.impede_distance_m;
     s.obstacle.cylinders = &h.cylinders;
-    s.obstacle.max_speed_mps = s.human_speed_mps;
   }
+  // v_h (ISO/TS 15066 5.5.4.2): the tracked person's estimate towards the arm + k sigma only
+  // while the track is trusted; the ISO 13855 speed for the untracked, first frames, dropouts
+  // and inconsistent updates. The depth point is the tracked person's, so it shares his v_h.
+  s.speed = human_speed(config.separation, tracked ? in.human : nullptr, caps, n);
+  s.obstacle.v_h_mps = s.speed.v_h_mps;
+  s.obstacle.z_d_m = position_uncertainty_m(config.separation, sigma);
   if (in.has_depth_point) {
     s.depth = depth_point_distance(caps, n, in.depth_point_base_m);
     s.separation_m = std::min(s.separation_m, s.depth.distance_m);
@@ -83,18 +88,19 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
     s.separation_m = std::min(s.separation_m, s.untracked.distance_m);
     s.obstacle.has_untracked_point = true;
     s.obstacle.untracked_point_base_m = in.untracked_point_base_m;
-    s.obstacle.untracked_speed_mps = config.separation.human_speed_mps;
+    s.obstacle.untracked_v_h_mps = config.separation.human_speed_mps;
+    s.obstacle.untracked_z_d_m = config.separation.z_d_min_m;
   }
   s.obstacle.present = s.present;
   s.time_to_contact_s = time_to_contact(
       s.separation_m, std::max(0.0, s.approach_speed_mps) + s.robot_speed_towards_mps);
-  s.protective = protective_separation(config.separation, std::max(0.0, s.approach_speed_mps),
-                                       s.robot_speed_towards_mps,
-                                       stopping_time_s(model.limits(), in.qd_radps), sigma);
-  // The guard keeps one sigma of the tracking error (at least the depth noise); S_p's three
-  // sigma there held the arm back 30 % longer around the person on the depth path (6.6 s / 4
-  // avoidances against 5.1 s / 3) and the 200-run suite was as clean with one.
-  if (tracked) s.obstacle.position_uncertainty_m = std::max(sigma, config.separation.z_d_min_m);
+  // S_p of the person who governs the separation (the rule table widens D_obs to it).
+  const bool untracked_governs =
+      in.has_untracked_point && s.untracked.distance_m <= s.separation_m;
+  s.protective = protective_separation(
+      config.separation, untracked_governs ? s.obstacle.untracked_v_h_mps : s.obstacle.v_h_mps,
+      s.robot_speed_towards_mps, stopping_time_s(config.separation.stop_decel_radps2, in.qd_radps),
+      untracked_governs ? s.obstacle.untracked_z_d_m : s.obstacle.z_d_m);
   return s;
 }
 

@@ -56,6 +56,7 @@ struct Situation {
   double time_to_contact_s = 1e9;
   double path_clearance_m = 1e9;  // body cylinders to the path ahead (EE capsule)
   bool impedes_path = false;
+  HumanSpeed speed;  // v_h of the tracked person (or of nobody tracked: the ISO speed)
   ProtectiveSeparation protective;
   HumanObstacle obstacle;  // for the guard and the planners (points into the HumanEstimate)
 

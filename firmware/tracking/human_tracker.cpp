@@ -49,6 +49,9 @@ const HumanEstimate& HumanTracker::predict_to(TimeNs t) {
   estimate_.tracked = prediction_.tracked;
   estimate_.time_ns = t;
   estimate_.measurement_time_ns = tracker_.posterior_time();
+  estimate_.consecutive_updates = tracker_.consecutive_updates();
+  estimate_.last_nis_per_dof = tracker_.last_nis_per_dof();
+  estimate_.last_gated_joints = tracker_.last_gated_joints();
   if (!tracker_.tracked()) return estimate_;
   const Eigen::Matrix3d rot = base_from_kinect_.linear();
   for (std::size_t k = 0; k < kJointCount; ++k) {

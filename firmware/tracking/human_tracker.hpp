@@ -22,6 +22,12 @@ struct HumanEstimate {
   bool tracked = false;            // false: no person, or lost; the other fields are stale
   TimeNs time_ns = 0;              // time the estimate refers to
   TimeNs measurement_time_ns = 0;  // capture time of the last fused measurement
+  // The track's consistency (JointTracker): measurements fused in a row without a dropout since
+  // it (re)started, the last update's normalised innovation per measured scalar, and the joints
+  // its gate rejected.
+  int consecutive_updates = 0;
+  double last_nis_per_dof = 0.0;
+  int last_gated_joints = 0;
   std::array<Eigen::Vector3d, kJointCount> joint_base_m{};
   std::array<Eigen::Vector3d, kJointCount> velocity_base_mps{};
   std::array<Eigen::Matrix3d, kJointCount> joint_cov_base_m2{};

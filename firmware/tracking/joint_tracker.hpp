@@ -119,12 +119,18 @@ class JointTracker {
     gate(obs_);
     const double nis = ukf_.update_linear(z_, r_, mask_);
     ++counters_.updates;
+    consecutive_updates_ = last_dt_ <= cfg_.dropout_gap_s ? consecutive_updates_ + 1 : 1;
     last_seen_ = obs_.time_ns;
     if (nis < 0.0) ++counters_.update_failures;
     check_health(nis);
   }
 
   // Extrapolates the posterior to time t (clamped to [posterior, posterior + max ahead]).
+  // Positions: the damped mean (extrapolate: human motion reverses within a few hundred ms).
+  // Velocities: the filter's own model, eq. 15/20 at constant rates, differentiated at tau: the
+  // mean of the velocity the model predicts, so unbiased under it. (The derivative of the damped
+  // position is the rate times exp(-tau / predict_decay_s): 15-28 % low between 30 Hz frames and
+  // near zero a latency and a dropout later.)
   void predict_to(TimeNs t, JointPrediction<J>& out) const {
     out.time_ns = t;
     out.tracked = initialized_ && to_seconds(t - last_seen_) <= cfg_.lost_timeout_s;
@@ -134,8 +140,8 @@ class JointTracker {
     const Cov& p = ukf_.p();
     extrapolate(x, tau, pred_);
     constexpr double kH = 1e-3;  // velocity by central difference of the model itself
-    extrapolate(x, tau + kH, pred_hi_);
-    extrapolate(x, std::max(tau - kH, 0.0), pred_lo_);
+    propagate_steps(x, tau + kH, pred_hi_);
+    propagate_steps(x, std::max(tau - kH, 0.0), pred_lo_);
     const double span = tau + kH - std::max(tau - kH, 0.0);
     for (int i = 0; i < J; ++i) {
       const int row = Model::pos_row(i);
@@ -144,7 +150,11 @@ class JointTracker {
           (pred_hi_.template segment<3>(row) - pred_lo_.template segment<3>(row)) / span;
     }
     // Linearised covariances: v_i = v1 + sum over the bones b_a on the path root -> i of
-    // theta_a x b_a; cross-correlations between the terms are neglected.
+    // theta_a x b_a; cross-correlations between the terms are neglected. (The rates' random walk
+    // over tau is left out: its densities are tuning values, q_limb_rate alone would add 1.5 m/s
+    // of sd to a hand a 170 ms latency ahead, while the measured coverage of the posterior's own
+    // sd is already conservative, docs/tracking.md "Velocity". The guard believes the velocity
+    // only within a latency and a frame gap of the last measurement.)
     for (int i = 0; i < J; ++i) {
       Eigen::Matrix3d vel_cov = p.template block<3, 3>(3, 3);
       for (int a = i; a > 0; a = Model::parent(a)) {
@@ -162,6 +172,15 @@ class JointTracker {
                                                          tau * q * Eigen::Matrix3d::Identity();
     }
   }
+
+  // How far the track can be trusted (the separation guard's v_h, docs/avoidance.md):
+  // measurements fused in a row since the track (re)started, each within dropout_gap_s of the
+  // one before (a longer gap, a re-initialisation or a divergence restarts the count), and the
+  // consistency of the last update (its normalised innovation per measured scalar, the joints the
+  // gate rejected).
+  int consecutive_updates() const { return consecutive_updates_; }
+  double last_nis_per_dof() const { return last_nis_per_dof_; }
+  int last_gated_joints() const { return last_gated_joints_; }
 
   // The mean prediction tau ahead: eq. 15/20 with v1 and theta decaying as exp(-t / T), T =
   // predict_decay_s. Along a constant direction the travelled distance (or turned angle) is then
@@ -190,6 +209,11 @@ class JointTracker {
   }
 
  private:
+  double rate_q_density(int i) const {
+    return i == 0 ? cfg_.q_root_vel_m2ps3
+                  : (Model::is_limb(i) ? cfg_.q_limb_rate_rad2ps3 : cfg_.q_joint_rate_rad2ps3);
+  }
+
   double pos_q_density(int i) const {
     return i == 0 ? cfg_.q_root_pos_m2ps
                   : (Model::is_limb(i) ? cfg_.q_limb_pos_m2ps : cfg_.q_joint_pos_m2ps);
@@ -248,6 +272,9 @@ class JointTracker {
     t_post_ = obs.time_ns;
     last_seen_ = obs.time_ns;
     initialized_ = true;
+    consecutive_updates_ = 0;
+    last_nis_per_dof_ = 0.0;
+    last_gated_joints_ = 0;
     divergence_run_ = 0;
     gate_run_.fill(0);
     for (int i = 0; i < J; ++i) {
@@ -265,9 +292,7 @@ class JointTracker {
     for (int i = 0; i < J; ++i) {
       const double pos_q = pos_q_density(i);
       const double pos_sd = cfg_.init_unseen_pos_sd_m;
-      const double rate_q = i == 0              ? cfg_.q_root_vel_m2ps3
-                            : Model::is_limb(i) ? cfg_.q_limb_rate_rad2ps3
-                                                : cfg_.q_joint_rate_rad2ps3;
+      const double rate_q = rate_q_density(i);
       const double rate_sd = i == 0 ? cfg_.init_vel_sd_mps : cfg_.init_rate_sd_radps;
       for (int c = 0; c < 3; ++c) {
         const int pr = Model::pos_row(i) + c, rr = Model::rate_row(i) + c;
@@ -311,6 +336,7 @@ class JointTracker {
 
   // Per-joint Mahalanobis test of the innovation against its 3x3 covariance.
   void gate(const JointObservation<J>& obs) {
+    last_gated_joints_ = 0;
     const State& x = ukf_.x();
     const Cov& p = ukf_.p();
     for (int i = 0; i < J; ++i) {
@@ -328,6 +354,7 @@ class JointTracker {
         continue;
       }
       ++counters_.gated_joints;
+      ++last_gated_joints_;
       for (int c = 0; c < 3; ++c) mask_[static_cast<std::size_t>(3 * i + c)] = false;
       if (++run >= cfg_.gate_reacquire_frames) {
         reinit_joint(i, obs.position_m[static_cast<std::size_t>(i)]);
@@ -378,6 +405,7 @@ class JointTracker {
     int used = 0;
     for (bool m : mask_) used += m ? 1 : 0;
     const double mean_nis = used > 0 ? nis / used : 0.0;
+    last_nis_per_dof_ = mean_nis;
     divergence_run_ = mean_nis > cfg_.divergence_nis ? divergence_run_ + 1 : 0;
     double max_pos_var = 0.0;
     for (int i = 0; i < J; ++i)
@@ -405,6 +433,9 @@ class JointTracker {
   TimeNs t_post_;
   TimeNs last_seen_;
   int divergence_run_;
+  int consecutive_updates_ = 0;
+  double last_nis_per_dof_ = 0.0;
+  int last_gated_joints_ = 0;
   bool initialized_;
   bool update_pending_;  // begin_update() done, finish_update() not yet
 };

@@ -56,7 +56,11 @@ struct TrackingConfig {
   // Predictions assume v1 and theta decay as exp(-tau / predict_decay_s) (human motion reverses
   // within a few hundred ms; a constant rate overshoots at long horizons). 0: constant rates.
   double predict_decay_s = 0.1;
-  double max_step_s = 0.2;  // a gap longer than this is bridged in steps of this size
+  double max_step_s = 0.2;
+  // A fused measurement later than this after the one before is a dropout: the track's run of
+  // consecutive updates restarts (the guard then assumes the ISO 13855 speed until the track is
+  // confirmed again). 1.5 frame periods of the 30 Hz Kinect.
+  double dropout_gap_s = 0.05;  // a gap longer than this is bridged in steps of this size
   // Divergence: mean normalised innovation (per measured scalar) above this for
   // divergence_frames consecutive updates, or any position sd above max_pos_sd_m -> re-init.
   double divergence_nis = 25.0;

@@ -21,12 +21,16 @@ void read_rules(Section& s, const SafetyParams& params, RuleTableConfig& r) {
     s.error_at("d_obs_m", "must exceed safety.d_hr_min_m (avoidance would start inside it)");
 }
 
+// cycle_s, stop_decel_radps2 and dropout_gap_s are derived (safety_config()): no keys.
 void read_separation(Section& s, SeparationConfig& c) {
-  s.real("human_speed_mps", c.human_speed_mps, 0.0, 10.0);
-  s.boolean("use_tracked_human_speed", c.use_tracked_human_speed);
-  s.real("min_human_speed_mps", c.min_human_speed_mps, 0.0, 10.0);
   s.real("sensor_latency_s", c.sensor_latency_s, 0.0, 2.0);
-  s.real("cycle_s", c.cycle_s, 0.0, 0.1);
+  s.real("perception_s", c.perception_s, 0.0, 1.0);
+  s.integer_as("reaction_cycles", c.reaction_cycles, 1, 10);
+  s.real("bus_s", c.bus_s, 0.0, 0.1);
+  s.real("human_speed_mps", c.human_speed_mps, 1.6, 10.0);  // never below ISO 13855's
+  s.real("velocity_sigma_k", c.velocity_sigma_k, 0.0, 10.0);
+  s.integer_as("confirm_frames", c.confirm_frames, 1, 100);
+  s.real("max_nis_per_dof", c.max_nis_per_dof, 0.1, 1000.0);
   s.real("intrusion_c_m", c.intrusion_c_m, 0.0, 1.0);
   s.real("z_d_sigma", c.z_d_sigma, 0.0, 10.0);
   s.real("z_d_min_m", c.z_d_min_m, 0.0, 1.0);

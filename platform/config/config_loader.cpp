@@ -70,6 +70,17 @@ void validate(Section& root, const Config& config) {
                   config.drives.bus.bitrate_bps);
     root.error_at("loop", message);
   }
+  // The guard's T_s assumes the drives' quick-stop deceleration; the controller's own protective
+  // stop brakes at the robot's qdd_max, which must be at least as hard.
+  for (int j = 0; j < kArmJoints; ++j) {
+    if (config.drives.joints[static_cast<std::size_t>(j)].quick_stop_decel_radps2 >
+        config.robot.limits.qdd_max_radps2(j) + 1e-9) {
+      root.error_at("drives",
+                    "quick_stop_decel_radps2 must not exceed robot.limits.qdd_max_radps2 "
+                    "(the guard's stopping time would be shorter than the arm's)");
+      break;
+    }
+  }
 }
 
 }  // namespace

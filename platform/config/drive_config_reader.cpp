@@ -55,6 +55,10 @@ void read_joints(Section& s, DriveConfig& out) {
         c.encoder_counts_per_rev = static_cast<std::int32_t>(v);
       });
   read_joint_array(
+      s, "quick_stop_decel_radps2", out, 0.1, 1000.0, false,
+      [](const JointDriveConfig& c) { return c.quick_stop_decel_radps2; },
+      [](JointDriveConfig& c, double v) { c.quick_stop_decel_radps2 = v; });
+  read_joint_array(
       s, "direction", out, -1, 1, true,
       [](const JointDriveConfig& c) { return static_cast<double>(c.direction); },
       [](JointDriveConfig& c, double v) { c.direction = static_cast<std::int8_t>(v); });

@@ -36,6 +36,7 @@ void read_tracking_config(Section& s, TrackingConfig& out) {
     s.error_at("meas_sd_min_m", "must not exceed meas_sd_max_m");
   s.real("max_predict_ahead_s", out.max_predict_ahead_s, 0.0, 5.0);
   s.real("predict_decay_s", out.predict_decay_s, 0.0, 100.0);
+  s.real("dropout_gap_s", out.dropout_gap_s, 0.001, 5.0);
   s.real("max_step_s", out.max_step_s, 1e-3, 1.0);
   s.real("divergence_nis", out.divergence_nis, 1.0, 1e6);
   s.integer_as("divergence_frames", out.divergence_frames, 1, 10000);

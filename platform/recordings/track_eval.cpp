@@ -105,11 +105,55 @@ void for_each_mocap_pass(const BvhMotion& motion, const MocapNoise& noise, unsig
 
 namespace {
 
+// Estimated against true velocities: error power and the projection on the truth.
+struct VelocityStats {
+  Rms error;
+  double dot = 0, truth2 = 0;
+  void add(const Eigen::Vector3d& v_est, const Eigen::Vector3d& v_true) {
+    error.add((v_est - v_true).squaredNorm());
+    dot += v_est.dot(v_true);
+    truth2 += v_true.squaredNorm();
+  }
+  double rmse_mps() const { return 1e-3 * error.mm(); }
+  double bias_ratio() const { return truth2 > 0 ? dot / truth2 : 0.0; }
+};
+
+// Errors within 1, 2, 3 reported sigma, coordinate by coordinate.
+struct Coverage {
+  std::array<long, 3> within{};
+  long n = 0;
+  void add(const Eigen::Vector3d& error, const Eigen::Matrix3d& cov) {
+    for (int c = 0; c < 3; ++c) {
+      const double sd = std::sqrt(std::max(cov(c, c), 0.0));
+      for (std::size_t k = 0; k < within.size(); ++k) {
+        if (std::abs(error(c)) <= static_cast<double>(k + 1) * sd) ++within[k];
+      }
+      ++n;
+    }
+  }
+  std::array<double, 3> shares() const {
+    std::array<double, 3> out{};
+    for (std::size_t k = 0; k < out.size(); ++k)
+      out[k] = n > 0 ? static_cast<double>(within[k]) / static_cast<double>(n) : 0.0;
+    return out;
+  }
+};
+
 struct MocapAccum {
   Rms raw, filtered, predicted, hold;
   std::array<Rms, kJointCount> jraw, jfilt;
+  VelocityStats vel, vel_100ms;
+  Coverage coverage, vel_coverage, coverage_100ms, vel_coverage_100ms;
   int frames = 0;
 };
+
+// The clip's joint velocity at frame f (central difference, one-sided at the ends).
+Eigen::Vector3d true_velocity(const MocapTruth& truth, std::size_t f, std::size_t joint,
+                              double frame_time_s) {
+  const std::size_t lo = f > 0 ? f - 1 : f;
+  const std::size_t hi = f + 1 < truth.size() ? f + 1 : f;
+  return (truth[hi][joint] - truth[lo][joint]) / (static_cast<double>(hi - lo) * frame_time_s);
+}
 
 // The tracker over one 30 Hz pass with its noise draw.
 void track_pass(const MocapPass& pass, double frame_time_s, const TrackingConfig& config,
@@ -132,12 +176,28 @@ void track_pass(const MocapPass& pass, double frame_time_s, const TrackingConfig
       a.jraw[i].add(r2);
       a.jfilt[i].add(f2);
     }
+    // Between this measurement and the next: every 120 Hz instant the loop could ask for.
+    const std::size_t next = k + 1 < pass.truth_frame.size() ? pass.truth_frame[k + 1] : f + 1;
+    for (std::size_t g = f; g < next && g < truth.size(); ++g) {
+      const HumanEstimate& e = g_tracker.predict_to(
+          m.time_ns + from_seconds(static_cast<double>(g - f) * frame_time_s));
+      for (std::size_t i = 0; i < kJointCount; ++i) {
+        const Eigen::Vector3d v_true = true_velocity(truth, g, i, frame_time_s);
+        a.vel.add(e.velocity_base_mps[i], v_true);
+        a.coverage.add(e.joint_base_m[i] - truth[g][i], e.joint_cov_base_m2[i]);
+        a.vel_coverage.add(e.velocity_base_mps[i] - v_true, e.velocity_cov_base_m2ps2[i]);
+      }
+    }
     const std::size_t later = f + ahead;
     if (later >= truth.size()) continue;
     const HumanEstimate& pred = g_tracker.predict_to(m.time_ns + 100 * kNsPerMs);
     for (std::size_t i = 0; i < kJointCount; ++i) {
       a.predicted.add((pred.joint_base_m[i] - truth[later][i]).squaredNorm());
       a.hold.add((m.joint_kinect_m[i] - truth[later][i]).squaredNorm());
+      const Eigen::Vector3d v_true = true_velocity(truth, later, i, frame_time_s);
+      a.vel_100ms.add(pred.velocity_base_mps[i], v_true);
+      a.coverage_100ms.add(pred.joint_base_m[i] - truth[later][i], pred.joint_cov_base_m2[i]);
+      a.vel_coverage_100ms.add(pred.velocity_base_mps[i] - v_true, pred.velocity_cov_base_m2ps2[i]);
     }
   }
 }
@@ -158,6 +218,14 @@ MocapEval evaluate_mocap(const BvhMotion& motion, const TrackingConfig& config,
   e.rmse_filtered_mm = a.filtered.mm();
   e.predict_100ms_mm = a.predicted.mm();
   e.hold_100ms_mm = a.hold.mm();
+  e.vel_rmse_mps = a.vel.rmse_mps();
+  e.vel_bias_ratio = a.vel.bias_ratio();
+  e.vel_rmse_100ms_mps = a.vel_100ms.rmse_mps();
+  e.vel_bias_ratio_100ms = a.vel_100ms.bias_ratio();
+  e.sigma_coverage = a.coverage.shares();
+  e.vel_sigma_coverage = a.vel_coverage.shares();
+  e.sigma_coverage_100ms = a.coverage_100ms.shares();
+  e.vel_sigma_coverage_100ms = a.vel_coverage_100ms.shares();
   for (std::size_t i = 0; i < kJointCount; ++i) {
     e.joint_rmse_raw_mm[i] = a.jraw[i].mm();
     e.joint_rmse_filtered_mm[i] = a.jfilt[i].mm();
@@ -214,6 +282,12 @@ std::string triple(const std::array<double, 3>& v) {
   s << "}";
   return s.str();
 }
+std::string list(const std::array<double, 3>& v) {
+  std::ostringstream s;
+  s << "[" << v[0] << ", " << v[1] << ", " << v[2] << "]";
+  return s.str();
+}
+
 }  // namespace
 
 std::string to_json(const MocapEval& e) {
@@ -221,7 +295,14 @@ std::string to_json(const MocapEval& e) {
   s << "{\"frames\": " << e.frames << ", \"rmse_raw_mm\": " << e.rmse_raw_mm
     << ", \"rmse_filtered_mm\": " << e.rmse_filtered_mm
     << ", \"predict_100ms_mm\": " << e.predict_100ms_mm
-    << ", \"hold_100ms_mm\": " << e.hold_100ms_mm << "}";
+    << ", \"hold_100ms_mm\": " << e.hold_100ms_mm << ", \"vel_rmse_mps\": " << e.vel_rmse_mps
+    << ", \"vel_bias_ratio\": " << e.vel_bias_ratio
+    << ", \"vel_rmse_100ms_mps\": " << e.vel_rmse_100ms_mps
+    << ", \"vel_bias_ratio_100ms\": " << e.vel_bias_ratio_100ms
+    << ", \"sigma_coverage\": " << list(e.sigma_coverage)
+    << ", \"vel_sigma_coverage\": " << list(e.vel_sigma_coverage)
+    << ", \"sigma_coverage_100ms\": " << list(e.sigma_coverage_100ms)
+    << ", \"vel_sigma_coverage_100ms\": " << list(e.vel_sigma_coverage_100ms) << "}";
   return s.str();
 }
 

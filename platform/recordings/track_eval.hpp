@@ -25,6 +25,18 @@ struct MocapEval {
   int frames = 0;
   double rmse_raw_mm = 0, rmse_filtered_mm = 0, predict_100ms_mm = 0, hold_100ms_mm = 0;
   std::array<double, kJointCount> joint_rmse_raw_mm{}, joint_rmse_filtered_mm{};
+  // Velocities handed out by predict_to against the clip's (central difference of the 120 Hz
+  // truth), at every 120 Hz instant from a measurement to the next (what the loop sees between
+  // frames) and 100 ms after the measurement (the sensing latency). Bias ratio = sum(v_est .
+  // v_true) / sum(|v_true|^2): 1 = unbiased, below 1 = too slow.
+  double vel_rmse_mps = 0, vel_bias_ratio = 0;
+  double vel_rmse_100ms_mps = 0, vel_bias_ratio_100ms = 0;
+  // Share of the joint position errors (each coordinate against its own reported sd, at the same
+  // instants as the velocities) within 1, 2, 3 sigma; a consistent Gaussian gives 68.3 / 95.4 /
+  // 99.7 %. The same for the velocities.
+  std::array<double, 3> sigma_coverage{}, vel_sigma_coverage{};
+  // The same 100 ms after the measurement (the horizon the control loop predicts over).
+  std::array<double, 3> sigma_coverage_100ms{}, vel_sigma_coverage_100ms{};
 };
 
 struct MocapNoise {

@@ -40,6 +40,7 @@ SimDrive::SimDrive(SimCanBus& bus, std::uint8_t node, const JointDriveConfig& jo
     : bus_(bus),
       node_(node),
       units_(joint),
+      quick_stop_decel_rad_s2_(joint.quick_stop_decel_radps2),
       dyn_(dynamics),
       q_rad_(q0_rad),
       ref_from_rad_(q0_rad),
@@ -377,8 +378,9 @@ void SimDrive::step_motion(double dt) {
     return;
   }
   if (state_ == State::kQuickStopActive || state_ == State::kFaultReactionActive) {
-    // Decelerate to standstill at the limit (quick stop deceleration).
-    const double dv = std::min(std::abs(v_rad_s_), a_max * dt);
+    // Decelerate to standstill at the configured quick-stop deceleration (0x6085), not at what
+    // the power stage could do: the controller's stopping time T_s assumes the same value.
+    const double dv = std::min(std::abs(v_rad_s_), quick_stop_decel_rad_s2_ * dt);
     v_rad_s_ -= std::copysign(dv, v_rad_s_);
     if (jammed_) v_rad_s_ = 0.0;
     q_rad_ += v_rad_s_ * dt;

@@ -72,6 +72,7 @@ class SimDrive final : public SimCanNode {
   SimCanBus& bus_;
   std::uint8_t node_;
   JointUnits units_;
+  double quick_stop_decel_rad_s2_;  // the drive's configured quick-stop deceleration (0x6085)
   SimDriveDynamics dyn_;
   TimeNs now_ = 0;
   TimeNs motion_time_ = 0;

@@ -69,7 +69,7 @@ void drain_telemetry(SimContext& c) {
 void account_truth(SimContext& c) {
   const RobotModel& robot = c.loop.robot();
   const JointVector q = c.world.true_arm_q();
-  const double sep = c.world.true_separation(robot, q);
+  const double sep = c.world.true_separation(q);
   if (!std::isfinite(sep)) {
     c.true_separation_m = -1.0;
   } else {
@@ -78,7 +78,7 @@ void account_truth(SimContext& c) {
     if (sep <= 0.0) ++c.contacts;
     if (sep < c.config->safety.d_hr_min_m) {
       c.under_dmin_ns += c.config->loop.period_ns;
-      const double before = c.world.true_separation(robot, c.previous_q);
+      const double before = c.world.true_separation(c.previous_q);
       // The arm closed in: its own doing, unless the controller was braking as hard as the
       // drives can (a stop already under way when the person came within D_HR_min).
       const PlanStep& step = platform::control_storage().avoidance.last().step;

@@ -6,6 +6,7 @@
 #include "firmware/robot/capsules.hpp"
 #include "firmware/safety/human_robot_geometry.hpp"
 #include "firmware/tracking/body_model.hpp"
+#include "platform/sim/truth_arm.hpp"
 
 namespace aca::sim {
 
@@ -25,7 +26,8 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
                   base_from_kinect(config.camera.mount).inverse());
   drives_.reset();
   // The simulated drives can do a little more than the controller ever asks (its joint limits
-  // come from the robot config), as real drives are sized to.
+  // come from the robot config), as real drives are sized to; a quick stop brakes at each
+  // drive's configured quick-stop deceleration (drives.quick_stop_decel_radps2).
   SimDriveDynamics dynamics;
   dynamics.velocity_limit_rad_s = 1.1 * config.robot.limits.qd_max_radps.maxCoeff();
   dynamics.acceleration_limit_rad_s2 = 1.5 * config.robot.limits.qdd_max_radps2.maxCoeff();
@@ -44,7 +46,7 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   for (; person < human_count_; ++person) {  // recordings: a 50th-percentile build
     builds_[static_cast<std::size_t>(person)] = HumanBuild{};
   }
-  robot_ = RobotModel(config.robot);
+  robot_ = RobotModel(truth_arm_config(config.robot));  // the cell's arm, not the controller's
   depth_.reset();
   if (uses_depth_camera(config, scenario)) {
     // Its own noise stream, apart from the skeleton sensor's.
@@ -137,10 +139,10 @@ void SimWorld::update_humans(double t_s) {
   second_ = nearest_except(observed_);
 }
 
-double SimWorld::true_separation(const RobotModel& model, const JointVector& q_rad) const {
+double SimWorld::true_separation(const JointVector& q_rad) const {
   double nearest = std::numeric_limits<double>::infinity();
   ArmCapsules arm;
-  const int count = arm_capsules(model, q_rad, arm);
+  const int count = arm_capsules(robot_, q_rad, arm);
   for (int i = 0; i < human_count_; ++i) {
     const HumanTruth& h = humans_[static_cast<std::size_t>(i)];
     if (!h.present) continue;

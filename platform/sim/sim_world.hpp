@@ -48,9 +48,9 @@ class SimWorld {
   // reach perception a latency later); nullptr when nobody was tracked then or it is too old.
   const HumanTruth* observed_at_capture(TimeNs capture_ns) const;
   // True surface distance between the arm at q and the nearest human in the cell now (the
-  // cell's own body, truth_body.hpp, not the controller's cylinders); negative when they
-  // overlap, +inf when nobody is there.
-  double true_separation(const RobotModel& model, const JointVector& q_rad) const;
+  // cell's own bodies, truth_body.hpp, and its own arm, truth_arm.hpp: neither the controller's
+  // cylinders nor its capsules); negative when they overlap, +inf when nobody is there.
+  double true_separation(const JointVector& q_rad) const;
 
  private:
   void apply_faults(TimeNs t);
@@ -69,7 +69,7 @@ class SimWorld {
   int human_count_ = 0;
   int observed_ = -1;  // the person the skeleton sensor tracks
   int second_ = -1;    // and the one it reports untracked
-  RobotModel robot_{RobotConfig{}};
+  RobotModel robot_{RobotConfig{}};  // the true arm (truth_arm.hpp): renderer and truth
   std::optional<SimDepthCamera> depth_;  // in place: no heap
   std::array<Capsule, kMaxArmCapsules + kMaxHumans * kTruthBodyParts> scene_capsules_{};
   struct CaptureTruth {

@@ -42,8 +42,8 @@ TEST(ConfigLoader, ReadsTheAvoidanceTuning) {
     std::FILE* f = std::fopen(path.c_str(), "w");
     ASSERT_NE(f, nullptr);
     std::fputs(
-        "[safety.rules]\nmin_dwell_s = 0.7\n[safety.separation]\nuse_tracked_human_speed = "
-        "true\n[safety.speed_filter]\ntime_constant_s = 0.25\n[planning]\nstrategy = "
+        "[safety.rules]\nmin_dwell_s = 0.7\n[safety.separation]\nvelocity_sigma_k = "
+        "2.5\n[loop]\nperiod_ms = 5.0\n[drives.joints]\nquick_stop_decel_radps2 = [5, 6, 7, 8, 9, 10]\n[safety.speed_filter]\ntime_constant_s = 0.25\n[planning]\nstrategy = "
         "\"flacco\"\non_path_tolerance_m = 0.02\n[planning.apf]\nprojection_sweeps = 9\n"
         "[planning.flacco]\nrho_m = 0.5\n",
         f);
@@ -53,7 +53,7 @@ TEST(ConfigLoader, ReadsTheAvoidanceTuning) {
   ASSERT_TRUE(result.config.has_value()) << result.error;
   const Config& c = *result.config;
   EXPECT_DOUBLE_EQ(c.rules.min_dwell_s, 0.7);
-  EXPECT_TRUE(c.separation.use_tracked_human_speed);
+  EXPECT_DOUBLE_EQ(c.separation.velocity_sigma_k, 2.5);
   EXPECT_DOUBLE_EQ(c.speed_filter.time_constant_s, 0.25);
   EXPECT_EQ(c.strategy, Strategy::kFlacco);
   EXPECT_DOUBLE_EQ(c.planning.on_path_tolerance_m, 0.02);
@@ -63,6 +63,12 @@ TEST(ConfigLoader, ReadsTheAvoidanceTuning) {
   const SafetyConfig s = safety_config(c);
   EXPECT_DOUBLE_EQ(s.rules.min_dwell_s, 0.7);
   EXPECT_DOUBLE_EQ(s.params.d_hr_min_m, c.safety.d_hr_min_m);
+  // Derived, not keys: the guard's cycle from the loop period, T_s's deceleration from the
+  // drives' quick stop, the dropout gap from the tracker's.
+  EXPECT_DOUBLE_EQ(s.separation.cycle_s, 0.005);
+  EXPECT_DOUBLE_EQ(s.separation.stop_decel_radps2(0), 5.0);
+  EXPECT_DOUBLE_EQ(s.separation.stop_decel_radps2(5), 10.0);
+  EXPECT_DOUBLE_EQ(s.separation.dropout_gap_s, c.tracking.dropout_gap_s);
   std::remove(path.c_str());
 }
 

@@ -18,31 +18,132 @@ const RobotModel& model() {
   return m;
 }
 
-TEST(ProtectiveSeparation, SumsTheIsoTermsFromTheirDefinitions) {
-  SeparationConfig c;
-  const double t_stop = 0.2, v_r = 1.0, sigma = 0.01;
-  const ProtectiveSeparation p = protective_separation(c, 0.4, v_r, t_stop, sigma);
-  const double t_r = c.cycle_s + c.sensor_latency_s;
-  EXPECT_DOUBLE_EQ(p.t_react_s, t_r);
-  EXPECT_DOUBLE_EQ(p.s_h_m, 1.6 * (t_r + t_stop));
-  EXPECT_DOUBLE_EQ(p.s_r_m, v_r * t_r);
-  EXPECT_DOUBLE_EQ(p.s_s_m, 0.5 * v_r * t_stop);
-  EXPECT_DOUBLE_EQ(p.z_d_m, 0.03);  // 3 sigma beats the 2 cm floor
-  EXPECT_DOUBLE_EQ(p.total_m, p.s_h_m + p.s_r_m + p.s_s_m + c.intrusion_c_m + 0.03 + c.z_r_m);
-  c.use_tracked_human_speed = true;
-  EXPECT_DOUBLE_EQ(protective_separation(c, 0.4, v_r, t_stop, sigma).v_h_mps, 0.4);
-  EXPECT_DOUBLE_EQ(protective_separation(c, 0.1, v_r, t_stop, sigma).v_h_mps,
-                   c.min_human_speed_mps);
-  EXPECT_DOUBLE_EQ(protective_separation(c, 0.4, -1.0, t_stop, 0.0).s_r_m, 0.0);
+const SeparationConfig& sep() {
+  static const SeparationConfig c;
+  return c;
 }
 
-TEST(ProtectiveSeparation, StoppingTimeIsTheSlowestJointAtItsDecelerationLimit) {
-  const JointLimits lim;
+// --- ISO/TS 15066 5.5.4.2, term by term -------------------------------------------------------
+
+TEST(ProtectiveSeparation, ReactionTimeIsLatencyPerceptionCyclesAndBus) {
+  SeparationConfig c;
+  c.sensor_latency_s = 0.146;
+  c.perception_s = 0.033;
+  c.reaction_cycles = 2;
+  c.cycle_s = 0.004;
+  c.bus_s = 0.001;
+  EXPECT_DOUBLE_EQ(reaction_time_s(c), 0.146 + 0.033 + 2 * 0.004 + 0.001);
+  c.cycle_s = 0.002;  // the loop's period, derived by safety_config()
+  EXPECT_DOUBLE_EQ(reaction_time_s(c), 0.146 + 0.033 + 2 * 0.002 + 0.001);
+}
+
+TEST(ProtectiveSeparation, StoppingTimeIsTheSlowestJointAtTheQuickStopDeceleration) {
+  const SeparationConfig c;
   JointVector qd = JointVector::Zero();
   qd(1) = 2.0;   // 2 / 10 = 0.2 s
   qd(5) = -4.5;  // 4.5 / 30 = 0.15 s
-  EXPECT_DOUBLE_EQ(stopping_time_s(lim, qd), 0.2);
-  EXPECT_DOUBLE_EQ(stopping_time_s(lim, JointVector::Zero()), 0.0);
+  EXPECT_DOUBLE_EQ(stopping_time_s(c.stop_decel_radps2, qd), 0.2);
+  EXPECT_DOUBLE_EQ(stopping_time_s(c.stop_decel_radps2, JointVector::Zero()), 0.0);
+  JointVector soft = c.stop_decel_radps2;
+  soft(1) = 5.0;  // a drive configured to brake softer stops later
+  EXPECT_DOUBLE_EQ(stopping_time_s(soft, qd), 0.4);
+}
+
+TEST(ProtectiveSeparation, HumanTermIsHisSpeedOverReactionAndStopping) {
+  const SeparationConfig c;
+  const double t_r = reaction_time_s(c);
+  EXPECT_DOUBLE_EQ(protective_separation(c, 1.6, 0.0, 0.2, 0.0).s_h_m, 1.6 * (t_r + 0.2));
+  EXPECT_DOUBLE_EQ(protective_separation(c, 0.4, 0.0, 0.0, 0.0).s_h_m, 0.4 * t_r);
+  EXPECT_DOUBLE_EQ(protective_separation(c, -0.3, 0.0, 0.2, 0.0).s_h_m, 0.0);  // receding
+}
+
+TEST(ProtectiveSeparation, RobotTermsAreItsReactionAndBrakingTravel) {
+  const SeparationConfig c;
+  const double t_r = reaction_time_s(c);
+  const ProtectiveSeparation p = protective_separation(c, 0.0, 1.0, 0.2, 0.0);
+  EXPECT_DOUBLE_EQ(p.s_r_m, 1.0 * t_r);
+  EXPECT_DOUBLE_EQ(p.s_s_m, 0.5 * 1.0 * 0.2);  // constant deceleration from 1 m/s over 0.2 s
+  const ProtectiveSeparation away = protective_separation(c, 0.0, -1.0, 0.2, 0.0);
+  EXPECT_DOUBLE_EQ(away.s_r_m, 0.0);
+  EXPECT_DOUBLE_EQ(away.s_s_m, 0.0);
+}
+
+TEST(ProtectiveSeparation, UncertaintyAndIntrusionTermsAndTheSum) {
+  SeparationConfig c;
+  EXPECT_DOUBLE_EQ(position_uncertainty_m(c, 0.01), 0.03);  // 3 sigma beats the 2 cm floor
+  EXPECT_DOUBLE_EQ(position_uncertainty_m(c, 0.001), c.z_d_min_m);
+  c.z_d_sigma = 2.0;
+  EXPECT_DOUBLE_EQ(position_uncertainty_m(c, 0.05), 0.1);
+  const ProtectiveSeparation p = protective_separation(c, 0.4, 1.0, 0.2, 0.03);
+  EXPECT_DOUBLE_EQ(p.c_m, c.intrusion_c_m);
+  EXPECT_DOUBLE_EQ(p.z_d_m, 0.03);
+  EXPECT_DOUBLE_EQ(p.z_r_m, c.z_r_m);
+  EXPECT_DOUBLE_EQ(p.total_m, p.s_h_m + p.s_r_m + p.s_s_m + p.c_m + p.z_d_m + p.z_r_m);
+}
+
+// --- v_h: the tracked estimate only while the track is trusted ----------------------------------
+
+// A track that counts: confirmed, measured a latency ago, consistent.
+HumanEstimate trusted_track() {
+  HumanEstimate h;
+  h.tracked = true;
+  h.consecutive_updates = 10;
+  h.measurement_time_ns = from_seconds(1.0);
+  h.time_ns = from_seconds(1.15);
+  h.last_nis_per_dof = 1.0;
+  h.last_gated_joints = 0;
+  for (auto& c : h.velocity_cov_base_m2ps2) c.setZero();
+  for (auto& v : h.velocity_base_mps) v.setZero();
+  for (auto& p : h.joint_base_m) p = Vector3d(2.0, 0.0, 1.0);
+  return h;
+}
+
+TEST(HumanSpeed, TheIsoSpeedUnlessTheTrackIsConfirmedCurrentAndConsistent) {
+  const SeparationConfig c;
+  EXPECT_EQ(track_trust(c, nullptr), HumanSpeedSource::kUntracked);
+  HumanEstimate h = trusted_track();
+  EXPECT_EQ(track_trust(c, &h), HumanSpeedSource::kTracked);
+  h.tracked = false;
+  EXPECT_EQ(track_trust(c, &h), HumanSpeedSource::kUntracked);
+  h = trusted_track();
+  h.consecutive_updates = c.confirm_frames - 1;  // a track's first frames, or after a dropout
+  EXPECT_EQ(track_trust(c, &h), HumanSpeedSource::kFirstFrames);
+  h.consecutive_updates = c.confirm_frames;
+  EXPECT_EQ(track_trust(c, &h), HumanSpeedSource::kTracked);
+  // No new measurement for longer than the latency, perception and a frame gap allow.
+  h.time_ns = h.measurement_time_ns +
+              from_seconds(c.sensor_latency_s + c.perception_s + c.dropout_gap_s + 0.001);
+  EXPECT_EQ(track_trust(c, &h), HumanSpeedSource::kDropout);
+  h = trusted_track();
+  h.last_gated_joints = 1;  // the last update disagreed with the prediction somewhere
+  EXPECT_EQ(track_trust(c, &h), HumanSpeedSource::kInconsistent);
+  h = trusted_track();
+  h.last_nis_per_dof = c.max_nis_per_dof * 1.01;
+  EXPECT_EQ(track_trust(c, &h), HumanSpeedSource::kInconsistent);
+}
+
+TEST(HumanSpeed, TrackedSpeedIsTheComponentTowardsTheArmPlusKSigma) {
+  ArmCapsules caps;
+  const int n = arm_capsules(model(), JointVector::Zero(), caps);
+  HumanEstimate h = trusted_track();  // every joint at (2, 0, 1): in front of the arm (+x)
+  h.velocity_base_mps[3] = Vector3d(-0.5, 0, 0);  // straight at the arm
+  EXPECT_NEAR(tracked_speed_towards_mps(caps, n, h, 3.0), 0.5, 0.02);
+  h.velocity_base_mps[3] = Vector3d(0, 0.8, 0);  // sideways: nothing towards it
+  EXPECT_NEAR(tracked_speed_towards_mps(caps, n, h, 3.0), 0.0, 0.05);
+  h.velocity_base_mps[3] = Vector3d(0.5, 0, 0);  // walking off
+  EXPECT_DOUBLE_EQ(tracked_speed_towards_mps(caps, n, h, 3.0), 0.0);
+  // Its uncertainty: 0.1 m/s sd along x, k = 3, on a standing person.
+  h.velocity_base_mps[3].setZero();
+  h.velocity_cov_base_m2ps2[3] = Eigen::Vector3d(0.01, 0, 0).asDiagonal();
+  EXPECT_NEAR(tracked_speed_towards_mps(caps, n, h, 3.0), 0.3, 0.01);
+  EXPECT_NEAR(tracked_speed_towards_mps(caps, n, h, 1.0), 0.1, 0.01);
+  // Trusted: that figure; not trusted: ISO 13855.
+  SeparationConfig c;
+  EXPECT_NEAR(human_speed(c, &h, caps, n).v_h_mps, 0.3, 0.01);
+  h.consecutive_updates = 0;
+  const HumanSpeed iso = human_speed(c, &h, caps, n);
+  EXPECT_EQ(iso.source, HumanSpeedSource::kFirstFrames);
+  EXPECT_DOUBLE_EQ(iso.v_h_mps, 1.6);
 }
 
 // At q = 0 the forearm is horizontal along +x and ends at the wrist centre (0.8, 0, 0.97) with
@@ -84,24 +185,24 @@ TEST(SeparationGuard, ScalesAStepTowardsTheHumanAndPassesARetreat) {
   HumanObstacle h;
   h.present = true;
   h.cylinders = &body;
-  h.max_speed_mps = 0.5;
+  h.v_h_mps = 0.5;
   const double d0 = arm_separation(model(), q, h);
   ASSERT_NEAR(d0, 0.25, 1e-9);
   const JointVector qd = forward_swing();
   const double dt = 0.004;
-  const GuardResult towards = guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07);
+  const GuardResult towards = guard_step(model(), sep(), q, q + qd * dt, qd, h, 0.2);
   EXPECT_TRUE(towards.limited);
   EXPECT_LT(towards.scale, 1.0);
   // What goes out keeps the grown margin, or does not reduce the separation.
   EXPECT_TRUE(towards.margin_next_m >= 0.2 ||
               arm_separation(model(), towards.q_next_rad, h) >= d0 - 1e-12);
-  const GuardResult away = guard_step(model(), q, q - qd * dt, -qd, h, 0.2, 0.07);
+  const GuardResult away = guard_step(model(), sep(), q, q - qd * dt, -qd, h, 0.2);
   EXPECT_FALSE(away.limited);
   EXPECT_DOUBLE_EQ(away.scale, 1.0);
   // Far away: unchanged.
   const BodyCylinders far = trunk_in_front(2.0);
   h.cylinders = &far;
-  EXPECT_FALSE(guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07).limited);
+  EXPECT_FALSE(guard_step(model(), sep(), q, q + qd * dt, qd, h, 0.2).limited);
 }
 
 // Nobody knows how fast an untracked person moves: the same point that a static tracked person's
@@ -110,24 +211,24 @@ TEST(SeparationGuard, AnUntrackedPersonsPointGrowsAtTheWorstCaseSpeed) {
   const JointVector q = JointVector::Zero();
   const JointVector qd = forward_swing();
   const double dt = 0.004;
-  const Vector3d point = flange_pose(model(), q).translation() + Vector3d(0.07 + 0.45, 0, 0);
+  const Vector3d point = flange_pose(model(), q).translation() + Vector3d(0.07 + 0.6, 0, 0);
   HumanObstacle tracked;
   tracked.present = tracked.has_depth_point = true;
   tracked.depth_point_base_m = point;
   const double d0 = arm_separation(model(), q, tracked);
-  ASSERT_GT(d0, 0.35);
-  ASSERT_LT(d0, 0.5);
-  EXPECT_FALSE(guard_step(model(), q, q + qd * dt, qd, tracked, 0.2, 0.07).limited);
+  ASSERT_GT(d0, 0.5);
+  ASSERT_LT(d0, 0.7);
+  EXPECT_FALSE(guard_step(model(), sep(), q, q + qd * dt, qd, tracked, 0.2).limited);
   HumanObstacle untracked;
   untracked.present = untracked.has_untracked_point = true;
   untracked.untracked_point_base_m = point;
-  untracked.untracked_speed_mps = 1.6;
+  untracked.untracked_v_h_mps = 1.6;
   EXPECT_DOUBLE_EQ(arm_separation(model(), q, untracked), d0);
-  const GuardResult g = guard_step(model(), q, q + qd * dt, qd, untracked, 0.2, 0.07);
+  const GuardResult g = guard_step(model(), sep(), q, q + qd * dt, qd, untracked, 0.2);
   EXPECT_TRUE(g.limited);
   EXPECT_LT(g.scale, 1.0);
   // Moving away from him is still allowed.
-  EXPECT_FALSE(guard_step(model(), q, q - qd * dt, -qd, untracked, 0.2, 0.07).limited);
+  EXPECT_FALSE(guard_step(model(), sep(), q, q - qd * dt, -qd, untracked, 0.2).limited);
 }
 
 // The tracked cylinders may be off the true body by Z_d: the guard keeps that much more.
@@ -135,13 +236,75 @@ TEST(SeparationGuard, KeepsTheTrackedPersonsPositionUncertaintyToo) {
   const JointVector q = JointVector::Zero();
   const JointVector qd = forward_swing();
   const double dt = 0.004;
-  const BodyCylinders body = trunk_in_front(0.4);
+  const BodyCylinders body = trunk_in_front(0.6);
   HumanObstacle h;
   h.present = true;
   h.cylinders = &body;
-  EXPECT_FALSE(guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07).limited);
-  h.position_uncertainty_m = 0.2;
-  EXPECT_TRUE(guard_step(model(), q, q + qd * dt, qd, h, 0.2, 0.07).limited);
+  EXPECT_FALSE(guard_step(model(), sep(), q, q + qd * dt, qd, h, 0.2).limited);
+  h.z_d_m = 0.2;
+  EXPECT_TRUE(guard_step(model(), sep(), q, q + qd * dt, qd, h, 0.2).limited);
+}
+
+// The guard's margin is the separation minus S_p of the same terms: C and Z_r count, and T_s
+// follows the drives' quick-stop deceleration.
+TEST(SeparationGuard, ItsMarginIsTheSeparationMinusSpOfTheSameTerms) {
+  const JointVector q = JointVector::Zero();
+  const JointVector qd = forward_swing();
+  const BodyCylinders body = trunk_in_front(0.6);
+  HumanObstacle h;
+  h.present = true;
+  h.cylinders = &body;
+  h.v_h_mps = 0.3;
+  h.z_d_m = 0.03;
+  const double d0 = arm_separation(model(), q, h);
+  SeparationConfig c;
+  const GuardResult g = guard_step(model(), c, q, q, qd, h, 0.2);
+  // v_r: the fastest capsule end point, which for this swing is the flange capsule's lower end.
+  const double t_s = stopping_time_s(c.stop_decel_radps2, qd);
+  const double s_p_no_arm = protective_separation(c, 0.3, 0.0, t_s, 0.03).total_m;
+  EXPECT_LT(g.margin_now_m, d0 - s_p_no_arm);  // the arm's own travel is in it
+  EXPECT_GT(g.margin_now_m, d0 - s_p_no_arm - 1.5 * (reaction_time_s(c) + 0.5 * t_s));
+  SeparationConfig more = c;
+  more.intrusion_c_m += 0.1;
+  EXPECT_NEAR(guard_step(model(), more, q, q, qd, h, 0.2).margin_now_m, g.margin_now_m - 0.1,
+              1e-9);
+  more = c;
+  more.z_r_m += 0.05;
+  EXPECT_NEAR(guard_step(model(), more, q, q, qd, h, 0.2).margin_now_m, g.margin_now_m - 0.05,
+              1e-9);
+  more = c;
+  more.stop_decel_radps2 *= 0.5;  // drives that brake softer: a longer T_s, less margin
+  EXPECT_LT(guard_step(model(), more, q, q, qd, h, 0.2).margin_now_m, g.margin_now_m - 0.01);
+}
+
+// Speed scaling first; when no scale passes, a protective stop (braking at the drives' limits),
+// whatever the planner asked.
+TEST(SeparationGuard, ScalesFirstThenStopsProtectively) {
+  const JointVector q = JointVector::Zero();
+  const JointVector qd = forward_swing();
+  const double dt = 0.004;
+  const BodyCylinders body = trunk_in_front(0.9);
+  HumanObstacle h;
+  h.present = true;
+  h.cylinders = &body;
+  h.v_h_mps = 0.2;
+  // A slower swing still passes, the full one does not.
+  const JointVector fast = 3.0 * qd;
+  const GuardResult scaled = guard_step(model(), sep(), q, q + fast * dt, fast, h, 0.2);
+  EXPECT_TRUE(scaled.limited);
+  EXPECT_GT(scaled.scale, 0.0);
+  EXPECT_FALSE(scaled.protective_stop);
+  EXPECT_GE(scaled.margin_next_m, 0.2);
+  // An untracked person right there at the ISO speed: nothing passes, the arm brakes.
+  h.has_untracked_point = true;
+  h.untracked_point_base_m = flange_pose(model(), q).translation() + Vector3d(0.07 + 0.45, 0, 0);
+  h.untracked_v_h_mps = 1.6;
+  h.untracked_z_d_m = 0.02;
+  const GuardResult stop = guard_reachable_step(model(), sep(), q, qd, qd, dt, h, 0.2);
+  EXPECT_TRUE(stop.protective_stop);
+  EXPECT_DOUBLE_EQ(stop.scale, 0.0);
+  const JointVector qd_out = (stop.q_next_rad - q) / dt;
+  EXPECT_TRUE(braking_at_limits(model().limits(), qd, qd_out, dt));
 }
 
 // An untracked person alone makes the scene occupied; his point governs when nearest, and the
@@ -161,7 +324,9 @@ TEST(Situation, AnUntrackedPersonCountsAtTheWorstCaseSpeed) {
   EXPECT_TRUE(s.untracked.valid);
   EXPECT_NEAR(s.separation_m, 0.15, 1e-6);
   EXPECT_TRUE(s.obstacle.has_untracked_point);
-  EXPECT_DOUBLE_EQ(s.obstacle.untracked_speed_mps, 1.7);
+  EXPECT_DOUBLE_EQ(s.obstacle.untracked_v_h_mps, 1.7);
+  EXPECT_DOUBLE_EQ(s.speed.v_h_mps, 1.7);  // nobody tracked: the ISO speed governs S_p too
+  EXPECT_DOUBLE_EQ(s.protective.v_h_mps, 1.7);
   EXPECT_EQ(s.obstacle.cylinders, nullptr);
   // With a tracked person farther away, the untracked point still governs.
   HumanEstimate h;
@@ -171,12 +336,14 @@ TEST(Situation, AnUntrackedPersonCountsAtTheWorstCaseSpeed) {
   in.human = &h;
   s = assess(config, in);
   EXPECT_NEAR(s.separation_m, 0.15, 1e-6);
-  // One sigma of the governing bone for the guard, three in S_p.
-  EXPECT_NEAR(s.obstacle.position_uncertainty_m, 0.05, 1e-9);
-  EXPECT_NEAR(s.protective.z_d_m, config.separation.z_d_sigma * 0.05, 1e-9);
+  // Z_d of the governing bone, the same for the guard and S_p.
+  EXPECT_NEAR(s.obstacle.z_d_m, config.separation.z_d_sigma * 0.05, 1e-9);
+  // A track in its first frames: the ISO speed for him as well.
+  EXPECT_EQ(s.speed.source, HumanSpeedSource::kFirstFrames);
+  EXPECT_DOUBLE_EQ(s.obstacle.v_h_mps, 1.7);
   // A well-tracked person: still the depth noise.
   for (auto& c : h.joint_cov_base_m2) c = 1e-6 * Eigen::Matrix3d::Identity();
-  EXPECT_DOUBLE_EQ(assess(config, in).obstacle.position_uncertainty_m, config.separation.z_d_min_m);
+  EXPECT_DOUBLE_EQ(assess(config, in).obstacle.z_d_m, config.separation.z_d_min_m);
 }
 
 TEST(Situation, TheSmallerOfSkeletonAndDepthPointGovernsAndThePathIsImpeded) {

@@ -2,6 +2,7 @@
 // kind, joint and time; quick stop reaches the drives on the same cycle's SYNC.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "tests/unit/sim_drives/sim_rig.hpp"
@@ -135,6 +136,33 @@ TEST_F(SimDrivesFaults, QuickStopReachesEveryDriveOnTheSameCyclesSync) {
   for (int j = 0; j < kArmJoints; ++j)
     EXPECT_EQ(rig.drives.drive(j).state(), State::kQuickStopActive) << j;
   EXPECT_TRUE(rig.master.feedback().quick_stop);
+}
+
+// A quick stop brakes at each drive's configured deceleration (0x6085), the value the
+// separation guard's T_s assumes, not at what the power stage could do.
+TEST_F(SimDrivesFaults, QuickStopBrakesAtTheConfiguredDeceleration) {
+  JointVector target = hold;
+  for (int n = 0; n < 150; ++n) {  // every joint up to 1 rad/s
+    target += JointVector::Constant(1.0 * to_seconds(kCycle));
+    rig.step(target, true);
+  }
+  rig.now += kCycle;
+  rig.drives.advance(rig.now);
+  JointVector v0;
+  for (int j = 0; j < kArmJoints; ++j) v0(j) = rig.drives.drive(j).velocity_rad_s();
+  ASSERT_GT(v0.cwiseAbs().minCoeff(), 0.9);
+  rig.master.receive(rig.now);
+  rig.master.quick_stop_all();
+  rig.master.transmit(rig.now, target, true);
+  const TimeNs stop_at = rig.now;
+  rig.now += kCycle;
+  rig.drives.advance(rig.now);
+  for (int j = 0; j < kArmJoints; ++j) {
+    ASSERT_EQ(rig.drives.drive(j).state(), State::kQuickStopActive) << j;
+    const double decel = rig.config.joints[static_cast<std::size_t>(j)].quick_stop_decel_radps2;
+    const double dv = std::abs(v0(j)) - std::abs(rig.drives.drive(j).velocity_rad_s());
+    EXPECT_NEAR(dv, decel * to_seconds(rig.now - stop_at), 1e-6) << j;
+  }
 }
 
 TEST_F(SimDrivesFaults, FaultResetIsTheExplicitRecovery) {
