@@ -69,10 +69,10 @@ struct SeparationConfig {
   // A confirmed, consistent track: each joint's estimated speed towards the arm plus k sigma
   // of it (the tracker's velocity covariance along that direction).
   double velocity_sigma_k = 3.0;
-  int confirm_frames = 5;         // consecutive fused frames before the estimate counts
-  double max_nis_per_dof = 9.0;   // last update's mean normalised innovation (3 sigma squared)
-  double dropout_gap_s = 0.05;    // derived: tracking.dropout_gap_s (a track older than the
-                                  // latency, perception and this is in a dropout)
+  int confirm_frames = 5;        // consecutive fused frames before the estimate counts
+  double max_nis_per_dof = 9.0;  // last update's mean normalised innovation (3 sigma squared)
+  double dropout_gap_s = 0.05;   // derived: tracking.dropout_gap_s (a track older than the
+                                 // latency, perception and this is in a dropout)
   // --- C, Z_d, Z_r ---------------------------------------------------------------------------
   double intrusion_c_m = 0.05;  // C: body parts the cylinders do not cover (fingers, hair)
   double z_d_sigma = 3.0;       // Z_d = z_d_sigma * tracked joint position sigma ...

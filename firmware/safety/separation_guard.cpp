@@ -89,9 +89,8 @@ bool retreats(const Margins& now, const Margins& next, const HumanObstacle& huma
         }
       }
     }
-    if (human.has_depth_point &&
-        !keeps(point_to_capsule_m(c0, human.depth_point_base_m),
-               point_to_capsule_m(c1, human.depth_point_base_m), zone_t)) {
+    if (human.has_depth_point && !keeps(point_to_capsule_m(c0, human.depth_point_base_m),
+                                        point_to_capsule_m(c1, human.depth_point_base_m), zone_t)) {
       return false;
     }
     if (human.has_untracked_point &&
@@ -306,12 +305,11 @@ GuardResult guard_reachable_step(const RobotModel& model, const SeparationConfig
                                  const JointVector& qd_last, double dt_s,
                                  const HumanObstacle& human, double d_min_m) {
   const JointLimits& lim = model.limits();
-  GuardResult g =
-      bisect_guard(model, config, q, qd, human, d_min_m,
-                   [&](double scale, JointVector& q_c, JointVector& qd_c) {
-                     qd_c = reachable_velocity(lim, qd_last, scale * qd, dt_s);
-                     q_c = (q + qd_c * dt_s).cwiseMax(lim.q_min_rad).cwiseMin(lim.q_max_rad);
-                   });
+  GuardResult g = bisect_guard(
+      model, config, q, qd, human, d_min_m, [&](double scale, JointVector& q_c, JointVector& qd_c) {
+        qd_c = reachable_velocity(lim, qd_last, scale * qd, dt_s);
+        q_c = (q + qd_c * dt_s).cwiseMax(lim.q_min_rad).cwiseMin(lim.q_max_rad);
+      });
   return g;
 }
 

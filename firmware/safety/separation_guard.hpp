@@ -19,6 +19,7 @@
 // passes: a step that increases the separation and brings no link closer to any body part (or
 // point) within D_HR_min + S_p of it.
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "firmware/robot/capsules.hpp"
 #include "firmware/safety/human_robot_geometry.hpp"

@@ -95,8 +95,7 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
   s.time_to_contact_s = time_to_contact(
       s.separation_m, std::max(0.0, s.approach_speed_mps) + s.robot_speed_towards_mps);
   // S_p of the person who governs the separation (the rule table widens D_obs to it).
-  const bool untracked_governs =
-      in.has_untracked_point && s.untracked.distance_m <= s.separation_m;
+  const bool untracked_governs = in.has_untracked_point && s.untracked.distance_m <= s.separation_m;
   s.protective = protective_separation(
       config.separation, untracked_governs ? s.obstacle.untracked_v_h_mps : s.obstacle.v_h_mps,
       s.robot_speed_towards_mps, stopping_time_s(config.separation.stop_decel_radps2, in.qd_radps),

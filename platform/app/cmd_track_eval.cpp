@@ -52,18 +52,20 @@ void print_mocap(const recordings::MocapEval& e) {
   }
   std::printf("100 ms ahead: prediction %.1f mm, hold %.1f mm\n", e.predict_100ms_mm,
               e.hold_100ms_mm);
-  std::printf("velocity between frames: rmse %.3f m/s, bias ratio %.3f; 100 ms ahead: rmse %.3f "
-              "m/s, bias ratio %.3f\n",
-              e.vel_rmse_mps, e.vel_bias_ratio, e.vel_rmse_100ms_mps, e.vel_bias_ratio_100ms);
-  std::printf("within 1/2/3 sigma: position %.1f / %.1f / %.1f %%, velocity %.1f / %.1f / %.1f %%\n",
-              100 * e.sigma_coverage[0], 100 * e.sigma_coverage[1], 100 * e.sigma_coverage[2],
-              100 * e.vel_sigma_coverage[0], 100 * e.vel_sigma_coverage[1],
-              100 * e.vel_sigma_coverage[2]);
-  std::printf("100 ms ahead, within 1/2/3 sigma: position %.1f / %.1f / %.1f %%, velocity %.1f / "
-              "%.1f / %.1f %%\n",
-              100 * e.sigma_coverage_100ms[0], 100 * e.sigma_coverage_100ms[1],
-              100 * e.sigma_coverage_100ms[2], 100 * e.vel_sigma_coverage_100ms[0],
-              100 * e.vel_sigma_coverage_100ms[1], 100 * e.vel_sigma_coverage_100ms[2]);
+  std::printf(
+      "velocity between frames: rmse %.3f m/s, bias ratio %.3f; 100 ms ahead: rmse %.3f "
+      "m/s, bias ratio %.3f\n",
+      e.vel_rmse_mps, e.vel_bias_ratio, e.vel_rmse_100ms_mps, e.vel_bias_ratio_100ms);
+  std::printf(
+      "within 1/2/3 sigma: position %.1f / %.1f / %.1f %%, velocity %.1f / %.1f / %.1f %%\n",
+      100 * e.sigma_coverage[0], 100 * e.sigma_coverage[1], 100 * e.sigma_coverage[2],
+      100 * e.vel_sigma_coverage[0], 100 * e.vel_sigma_coverage[1], 100 * e.vel_sigma_coverage[2]);
+  std::printf(
+      "100 ms ahead, within 1/2/3 sigma: position %.1f / %.1f / %.1f %%, velocity %.1f / "
+      "%.1f / %.1f %%\n",
+      100 * e.sigma_coverage_100ms[0], 100 * e.sigma_coverage_100ms[1],
+      100 * e.sigma_coverage_100ms[2], 100 * e.vel_sigma_coverage_100ms[0],
+      100 * e.vel_sigma_coverage_100ms[1], 100 * e.vel_sigma_coverage_100ms[2]);
 }
 
 void print_fir_bound(const recordings::FirBound& b, const std::string& fitted_on) {

@@ -179,8 +179,8 @@ void track_pass(const MocapPass& pass, double frame_time_s, const TrackingConfig
     // Between this measurement and the next: every 120 Hz instant the loop could ask for.
     const std::size_t next = k + 1 < pass.truth_frame.size() ? pass.truth_frame[k + 1] : f + 1;
     for (std::size_t g = f; g < next && g < truth.size(); ++g) {
-      const HumanEstimate& e = g_tracker.predict_to(
-          m.time_ns + from_seconds(static_cast<double>(g - f) * frame_time_s));
+      const HumanEstimate& e =
+          g_tracker.predict_to(m.time_ns + from_seconds(static_cast<double>(g - f) * frame_time_s));
       for (std::size_t i = 0; i < kJointCount; ++i) {
         const Eigen::Vector3d v_true = true_velocity(truth, g, i, frame_time_s);
         a.vel.add(e.velocity_base_mps[i], v_true);

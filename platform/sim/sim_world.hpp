@@ -67,9 +67,9 @@ class SimWorld {
   std::array<HumanBuild, kMaxHumans> builds_{};  // each person's, fixed at boot
   std::array<TruthBody, kMaxHumans> bodies_{};   // each present person's body, this step
   int human_count_ = 0;
-  int observed_ = -1;  // the person the skeleton sensor tracks
-  int second_ = -1;    // and the one it reports untracked
-  RobotModel robot_{RobotConfig{}};  // the true arm (truth_arm.hpp): renderer and truth
+  int observed_ = -1;                    // the person the skeleton sensor tracks
+  int second_ = -1;                      // and the one it reports untracked
+  RobotModel robot_{RobotConfig{}};      // the true arm (truth_arm.hpp): renderer and truth
   std::optional<SimDepthCamera> depth_;  // in place: no heap
   std::array<Capsule, kMaxArmCapsules + kMaxHumans * kTruthBodyParts> scene_capsules_{};
   struct CaptureTruth {

@@ -43,7 +43,8 @@ TEST(ConfigLoader, ReadsTheAvoidanceTuning) {
     ASSERT_NE(f, nullptr);
     std::fputs(
         "[safety.rules]\nmin_dwell_s = 0.7\n[safety.separation]\nvelocity_sigma_k = "
-        "2.5\n[loop]\nperiod_ms = 5.0\n[drives.joints]\nquick_stop_decel_radps2 = [5, 6, 7, 8, 9, 10]\n[safety.speed_filter]\ntime_constant_s = 0.25\n[planning]\nstrategy = "
+        "2.5\n[loop]\nperiod_ms = 5.0\n[drives.joints]\nquick_stop_decel_radps2 = [5, 6, 7, 8, 9, "
+        "10]\n[safety.speed_filter]\ntime_constant_s = 0.25\n[planning]\nstrategy = "
         "\"flacco\"\non_path_tolerance_m = 0.02\n[planning.apf]\nprojection_sweeps = 9\n"
         "[planning.flacco]\nrho_m = 0.5\n",
         f);

@@ -266,8 +266,7 @@ TEST(SeparationGuard, ItsMarginIsTheSeparationMinusSpOfTheSameTerms) {
   EXPECT_GT(g.margin_now_m, d0 - s_p_no_arm - 1.5 * (reaction_time_s(c) + 0.5 * t_s));
   SeparationConfig more = c;
   more.intrusion_c_m += 0.1;
-  EXPECT_NEAR(guard_step(model(), more, q, q, qd, h, 0.2).margin_now_m, g.margin_now_m - 0.1,
-              1e-9);
+  EXPECT_NEAR(guard_step(model(), more, q, q, qd, h, 0.2).margin_now_m, g.margin_now_m - 0.1, 1e-9);
   more = c;
   more.z_r_m += 0.05;
   EXPECT_NEAR(guard_step(model(), more, q, q, qd, h, 0.2).margin_now_m, g.margin_now_m - 0.05,

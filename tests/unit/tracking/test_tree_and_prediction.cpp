@@ -70,12 +70,15 @@ double predicted_advance(double decay_s, double tau_s) {
   return g_tracker.predict_to(m.time_ns + from_seconds(tau_s)).joint_base_m[0].x() - x_now;
 }
 
-TEST(Prediction, VelocityDecaysWithTheConfiguredTimeConstant) {
+TEST(Prediction, PositionDecaysWithTheConfiguredTimeConstantButNotTheVelocity) {
   // Constant rates: v tau. Decaying: v T (1 - exp(-tau / T)); 3 s of tracking settle v to 1 m/s.
   EXPECT_NEAR(predicted_advance(0.0, 0.3), 0.3, 0.01);
   const double decay = 0.2;
   EXPECT_NEAR(predicted_advance(decay, 0.3), decay * (1 - std::exp(-0.3 / decay)), 0.01);
-  EXPECT_NEAR(g_tracker.estimate().velocity_base_mps[0].x(), std::exp(-0.3 / decay), 0.02);
+  // The velocity handed out is the filter's own (unbiased under its constant-rate model), not
+  // the derivative of the damped position, which would read exp(-0.3 / 0.2) = 0.22 m/s here
+  // (issue 14: the guard's v_h).
+  EXPECT_NEAR(g_tracker.estimate().velocity_base_mps[0].x(), 1.0, 0.02);
 }
 
 // The loop's two-cycle update ends in exactly the state of update(); in between, the estimate is
