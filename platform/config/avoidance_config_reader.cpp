@@ -42,20 +42,29 @@ void read_rules(Section& s, const SafetyParams& params, RuleTableConfig& r) {
     s.error_at("d_obs_m", "must exceed safety.d_hr_min_m (avoidance would start inside it)");
 }
 
+// cycle_s, stop_decel_radps2 and dropout_gap_s are derived (safety_config()): no keys.
 void read_separation(Section& s, SeparationConfig& c) {
-  s.doc(
-       "human approach speed of the protective separation distance (ISO 13855 walking speed), "
-       "unless the tracked speed is used")
-      .real("human_speed_mps", c.human_speed_mps, 0.0, 10.0);
-  s.doc("true: max(tracked approach speed, min_human_speed)")
-      .boolean("use_tracked_human_speed", c.use_tracked_human_speed);
-  s.doc("floor for the tracked speed")
-      .real("min_human_speed_mps", c.min_human_speed_mps, 0.0, 10.0);
-  s.doc("Sensing part of T_r, capture to the loop")
+  s.doc("T_r sensing part: capture to the frame being available, with 3 sigma of its jitter")
       .real("sensor_latency_s", c.sensor_latency_s, 0.0, 2.0);
+  s.doc("T_r perception part beyond sensor_latency_s: frame available to its result in the loop")
+      .real("perception_s", c.perception_s, 0.0, 1.0);
+  s.doc("T_r: control cycles from a result's arrival to the set-point that reacts to it")
+      .integer_as("reaction_cycles", c.reaction_cycles, 1, 10);
+  s.doc("T_r: the set-points' time on the CAN bus (RPDOs + SYNC)").real("bus_s", c.bus_s, 0.0, 0.1);
+  s.doc(
+       "v_h of untracked people, new tracks, dropouts and inconsistent tracks (ISO 13855: never "
+       "below 1.6)")
+      .real("human_speed_mps", c.human_speed_mps, 1.6, 10.0);
+  s.doc(
+       "v_h of a confirmed, consistent track: estimated speed towards the arm plus this many sigma")
+      .real("velocity_sigma_k", c.velocity_sigma_k, 0.0, 10.0);
+  s.doc("consecutive fused frames before a track's speed estimate is trusted")
+      .integer_as("confirm_frames", c.confirm_frames, 1, 100);
+  s.doc("a track whose last update's mean normalised innovation exceeds this is inconsistent")
+      .real("max_nis_per_dof", c.max_nis_per_dof, 0.1, 1000.0);
   s.doc("C: body parts the cylinders do not cover (fingers, hair)")
       .real("intrusion_c_m", c.intrusion_c_m, 0.0, 1.0);
-  s.doc("Z_d = z_d_sigma * tracked joint position sigma ")
+  s.doc("Z_d = z_d_sigma * the tracked joint's position sigma ...")
       .real("z_d_sigma", c.z_d_sigma, 0.0, 10.0);
   s.doc("... but at least the Kinect depth noise at 2-3 m")
       .real("z_d_min_m", c.z_d_min_m, 0.0, 1.0);

@@ -96,14 +96,23 @@ void validate(Section& root, const Config& config) {
                   config.drives.bus.bitrate_bps);
     root.error_at("loop", message);
   }
+  // The guard's T_s assumes the drives' quick-stop deceleration; the controller's own protective
+  // stop brakes at the robot's qdd_max, which must be at least as hard.
+  for (int j = 0; j < kArmJoints; ++j) {
+    if (config.drives.joints[static_cast<std::size_t>(j)].quick_stop_decel_radps2 >
+        config.robot.limits.qdd_max_radps2(j) + 1e-9) {
+      root.error_at("drives",
+                    "quick_stop_decel_radps2 must not exceed robot.limits.qdd_max_radps2 "
+                    "(the guard's stopping time would be shorter than the arm's)");
+      break;
+    }
+  }
 }
 
 // Every section of the file into config, in the order docs/config.md lists them.
 void read_config(Section& root, Config& config) {
   Section loop = root.sub("loop");
   read_loop(loop, config.loop);
-  // The guard's reaction time counts one control cycle: the loop's period, never a copy of it.
-  config.separation.cycle_s = to_seconds(config.loop.period_ns);
   Section rt = root.sub("rt");
   read_rt(rt, config.rt);
   Section camera = root.sub("camera");

@@ -59,6 +59,12 @@ void read_joints(Section& s, DriveConfig& out) {
         c.encoder_counts_per_rev = static_cast<std::int32_t>(v);
       });
   read_joint_array(
+      s.doc("quick-stop deceleration of each joint (0x6085, joint side): the drives brake at it, "
+            "the guard's stopping time T_s assumes it"),
+      "quick_stop_decel_radps2", out, 0.1, 1000.0, false,
+      [](const JointDriveConfig& c) { return c.quick_stop_decel_radps2; },
+      [](JointDriveConfig& c, double v) { c.quick_stop_decel_radps2 = v; });
+  read_joint_array(
       s.doc("motor sense against the D-H joint sense (1 or -1), each joint"), "direction", out, -1,
       1, true, [](const JointDriveConfig& c) { return static_cast<double>(c.direction); },
       [](JointDriveConfig& c, double v) { c.direction = static_cast<std::int8_t>(v); });

@@ -58,9 +58,13 @@ void read_tracking_config(Section& s, TrackingConfig& out) {
   s.doc("predictions further ahead are clamped")
       .real("max_predict_ahead_s", out.max_predict_ahead_s, 0.0, 5.0);
   s.doc(
-       "Predictions assume v1 and theta decay as exp(-tau / predict_decay_s) (human motion "
-       "reverses within a few hundred ms")
+       "the predicted position assumes the rates decay as exp(-tau / predict_decay_s): human "
+       "motion reverses within a few hundred ms")
       .real("predict_decay_s", out.predict_decay_s, 0.0, 100.0);
+  s.doc(
+       "a track without a measurement for longer than this is in a dropout (the guard's v_h falls "
+       "back to ISO 13855's)")
+      .real("dropout_gap_s", out.dropout_gap_s, 0.001, 5.0);
   s.doc("a gap longer than this is bridged in steps of this size")
       .real("max_step_s", out.max_step_s, 1e-3, 1.0);
   s.doc(
