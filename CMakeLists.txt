@@ -26,6 +26,15 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
 
+option(ACA_FUZZ "Build the libFuzzer targets (clang; docs/fuzzing.md), with ASan and UBSan" OFF)
+if(ACA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ACA_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Every library instrumented for coverage; only the fuzzers link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(ACA_SANITIZE ON)
+endif()
 if(ACA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -155,6 +164,8 @@ foreach(suite_dir ${TEST_SUITE_DIRS})
     add_subdirectory(${suite_dir})
   endif()
 endforeach()
+
+add_subdirectory(tests/fuzz)
 
 # Link-time budget test: linking a program whose real-time state exceeds the budget must fail.
 add_executable(rt_budget_exceeded EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/tests/link/rt_budget_exceeded.cpp)

@@ -5,13 +5,17 @@
 #   make debug      ASan + UBSan build in build-debug
 #   make bench      Google Benchmark suite -> build/bench.json
 #   make cycletime  cycle-time report of the real loop on the simulated platform
+#   make fuzz       libFuzzer targets (clang, ASan+UBSan) in build-fuzz, FUZZ_SECONDS (60) each
 #   make format     clang-format every source file
 JOBS ?= $(shell nproc)
 BUILD ?= build
 DEBUG_BUILD ?= build-debug
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure test test-release test-debug run debug bench cycletime format clean
+.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format clean
 
 all: $(BUILD)/aca
 
@@ -37,13 +41,23 @@ test-release: $(BUILD)/aca
 # The sanitizer build runs the suites not labelled slow (the long simulations, the UKF's 10^6
 # steps, the fakenect replays at recorded pace: release-only, to keep CI well under 30 minutes).
 DEBUG_TESTS = aca test_config test_control test_memory test_drives test_sim_drives \
-  test_socketcan test_canlog test_robot test_safety test_calibration
+  test_socketcan test_canlog test_robot test_safety test_calibration test_fuzz_replay
 test-debug: deps $(DEBUG_BUILD)/CMakeCache.txt
 	cmake --build $(DEBUG_BUILD) -j $(JOBS) --target $(DEBUG_TESTS)
 	cd $(DEBUG_BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow
 
 debug: deps $(DEBUG_BUILD)/CMakeCache.txt
 	cmake --build $(DEBUG_BUILD) -j $(JOBS)
+
+# Fuzzing (docs/fuzzing.md): clang with libFuzzer, ASan and UBSan in its own build; every target
+# runs FUZZ_SECONDS (FUZZ_TARGETS: a subset); crash inputs land in $(FUZZ_BUILD)/fuzz/crashes/.
+$(FUZZ_BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_CXX_FLAGS=-gline-tables-only -DACA_FUZZ=ON $(CMAKE_FLAGS)
+
+fuzz: deps $(FUZZ_BUILD)/CMakeCache.txt
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzzers
+	tools/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 # The main job runs the full depth path (Kinect renderer -> perception -> UKF); Table 2 is printed
 # for it and for the simulated skeleton sensor (the paper's input: a Kinect SDK skeleton).
@@ -68,4 +82,4 @@ format:
 	find firmware hal platform tests tools -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD) $(DEBUG_BUILD)
+	rm -rf $(BUILD) $(DEBUG_BUILD) $(FUZZ_BUILD)

@@ -4,6 +4,7 @@
 // The GRB3016's drive data are not public: the defaults below are assumptions (docs/drives.md).
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "firmware/common/arm.hpp"
 
@@ -26,6 +27,12 @@ struct JointDriveConfig {
   std::int32_t encoder_counts_per_rev = 131072;  // 17-bit absolute encoder
   std::int8_t direction = 1;                     // +1 or -1: motor sense vs the D-H joint sense
   double offset_rad = 0.0;                       // joint angle at encoder count 0
+  // Plausibility of the feedback: a TPDO beyond these latches kImplausibleFeedback. Unlimited
+  // here; the config loader derives them from the robot's joint limits (drive_plausibility.hpp).
+  double feedback_q_min_rad = -std::numeric_limits<double>::infinity();
+  double feedback_q_max_rad = std::numeric_limits<double>::infinity();
+  double feedback_speed_max_rad_s = std::numeric_limits<double>::infinity();
+  double feedback_accel_max_rad_s2 = std::numeric_limits<double>::infinity();
 };
 
 struct DriveConfig {

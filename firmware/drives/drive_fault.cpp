@@ -26,6 +26,8 @@ const char* drive_fault_name(DriveFaultKind kind) {
       return "boot_failed";
     case DriveFaultKind::kTransitionTimeout:
       return "transition_timeout";
+    case DriveFaultKind::kImplausibleFeedback:
+      return "implausible_feedback";
   }
   return "unknown";
 }

@@ -18,6 +18,9 @@ enum class DriveFaultKind : std::uint8_t {
   kBootTimeout,        // no boot-up, or an SDO unanswered after every retry, or boot too slow
   kBootFailed,         // SDO abort, or the drive is not a CiA 402 CSP drive
   kTransitionTimeout,  // a CiA 402 transition did not happen within its timeout
+  // Feedback no healthy drive produces: a position outside the joint's range, a jump beyond its
+  // speed or acceleration, operation enabled that was never commanded (forged or corrupt TPDOs).
+  kImplausibleFeedback,
 };
 
 const char* drive_fault_name(DriveFaultKind kind);

@@ -107,10 +107,16 @@ void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
   }
   // The TPDO answers the last SYNC we sent: that is its sampling instant.
   const TimeNs t = last_sync_;
-  if (c.have_position && t > f.sample_time) {
-    const double delta = static_cast<double>(pdo.position_counts - c.actual_counts);
-    f.velocity_rad_s = delta * c.units.rad_per_count() / to_seconds(t - f.sample_time);
+  const double previous_velocity = f.velocity_rad_s;
+  const TimeNs dt = c.have_position && t > f.sample_time ? t - f.sample_time : 0;
+  if (dt > 0) {
+    // Modulo 2^32: a 32-bit count that wraps moves by the small difference, and no pair of
+    // counts can overflow the subtraction.
+    const auto delta = static_cast<std::int32_t>(static_cast<std::uint32_t>(pdo.position_counts) -
+                                                 static_cast<std::uint32_t>(c.actual_counts));
+    f.velocity_rad_s = static_cast<double>(delta) * c.units.rad_per_count() / to_seconds(dt);
   }
+  const State previous_state = f.state;
   c.actual_counts = pdo.position_counts;
   c.have_position = true;
   c.last_tpdo = now;
@@ -121,10 +127,32 @@ void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
   f.state = cia402::decode_statusword(pdo.statusword);
   // A statusword sampled before a fault reset took effect is no new evidence.
   if (t <= fault_reset_sync_) return;
+  check_plausible(joint, previous_velocity, dt, previous_state, now);
+  if (dt > 0) c.have_velocity = true;
   const bool following_error = (pdo.statusword & cia402::kSwCspFollowingError) != 0;
   if (following_error && (f.state == State::kOperationEnabled || is_fault_state(f.state)))
     latch(joint, DriveFaultKind::kFollowingError, now, pdo.statusword);
   if (is_fault_state(f.state)) latch(joint, DriveFaultKind::kDriveFault, now, f.last_emcy_code);
+}
+
+void DriveMaster::check_plausible(int joint, double previous_velocity, TimeNs dt, State previous,
+                                  TimeNs now) {
+  Channel& c = channels_[static_cast<std::size_t>(joint)];
+  const JointFeedback& f = feedback_.joints[static_cast<std::size_t>(joint)];
+  const JointDriveConfig& limits = config_.joints[static_cast<std::size_t>(joint)];
+  // A drive reaches operation enabled only on the master's enable command (CiA 402 transitions
+  // 4 and 16). Withdrawn and acknowledged (the drive reported another state since): no longer.
+  if (f.state != State::kOperationEnabled && c.goal != Goal::kEnabled) c.enable_commanded = false;
+  const bool forged_enable = f.state == State::kOperationEnabled &&
+                             previous != State::kOperationEnabled && !c.enable_commanded;
+  const bool outside =
+      !(f.q_rad >= limits.feedback_q_min_rad && f.q_rad <= limits.feedback_q_max_rad);
+  const bool too_fast = dt > 0 && !(std::abs(f.velocity_rad_s) <= limits.feedback_speed_max_rad_s);
+  const bool jerked = dt > 0 && c.have_velocity &&
+                      !(std::abs(f.velocity_rad_s - previous_velocity) <=
+                        limits.feedback_accel_max_rad_s2 * to_seconds(dt));
+  if (forged_enable || outside || too_fast || jerked)
+    latch(joint, DriveFaultKind::kImplausibleFeedback, now, f.statusword);
 }
 
 void DriveMaster::on_heartbeat(int joint, const hal::CanFrame& frame, TimeNs now) {
@@ -278,6 +306,8 @@ void DriveMaster::start_boot(TimeNs now) {
     Channel& c = channels_[static_cast<std::size_t>(j)];
     c.heartbeat_armed = false;
     c.have_position = false;
+    c.have_velocity = false;
+    c.enable_commanded = false;
     c.sdo.reset();
     JointFeedback& f = feedback_.joints[static_cast<std::size_t>(j)];
     f.phase = DrivePhase::kWaitBootUp;
@@ -329,6 +359,7 @@ void DriveMaster::transmit_cyclic(int joint, const JointVector& q_target_rad, bo
            : faulted            ? Goal::kQuickStop
            : enable             ? Goal::kEnabled
                                 : Goal::kSwitchedOn;
+  if (c.goal == Goal::kEnabled) c.enable_commanded = true;
   canopen::Rpdo1 pdo;
   pdo.controlword = cia402::step_towards(f.state, c.goal).controlword;
   if (c.fault_reset_pending && is_fault_state(f.state)) pdo.controlword = cia402::kCwFaultReset;

@@ -110,6 +110,8 @@ class DriveMaster {
     TimeNs last_tpdo = 0;  // receive() time of the last TPDO (or of NMT start)
     std::int32_t actual_counts = 0;
     bool have_position = false;
+    bool have_velocity = false;     // two TPDOs since the boot: an acceleration can be checked
+    bool enable_commanded = false;  // enable sent, and not since withdrawn and acknowledged
     cia402::Goal goal = cia402::Goal::kDisabled;  // of the last transmit()
     cia402::State waiting_state = cia402::State::kUnknown;
     TimeNs waiting_since = -1;  // -1: not waiting for a transition
@@ -119,6 +121,8 @@ class DriveMaster {
   void start_boot(TimeNs now);
   void dispatch(const hal::CanRxFrame& rx, TimeNs now);
   void on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now);
+  void check_plausible(int joint, double previous_velocity, TimeNs dt, cia402::State previous,
+                       TimeNs now);
   void on_heartbeat(int joint, const hal::CanFrame& frame, TimeNs now);
   void on_emcy(int joint, const hal::CanFrame& frame, TimeNs now);
   void advance_boot(int joint, TimeNs now);

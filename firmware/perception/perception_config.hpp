@@ -4,9 +4,12 @@
 
 namespace aca::perception {
 
+// Background learning takes at most this many frames (about 5.5 minutes at 30 Hz).
+inline constexpr int kMaxLearnFrames = 10000;
+
 struct PerceptionConfig {
   // Background: the first learn_frames frames are taken as the empty scene.
-  int learn_frames = 30;
+  int learn_frames = 30;             // 1..kMaxLearnFrames
   float background_alpha = 0.02f;    // per-frame update weight of background cells
   float absorb_alpha = 0.002f;       // ... of foreground that is no person (fades in ~17 s)
   float min_margin_mm = 80.0f;       // a reading this much in front of the background is foreground

@@ -2,8 +2,11 @@
 
 #include <dlfcn.h>
 #include <libfreenect.h>
+#include <sys/stat.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -51,20 +54,51 @@ bool fail(char* error, std::size_t error_size, const std::string& message) {
 bool validate_fakenect_recording(const char* dir, char* error, std::size_t error_size) {
   const std::string index_path = std::string(dir) + "/INDEX.txt";
   std::ifstream index(index_path);
-  if (!index) return fail(error, error_size, index_path + ": cannot open the recording's index");
+  if (!index) {
+    return fail(error, error_size, index_path + ":0: (file): cannot open the recording's index");
+  }
   std::string line;
   int frames = 0;
+  double previous_time = -1.0;
   for (int line_no = 1; std::getline(index, line); ++line_no) {
     const std::string where = index_path + ":" + std::to_string(line_no) + ": ";
+    if (line_no > kMaxFakenectEntries) {
+      return fail(error, error_size,
+                  where + "more than " + std::to_string(kMaxFakenectEntries) + " entries");
+    }
+    // fakenect takes the first letter as the entry's type and the number after "X-" as its
+    // recording time, and sleeps out the difference to the previous entry.
+    char* end = nullptr;
+    const double time = line.size() > 2 && line[1] == '-' ? std::strtod(line.c_str() + 2, &end) : 0;
+    if (end == nullptr || end == line.c_str() + 2 || *end != '-' || !(time >= 0.0) ||
+        !std::isfinite(time)) {
+      return fail(error, error_size, where + "'" + line + "': not a fakenect entry (X-TIME-...)");
+    }
+    if (line[0] != 'd' && line[0] != 'r' && line[0] != 'a')
+      return fail(error, error_size, where + line + ": entry type is not d, r or a");
+    if (previous_time >= 0.0 && time < previous_time)
+      return fail(error, error_size, where + line + ": recording time goes backwards");
+    if (previous_time >= 0.0 && time - previous_time > kMaxFakenectGapS) {
+      return fail(error, error_size,
+                  where + line + ": more than " + std::to_string(kMaxFakenectGapS) +
+                      " s after the previous entry (fakenect would sleep it out)");
+    }
+    previous_time = time;
     const std::string path = std::string(dir) + "/" + line;
+    // A directory opens with fopen; fakenect then takes its size as the frame's and allocates it.
+    struct stat info {};
+    if (::stat(path.c_str(), &info) != 0)
+      return fail(error, error_size, where + line + ": cannot open");
+    if (!S_ISREG(info.st_mode))
+      return fail(error, error_size, where + line + ": not a regular file");
     std::ifstream file(path, std::ios::binary);
     if (!file) return fail(error, error_size, where + line + ": cannot open");
-    if (line.rfind("d-", 0) != 0) continue;  // rgb and accelerometer entries: not ours
+    if (line[0] != 'd') continue;  // rgb and accelerometer entries: not handed to us
     const std::string problem = depth_file_problem(file);
     if (!problem.empty()) return fail(error, error_size, where + line + ": " + problem);
     ++frames;
   }
-  if (frames == 0) return fail(error, error_size, index_path + ": no depth frames");
+  if (frames == 0) return fail(error, error_size, index_path + ":0: (index): no depth frames");
   return true;
 }
 

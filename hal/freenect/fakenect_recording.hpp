@@ -11,9 +11,16 @@ namespace aca::hal {
 
 inline constexpr std::size_t kDepthFrameBytes = 640 * 480 * 2;  // 11-bit raw, little-endian u16
 
-// True when dir holds an INDEX.txt whose every line names a readable file, and every depth
-// ('d-') file has a one-line PGM header followed by at least one full 640x480 16-bit frame.
-// On failure, writes the reason into error.
+// Documented limits (docs/kinect_sim.md, "fakenect recordings"): at most kMaxFakenectEntries
+// INDEX lines, each entry at most kMaxFakenectGapS after the one before it (fakenect sleeps out
+// the gap inside freenect_process_events, which would hold up close()).
+inline constexpr int kMaxFakenectEntries = 100000;
+inline constexpr double kMaxFakenectGapS = 2.0;
+
+// True when dir holds an INDEX.txt whose every line is a fakenect entry "T-TIME-..." (T = d, r
+// or a, TIME in seconds, never decreasing, within the gap limit) naming a regular file, and every
+// depth entry (type 'd', as fakenect decides) has a one-line PGM header followed by at least one
+// full 640x480 16-bit frame. On failure, writes "INDEX:LINE: entry: reason" into error.
 bool validate_fakenect_recording(const char* dir, char* error, std::size_t error_size);
 
 // Reads one depth frame of a recording (a 'd-*.pgm': one-line P5 header, 640x480 little-endian

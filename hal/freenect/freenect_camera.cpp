@@ -4,11 +4,12 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "firmware/common/rt_state.hpp"
+#include "firmware/control/triple_buffer.hpp"
 #include "firmware/perception/kinect_disparity.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
-#include "firmware/control/triple_buffer.hpp"
 
 namespace aca::hal {
 namespace {
@@ -32,7 +33,7 @@ void fill_raw_table() {
 
 void depth_callback(freenect_device* device, void* depth, std::uint32_t /*timestamp*/) {
   auto* self = static_cast<FreenectCamera*>(freenect_get_user(device));
-  self->on_depth(static_cast<const std::uint16_t*>(depth));
+  self->on_depth(depth);
 }
 
 }  // namespace
@@ -120,9 +121,16 @@ void FreenectCamera::pump() {
   }
 }
 
-void FreenectCamera::on_depth(const std::uint16_t* raw) {
+void FreenectCamera::on_depth(const void* raw) {
   DepthFrame& frame = g_frames.back();
-  for (int i = 0; i < kDepthPixels; ++i) frame.depth_mm[i] = g_raw_to_mm[raw[i] & 0x7ff];
+  // fakenect hands over its file buffer just past the PGM header, which has an odd length: the
+  // pixels are not 2-byte aligned, so each is copied out rather than loaded as a uint16_t.
+  const auto* bytes = static_cast<const unsigned char*>(raw);
+  for (int i = 0; i < kDepthPixels; ++i) {
+    std::uint16_t value;
+    std::memcpy(&value, bytes + 2 * static_cast<std::size_t>(i), sizeof value);
+    frame.depth_mm[i] = g_raw_to_mm[value & 0x7ff];
+  }
   frame.capture_time = clock_.now();
   frame.sequence = sequence_.load(std::memory_order_relaxed) + 1;
   g_frames.publish();

@@ -54,7 +54,7 @@ class FreenectCamera final : public DepthCamera {
   std::uint32_t frames_received() const { return sequence_.load(std::memory_order_relaxed); }
 
   // Called from libfreenect's depth callback (pump thread).
-  void on_depth(const std::uint16_t* raw);
+  void on_depth(const void* raw);  // raw: 640x480 11-bit values, any alignment
 
  private:
   bool fail(const char* message);

@@ -1,5 +1,6 @@
 #include "platform/app/args.hpp"
 
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 
@@ -36,12 +37,16 @@ std::string Args::get(const std::string& name, const std::string& fallback) cons
   return it == values_.end() ? fallback : it->second;
 }
 
-bool Args::get_u64(const std::string& name, std::uint64_t& out) {
+bool Args::get_u64(const std::string& name, std::uint64_t& out, std::uint64_t min,
+                   std::uint64_t max) {
   const std::string text = get(name);
   char* end = nullptr;
+  errno = 0;
   const unsigned long long v = std::strtoull(text.c_str(), &end, 10);
-  if (text.empty() || *end != '\0' || text[0] == '-') {
-    error_ = "--" + name + ": not a non-negative integer: '" + text + "'";
+  if (text.empty() || *end != '\0' || text[0] == '-' || text[0] == '+' || text[0] == ' ' ||
+      errno == ERANGE || v < min || v > max) {
+    error_ = "--" + name + ": not an integer within " + std::to_string(min) + "-" +
+             std::to_string(max) + ": '" + text + "'";
     return false;
   }
   out = v;

@@ -17,8 +17,10 @@ class Args {
   const std::string& error() const { return error_; }
   bool has(const std::string& name) const { return values_.count(name) != 0; }
   std::string get(const std::string& name, const std::string& fallback = "") const;
-  // Parses an unsigned integer value; false (and an error) when malformed.
-  bool get_u64(const std::string& name, std::uint64_t& out);
+  // Parses an unsigned integer value within [min, max]; false (and an error) when malformed, out
+  // of range, or beyond 64 bits (strtoull would saturate, and a narrowing cast would wrap).
+  bool get_u64(const std::string& name, std::uint64_t& out, std::uint64_t min = 0,
+               std::uint64_t max = UINT64_MAX);
 
  private:
   std::map<std::string, std::string> values_;

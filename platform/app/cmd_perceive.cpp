@@ -124,8 +124,9 @@ void print_summary(const std::vector<FrameRecord>& frames) {
 int cmd_perceive(int argc, char** argv) {
   Args args(argc, argv, {"recording", "json", "png", "png-every", "learn-frames"});
   std::uint64_t png_every = 30, learn_frames = 30;
-  if (args.has("png-every")) args.get_u64("png-every", png_every);
-  if (args.has("learn-frames")) args.get_u64("learn-frames", learn_frames);
+  if (args.has("png-every")) args.get_u64("png-every", png_every, 1, 1'000'000);
+  if (args.has("learn-frames"))
+    args.get_u64("learn-frames", learn_frames, 1, perception::kMaxLearnFrames);
   if (args.ok() && !args.has("recording")) {
     std::fprintf(stderr, "aca perceive: --recording is required\n%s", kUsage);
     return 2;

@@ -25,12 +25,12 @@ int usage() {
   return 2;
 }
 
-// A non-negative finite number, or false (bad input -> usage error, exit 2).
-bool parse_non_negative(const char* text, double& out) {
+// A finite number within [0, max], or false (bad input -> usage error, exit 2).
+bool parse_non_negative(const char* option, const char* text, double max, double& out) {
   char* end = nullptr;
   const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v) || v < 0.0) {
-    std::fprintf(stderr, "track-eval: '%s' is not a non-negative number\n", text);
+  if (end == text || *end != '\0' || !std::isfinite(v) || v < 0.0 || v > max) {
+    std::fprintf(stderr, "track-eval: %s: '%s' is not a number within 0-%g\n", option, text, max);
     return false;
   }
   out = v;
@@ -84,13 +84,14 @@ int cmd_track_eval(int argc, char** argv) {
     } else if (arg == "--set") {
       overrides += std::string(argv[++a]) + "\n";  // [tracking] keys, TOML syntax
     } else if (arg == "--lateral-px") {
-      if (!parse_non_negative(argv[++a], noise.lateral_px)) return 2;
+      if (!parse_non_negative("--lateral-px", argv[++a], 100.0, noise.lateral_px)) return 2;
     } else if (arg == "--depth") {
-      if (!parse_non_negative(argv[++a], noise.mid_depth_m)) return 2;
+      if (!parse_non_negative("--depth", argv[++a], 20.0, noise.mid_depth_m)) return 2;
     } else if (arg == "--noise-scale") {
-      if (!parse_non_negative(argv[++a], noise.scale)) return 2;
+      if (!parse_non_negative("--noise-scale", argv[++a], 100.0, noise.scale)) return 2;
     } else if (arg == "--fir-bound") {
-      if (!parse_non_negative(argv[++a], fir_taps)) return 2;
+      if (!parse_non_negative("--fir-bound", argv[++a], recordings::kMaxFirTaps, fir_taps))
+        return 2;
       if (fir_taps != std::floor(fir_taps) || fir_taps < 1 || fir_taps > recordings::kMaxFirTaps) {
         std::fprintf(stderr, "track-eval: --fir-bound takes a whole number of taps, 1..%d\n",
                      recordings::kMaxFirTaps);
@@ -108,12 +109,8 @@ int cmd_track_eval(int argc, char** argv) {
   TrackingConfig config;
   if (!overrides.empty()) {
     config::ErrorSink errors("--set");
-    toml::parse_result parsed = toml::parse(overrides);
-    if (!parsed) {
-      std::fprintf(stderr, "--set: %s\n", std::string(parsed.error().description()).c_str());
-      return 2;
-    }
-    config::Section section(errors, parsed.table(), "tracking");
+    const toml::table parsed = config::parse_text(overrides, "--set", errors);
+    config::Section section(errors, parsed, "tracking");
     config::read_tracking_config(section, config);
     section.finish();
     if (!errors.ok()) {

@@ -74,9 +74,9 @@ void validate(Section& root, const Config& config) {
 
 }  // namespace
 
-LoadResult load_config(const std::string& path) {
-  ErrorSink errors(path);
-  const toml::table table = parse_file(path, errors);
+namespace {
+
+LoadResult read_config(const toml::table& table, ErrorSink& errors) {
   if (!errors.ok()) return {std::nullopt, errors.message()};
 
   Config config;
@@ -97,6 +97,7 @@ LoadResult load_config(const std::string& path) {
   Section drives = root.sub("drives");
   read_drive_config(drives, config.drives);
   drives.finish();
+  set_feedback_plausibility(config.robot.limits, config.drives);
   Section planning = root.sub("planning");
   planning.choice("strategy", config.strategy,
                   {{"expert", Strategy::kExpert}, {"flacco", Strategy::kFlacco}});
@@ -109,6 +110,20 @@ LoadResult load_config(const std::string& path) {
   if (errors.ok()) validate(root, config);
   if (!errors.ok()) return {std::nullopt, errors.message()};
   return {config, ""};
+}
+
+}  // namespace
+
+LoadResult load_config(const std::string& path) {
+  ErrorSink errors(path);
+  const toml::table table = parse_file(path, errors);
+  return read_config(table, errors);
+}
+
+LoadResult load_config_text(std::string_view text, const std::string& path) {
+  ErrorSink errors(path);
+  const toml::table table = parse_text(text, path, errors);
+  return read_config(table, errors);
 }
 
 }  // namespace aca::config

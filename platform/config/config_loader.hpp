@@ -3,6 +3,7 @@
 // "FILE:LINE: KEY: what is wrong"; the caller exits with status 2.
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "firmware/control/config.hpp"
 
@@ -16,5 +17,7 @@ struct LoadResult {
 };
 
 LoadResult load_config(const std::string& path);
+// The same from text already in memory (path names it in messages): the fuzzers' entry.
+LoadResult load_config_text(std::string_view text, const std::string& path);
 
 }  // namespace aca::config

@@ -91,4 +91,14 @@ void read_drive_config(Section& section, DriveConfig& out) {
   }
 }
 
+void set_feedback_plausibility(const JointLimits& limits, DriveConfig& out) {
+  for (int j = 0; j < kArmJoints; ++j) {
+    JointDriveConfig& joint = out.joints[static_cast<std::size_t>(j)];
+    joint.feedback_q_min_rad = limits.q_min_rad[j] - kFeedbackRangeMarginRad;
+    joint.feedback_q_max_rad = limits.q_max_rad[j] + kFeedbackRangeMarginRad;
+    joint.feedback_speed_max_rad_s = kFeedbackSpeedFactor * limits.qd_max_radps[j];
+    joint.feedback_accel_max_rad_s2 = kFeedbackAccelFactor * limits.qdd_max_radps2[j];
+  }
+}
+
 }  // namespace aca::config

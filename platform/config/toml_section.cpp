@@ -1,8 +1,9 @@
 #include "platform/config/toml_section.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+
+#include "platform/config/text_file.hpp"
+#include "platform/config/toml_guard.hpp"
 
 namespace aca::config {
 
@@ -166,15 +167,14 @@ void Section::finish() {
   }
 }
 
-toml::table parse_file(const std::string& path, ErrorSink& errors) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    errors.report(0, "(file)", "cannot open the file");
+toml::table parse_text(std::string_view text, const std::string& path, ErrorSink& errors) {
+  std::int64_t line = 0;
+  std::string problem;
+  if (!check_toml_text(text, line, problem)) {
+    errors.report(line, "(syntax)", problem);
     return {};
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  toml::parse_result result = toml::parse(buffer.str(), path);
+  toml::parse_result result = toml::parse(text, std::string_view{path});
   if (!result) {
     const auto& err = result.error();
     errors.report(static_cast<std::int64_t>(err.source().begin.line), "(syntax)",
@@ -182,6 +182,15 @@ toml::table parse_file(const std::string& path, ErrorSink& errors) {
     return {};
   }
   return std::move(result).table();
+}
+
+toml::table parse_file(const std::string& path, ErrorSink& errors) {
+  std::string text, problem;
+  if (!read_text_file(path, kMaxTomlBytes, text, problem)) {
+    errors.report(0, "(file)", problem);
+    return {};
+  }
+  return parse_text(text, path, errors);
 }
 
 }  // namespace aca::config

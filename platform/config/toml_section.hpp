@@ -122,7 +122,10 @@ class Section {
   std::set<std::string, std::less<>> read_;
 };
 
-// Parses a file; on a syntax error reports it into errors and returns an empty table.
+// Parses TOML text (path names it in messages); on a syntax error, or text that toml++ must not
+// see (toml_guard.hpp), reports it into errors and returns an empty table.
+toml::table parse_text(std::string_view text, const std::string& path, ErrorSink& errors);
+// The same for a file: not a regular file, or larger than kMaxTomlBytes, is an error at line 0.
 toml::table parse_file(const std::string& path, ErrorSink& errors);
 
 }  // namespace aca::config

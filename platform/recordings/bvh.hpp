@@ -1,7 +1,9 @@
 #pragma once
 // BVH motion capture (CMU database, Hahne's BVH conversion) -> true 15-joint trajectories.
 #include <array>
+#include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,7 +27,19 @@ struct BvhResult {
 // shoulders = {Right,Left}Arm, elbows = {Right,Left}ForeArm, wrists = {Right,Left}Hand, hip centre
 // = Hips, hips = {Right,Left}UpLeg, knees = {Right,Left}Leg, feet = {Right,Left}Foot (the ankle,
 // as the Kinect's foot joint). Frame 0 (the CMU T-pose) is kept; callers skip it.
+// Errors are one line, "FILE:LINE: message". Documented limits (docs/tracking.md, "Recordings"):
+// at most kMaxBvhJoints joints, 0-6 CHANNELS each ([XYZ]position, [XYZ]rotation), 1 to
+// kMaxBvhFrames frames, a frame time within [kMinBvhFrameTimeS, kMaxBvhFrameTimeS], every value
+// finite and within +-kMaxBvhValue (file units or degrees), a file of at most kMaxBvhBytes.
+inline constexpr std::size_t kMaxBvhJoints = 256;
+inline constexpr long kMaxBvhFrames = 200000;  // 27 min at CMU's 120 Hz
+inline constexpr double kMinBvhFrameTimeS = 1e-4;
+inline constexpr double kMaxBvhFrameTimeS = 1.0;
+inline constexpr double kMaxBvhValue = 1e5;
+inline constexpr std::size_t kMaxBvhBytes = 256u << 20;
 BvhResult load_bvh(const std::string& path);
+// The same from text in memory (path names it in messages): the fuzzers' entry.
+BvhResult parse_bvh(std::string_view text, const std::string& path);
 
 // Places the motion in the Kinect optical frame: scaled to metres (CMU: 0.0564 m per unit), Y up
 // -> y down (a rotation of pi about x: x_k = X, y_k = -Y, z_k = -Z), then turned about the

@@ -1,8 +1,9 @@
 // Loaders of real Kinect skeleton recordings (CAD-60, UTKinect-Action3D).
+#include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include "platform/config/text_file.hpp"
 #include "platform/recordings/skeleton_sequence.hpp"
 
 namespace aca::recordings {
@@ -10,6 +11,47 @@ namespace {
 
 std::string where(const std::string& path, int line) {
   return path + ":" + std::to_string(line) + ": ";
+}
+
+// The frame number of a row: a whole number within 0-kMaxSkeletonFrameNumber (the float-to-long
+// conversion of anything else would be undefined).
+bool frame_number(double v, long& out) {
+  if (!(v >= 0.0 && v <= static_cast<double>(kMaxSkeletonFrameNumber)) || v != std::floor(v))
+    return false;
+  out = static_cast<long>(v);
+  return true;
+}
+
+// Every number of a row finite and within +-limit (coordinates in the file's units).
+bool all_within(const std::vector<double>& v, double limit) {
+  for (const double x : v) {
+    if (!(std::abs(x) <= limit)) return false;
+  }
+  return true;
+}
+
+// Calls row(line_no, line) for every line of text; stops at the first row that returns false.
+template <typename Row>
+void each_line(std::string_view text, Row&& row) {
+  int line_no = 0;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const std::size_t end = std::min(text.find('\n', pos), text.size());
+    if (!row(++line_no, std::string(text.substr(pos, end - pos)))) return;
+    pos = end + 1;
+  }
+}
+
+using Parser = LoadResult (*)(std::string_view, const std::string&);
+
+LoadResult load_with(const std::string& path, Parser parse) {
+  std::string text, problem;
+  if (!config::read_text_file(path, kMaxSkeletonFileBytes, text, problem)) {
+    LoadResult r;
+    r.error = path + ":0: (file): " + problem;
+    return r;
+  }
+  return parse(text, path);
 }
 
 void set_frame(SkeletonMeasurement& m, long frame_number, double rate_hz, std::uint32_t seq) {
@@ -28,28 +70,32 @@ void set_frame(SkeletonMeasurement& m, long frame_number, double rate_hz, std::u
 // unused). Labels are the file's (NITE's left/right). Axes: OpenNI x right, y up, z forward (the
 // README's projection puts image column along +x and image row along -y), so
 // kinect = (x, -y, z) / 1000.
-LoadResult load_cad60(const std::string& path) {
+LoadResult parse_cad60(std::string_view text, const std::string& path) {
   LoadResult r;
-  std::ifstream in(path);
-  if (!in) {
-    r.error = path + ": cannot open";
-    return r;
-  }
   // Our joint -> NITE joint (1-based); hip centre (index 8) is derived.
   constexpr int kNite[kJointCount] = {1, 2, 6, 7, 13, 4, 5, 12, 0, 10, 11, 15, 8, 9, 14};
-  std::string line;
-  int line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line == "END" || line == "END\r") continue;
+  each_line(text, [&](int line_no, std::string line) {
+    if (line.empty() || line == "END" || line == "END\r") return true;
     for (char& c : line) c = (c == ',') ? ' ' : c;
     std::istringstream s(line);
     std::vector<double> v;
     double d;
     while (s >> d) v.push_back(d);
     if (v.size() != 171) {
-      r.error = where(path, line_no) + "expected 171 numbers, found " + std::to_string(v.size());
-      return r;
+      r.error =
+          where(path, line_no) + "(row): expected 171 numbers, found " + std::to_string(v.size());
+      return false;
+    }
+    long frame = 0;
+    if (!frame_number(v[0], frame)) {
+      r.error = where(path, line_no) + "frame: not a whole number within 0-" +
+                std::to_string(kMaxSkeletonFrameNumber);
+      return false;
+    }
+    if (!all_within(v, kMaxCad60Value)) {
+      r.error = where(path, line_no) + "(values): a value is not finite or beyond +-" +
+                std::to_string(static_cast<long>(kMaxCad60Value)) + " (mm)";
+      return false;
     }
     std::array<Eigen::Vector3d, 16> pos;
     std::array<bool, 16> conf{};
@@ -61,7 +107,7 @@ LoadResult load_cad60(const std::string& path) {
           v[at + 3] > 0.5 && pos[static_cast<std::size_t>(j)].z() > 0.1;
     }
     SkeletonMeasurement m;
-    set_frame(m, static_cast<long>(v[0]), r.sequence.frame_rate_hz,
+    set_frame(m, frame, r.sequence.frame_rate_hz,
               static_cast<std::uint32_t>(r.sequence.frames.size()));
     for (std::size_t i = 0; i < kJointCount; ++i) {
       if (i == 8) {
@@ -74,9 +120,14 @@ LoadResult load_cad60(const std::string& path) {
       m.confidence[i] = m.visible[i] ? 1.0f : 0.0f;
     }
     r.sequence.frames.push_back(m);
-  }
-  if (r.sequence.frames.empty()) r.error = path + ": no frames";
+    return true;
+  });
+  if (r.error.empty() && r.sequence.frames.empty()) r.error = path + ":0: (file): no frames";
   return r;
+}
+
+LoadResult load_cad60(const std::string& path) {
+  return load_with(path, &parse_cad60);
 }
 
 // UTKinect row: frame number, then 20 x (x, y, z) in m, Kinect SDK order: hip centre, spine,
@@ -84,30 +135,33 @@ LoadResult load_cad60(const std::string& path) {
 // R hand, L hip, L knee, L ankle, L foot, R hip, R knee, R ankle, R foot. Mapping: feet = SDK
 // feet. Axes: SDK skeleton space is right-handed, y up, z forward, so x points to the sensor's
 // left: kinect = (-x, -y, z) (a rotation of pi about z).
-LoadResult load_utkinect(const std::string& path) {
+LoadResult parse_utkinect(std::string_view text, const std::string& path) {
   LoadResult r;
-  std::ifstream in(path);
-  if (!in) {
-    r.error = path + ": cannot open";
-    return r;
-  }
   constexpr int kSdk[kJointCount] = {3, 2, 8, 9, 10, 4, 5, 6, 0, 16, 17, 19, 12, 13, 15};
-  std::string line;
-  int line_no = 0;
   long last_frame = -1;
-  while (std::getline(in, line)) {
-    ++line_no;
+  each_line(text, [&](int line_no, const std::string& line) {
     std::istringstream s(line);
     std::vector<double> v;
     double d;
     while (s >> d) v.push_back(d);
-    if (v.empty()) continue;
+    if (v.empty()) return true;
     if (v.size() != 61) {
-      r.error = where(path, line_no) + "expected 61 numbers, found " + std::to_string(v.size());
-      return r;
+      r.error =
+          where(path, line_no) + "(row): expected 61 numbers, found " + std::to_string(v.size());
+      return false;
     }
-    const long frame = static_cast<long>(v[0]);
-    if (frame <= last_frame) continue;  // the files repeat frame numbers
+    long frame = 0;
+    if (!frame_number(v[0], frame)) {
+      r.error = where(path, line_no) + "frame: not a whole number within 0-" +
+                std::to_string(kMaxSkeletonFrameNumber);
+      return false;
+    }
+    if (!all_within(v, kMaxUtkinectValue)) {
+      r.error = where(path, line_no) + "(values): a value is not finite or beyond +-" +
+                std::to_string(static_cast<long>(kMaxUtkinectValue)) + " (m)";
+      return false;
+    }
+    if (frame <= last_frame) return true;  // the files repeat frame numbers
     last_frame = frame;
     SkeletonMeasurement m;
     set_frame(m, frame, r.sequence.frame_rate_hz,
@@ -119,9 +173,14 @@ LoadResult load_utkinect(const std::string& path) {
       m.confidence[i] = m.visible[i] ? 1.0f : 0.0f;
     }
     r.sequence.frames.push_back(m);
-  }
-  if (r.sequence.frames.empty()) r.error = path + ": no frames";
+    return true;
+  });
+  if (r.error.empty() && r.sequence.frames.empty()) r.error = path + ":0: (file): no frames";
   return r;
+}
+
+LoadResult load_utkinect(const std::string& path) {
+  return load_with(path, &parse_utkinect);
 }
 
 }  // namespace aca::recordings

@@ -1,5 +1,9 @@
 #include "platform/sim/scenario.hpp"
 
+#include <sys/stat.h>
+
+#include "firmware/common/arm.hpp"
+#include "firmware/common/skeleton.hpp"
 #include "platform/config/toml_section.hpp"
 
 namespace aca::sim {
@@ -24,8 +28,15 @@ void read_fault(config::Section& s, Scenario& scenario) {
   if (!s.has("kind")) s.error_here("kind is required");
   s.real("start_s", f.start_s, 0.0, 1e6, true);
   s.real("duration_s", f.duration_s, 0.0, 1e6);
-  s.integer_as("target", f.target, 0, 14);
+  // A joint for nan_joint, a drive for the drive faults; the rest have no target.
+  const bool joint_target = f.kind == FaultKind::kNanJoint;
+  s.integer_as("target", f.target, 0, joint_target ? kJointCount - 1 : kArmJoints - 1);
   if (f.start_s > scenario.duration_s) s.error_at("start_s", "is after the end of the scenario");
+  if (scenario.faults.size() >= static_cast<std::size_t>(kMaxScenarioFaults)) {
+    s.error_here("more than " + std::to_string(kMaxScenarioFaults) +
+                 " faults (the documented limit)");
+    return;
+  }
   scenario.faults.push_back(f);
 }
 
@@ -48,6 +59,11 @@ void read_scripted_human(config::Section& s, Scenario& scenario) {
   s.real("height_m", spec.height_m, 1.0, 2.2);
   s.real("girth", spec.girth, 0.7, 1.5);
   s.each("waypoint", [&](config::Section& w) {
+    if (spec.waypoints.size() >= static_cast<std::size_t>(kMaxWaypoints)) {
+      w.error_here("more than " + std::to_string(kMaxWaypoints) +
+                   " waypoints (the documented limit)");
+      return;
+    }
     HumanWaypoint wp;
     wp.to_base_m = read_vec2(w, "to_base_m", wp.to_base_m, true);
     w.real("speed_mps", wp.speed_mps, 0.01, 3.0, true);
@@ -55,6 +71,10 @@ void read_scripted_human(config::Section& s, Scenario& scenario) {
     spec.waypoints.push_back(wp);
   });
   s.each("reach", [&](config::Section& r) {
+    if (spec.reaches.size() >= static_cast<std::size_t>(kMaxReaches)) {
+      r.error_here("more than " + std::to_string(kMaxReaches) + " reaches (the documented limit)");
+      return;
+    }
     HumanReach reach;
     r.real("start_s", reach.start_s, 0.0, 1e6, true);
     r.real("duration_s", reach.duration_s, 0.1, 60.0);
@@ -95,6 +115,12 @@ void read_recorded_human(config::Section& s, Scenario& scenario) {
 }
 
 void read_human(config::Section& s, Scenario& scenario) {
+  if (scenario.scripted_humans.size() + scenario.recorded_humans.size() >=
+      static_cast<std::size_t>(kMaxPeople)) {
+    s.error_here("more than " + std::to_string(kMaxPeople) +
+                 " people (the simulated cell's documented limit)");
+    return;
+  }
   std::string kind;
   s.text("kind", kind, true);
   if (kind == "scripted") {
@@ -153,10 +179,11 @@ const char* to_string(FaultKind kind) {
   return "?";
 }
 
-ScenarioLoad load_scenario(const std::string& path) {
+namespace {
+
+ScenarioLoad read_scenario(const toml::table& table, const std::string& path,
+                           config::ErrorSink& errors) {
   ScenarioLoad out;
-  config::ErrorSink errors(path);
-  const toml::table table = config::parse_file(path, errors);
   if (!errors.ok()) {
     out.error = errors.message();
     return out;
@@ -165,11 +192,15 @@ ScenarioLoad load_scenario(const std::string& path) {
   s.file = path;
   config::Section root(errors, table, "");
   root.text("name", s.name);
-  root.real("duration_s", s.duration_s, 0.004, 24 * 3600.0, true);
+  root.real("duration_s", s.duration_s, 0.004, kMaxDurationS, true);
   root.integer_as("seed", s.seed, 0, INT64_MAX);
   std::string config_path = "../config/sim.toml";
   root.text("config", config_path);
   s.config_path = resolve(path, config_path);
+  // A directory would read as an empty config, i.e. defaults, silently.
+  struct stat info {};
+  if (root.has("config") && ::stat(s.config_path.c_str(), &info) == 0 && !S_ISREG(info.st_mode))
+    root.error_at("config", "'" + s.config_path + "' is not a file");
   root.each("fault", [&](config::Section& f) { read_fault(f, s); });
   config::Section sensor = root.sub("sensor");
   read_sensor(sensor, s.sensor);
@@ -178,6 +209,20 @@ ScenarioLoad load_scenario(const std::string& path) {
   out.ok = errors.ok();
   out.error = errors.message();
   return out;
+}
+
+}  // namespace
+
+ScenarioLoad load_scenario(const std::string& path) {
+  config::ErrorSink errors(path);
+  const toml::table table = config::parse_file(path, errors);
+  return read_scenario(table, path, errors);
+}
+
+ScenarioLoad load_scenario_text(std::string_view text, const std::string& path) {
+  config::ErrorSink errors(path);
+  const toml::table table = config::parse_text(text, path, errors);
+  return read_scenario(table, path, errors);
 }
 
 }  // namespace aca::sim

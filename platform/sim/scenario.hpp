@@ -3,6 +3,7 @@
 // and the faults to inject. Parsed at boot; bad files give "FILE:LINE: KEY: what is wrong".
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "platform/sim/human/recorded_human.hpp"
@@ -24,6 +25,16 @@ enum class FaultKind : std::uint8_t {
 };
 
 const char* to_string(FaultKind kind);
+
+// Documented limits (docs/scenarios.md, "Limits"): the simulated cell holds at most kMaxPeople
+// people and remembers kMaxScenarioFaults faults; a file beyond a limit is refused at the line of
+// the first element too many, never truncated silently.
+inline constexpr int kMaxPeople = 4;
+inline constexpr int kMaxScenarioFaults = 32;
+inline constexpr int kMaxWaypoints = 1000;  // per scripted person
+inline constexpr int kMaxReaches = 100;     // per scripted person
+// Two hours of cell time (1.8 million cycles, minutes of wall time); a day would run for hours.
+inline constexpr double kMaxDurationS = 7200.0;
 
 struct FaultSpec {
   FaultKind kind = FaultKind::kSensorDropout;
@@ -77,5 +88,8 @@ struct ScenarioLoad {
 };
 
 ScenarioLoad load_scenario(const std::string& path);
+// The same from text already in memory (path names it in messages and anchors relative paths):
+// the fuzzers' entry.
+ScenarioLoad load_scenario_text(std::string_view text, const std::string& path);
 
 }  // namespace aca::sim

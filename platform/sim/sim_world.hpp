@@ -17,8 +17,9 @@
 
 namespace aca::sim {
 
-inline constexpr int kMaxHumans = 4;
-inline constexpr int kMaxFaultsApplied = 32;  // one-shot faults (drive faults) are remembered
+// The scenario loader refuses more (scenario.hpp): the cell never drops a person or a fault.
+inline constexpr int kMaxHumans = kMaxPeople;
+inline constexpr int kMaxFaultsApplied = kMaxScenarioFaults;  // one-shot faults are remembered
 
 // Whether the run's camera is the simulated depth camera (renderer -> perception) rather than the
 // skeleton sensor: the scenario's [sensor] camera, else the config's [camera] backend.

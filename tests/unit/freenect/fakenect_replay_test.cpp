@@ -126,7 +126,7 @@ void expect_refused(const std::string& recording, const std::string& reason) {
 }
 
 TEST(FakenectReplay, RecordingDirThatDoesNotExistIsNoDevice) {
-  expect_refused("/nonexistent/aca/recording", "INDEX.txt: cannot open");
+  expect_refused("/nonexistent/aca/recording", "INDEX.txt:0: (file): cannot open");
 }
 
 TEST(FakenectReplay, TruncatedFrameIsNoDevice) {

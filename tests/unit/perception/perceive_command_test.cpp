@@ -65,7 +65,7 @@ TEST(PerceiveCommand, ShortEmptyRecordingGivesOneJsonRecordPerFrame) {
 TEST(PerceiveCommand, RecordingThatDoesNotExistIsBadInput) {
   const CommandRun r = run("--recording /nonexistent/recording");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("INDEX.txt: cannot open"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("INDEX.txt:0: (file): cannot open"), std::string::npos) << r.output;
 }
 
 TEST(PerceiveCommand, MissingRecordingOptionIsBadInput) {

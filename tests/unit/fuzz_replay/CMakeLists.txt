@@ -1,0 +1,1 @@
+aca_test_suite(fuzz_replay LIBS aca_fuzz_entries)
