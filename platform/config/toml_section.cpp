@@ -1,6 +1,7 @@
 #include "platform/config/toml_section.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "platform/config/text_file.hpp"
 #include "platform/config/toml_guard.hpp"

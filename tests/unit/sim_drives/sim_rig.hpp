@@ -19,7 +19,8 @@ inline DriveConfig rig_config() {
 }
 
 struct SimRig {
-  DriveConfig config = rig_config();
+  explicit SimRig(const DriveConfig& c = rig_config()) : config(c) {}
+  DriveConfig config;
   sim::SimDriveSet drives{config, sim::SimDriveDynamics{}, q0()};
   DriveMaster master{config, drives.port()};
   TimeNs now = 0;

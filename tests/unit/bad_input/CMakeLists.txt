@@ -1,0 +1,1 @@
+aca_test_suite(bad_input LIBS firmware_common)
