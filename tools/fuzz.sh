@@ -6,7 +6,8 @@
 # tests/data/ and ../shared/data (cut to a few frames, so one execution stays fast), and every
 # stored crash input. A crash stops the run with exit 1 and leaves the input in
 # BUILD_DIR/fuzz/crashes/<name>/: add it to tests/fuzz/regressions/<name>/ with the fix.
-# The last libFuzzer status line of each target (executions, cov, ft) goes to BUILD_DIR/fuzz/summary.txt.
+# The last libFuzzer status line of each target (executions, cov, ft) is appended to
+# BUILD_DIR/fuzz/summary.txt.
 set -eu
 build=$1
 seconds=$2
@@ -17,7 +18,7 @@ targets=${*:-config_text scenario_text bvh cad60 utkinect fakenect can_master pe
 out=$build/fuzz
 mkdir -p "$out"
 summary=$out/summary.txt
-: > "$summary"
+echo "# $(date -u +%Y-%m-%dT%H:%MZ) ${seconds} s each" >> "$summary"
 
 # seed NAME FILE...: copies existing files into the corpus under their basename.
 seed() {
@@ -78,7 +79,7 @@ for name in $targets; do
   echo "fuzz_$name: ${seconds} s" >&2
   # -max_len: the depth targets need a whole frame (614400 bytes) to reach their full input.
   case $name in fakenect|perception) max_len=-max_len=700000 ;; *) max_len="" ;; esac
-  if nice "$build/fuzz_$name" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 \
+  if nice "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -print_final_stats=1 -timeout=10 \
        -rss_limit_mb=2048 -artifact_prefix="$out/crashes/$name/" $dict_arg $max_len \
        "$out/corpus/$name" > "$log" 2>&1; then
     result=ok

@@ -37,6 +37,13 @@ Decoded decode_utf8(std::string_view text, std::size_t i) {
   return {cp, length};
 }
 
+// The code points toml++ 3.3.0's whitespace table maps to TOML_UNREACHABLE (its 1018-wide
+// blocks 0, 11 and 63 from U+00A0, minus the three it answers first: U+00A0, U+3000, U+FEFF).
+bool tomlpp_unreachable(char32_t c) {
+  return (c >= 0xA1 && c <= 0x499) || (c >= 0x2C3E && c <= 0x3037 && c != 0x3000) ||
+         (c >= 0xFB06 && c <= 0xFEFE);
+}
+
 bool forbidden_control(char32_t c) {
   return (c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F;
 }
@@ -67,6 +74,11 @@ bool check_toml_text(std::string_view text, std::int64_t& line, std::string& mes
     const char32_t c = d.code_point;
     if (forbidden_control(c)) {
       message = describe("control character", c, "%s U+%04X");
+      return false;
+    }
+    if (tomlpp_unreachable(c)) {
+      message =
+          describe("character", c, "%s U+%04X is not supported (toml++ 3.3; a \\u escape is)");
       return false;
     }
     if (c >= 0x80 && mode == Mode::kCode) {

@@ -1,6 +1,7 @@
 #include "platform/config/toml_section.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "platform/config/text_file.hpp"
@@ -178,8 +179,18 @@ toml::table parse_text(std::string_view text, const std::string& path, ErrorSink
   toml::parse_result result = toml::parse(text, std::string_view{path});
   if (!result) {
     const auto& err = result.error();
-    errors.report(static_cast<std::int64_t>(err.source().begin.line), "(syntax)",
-                  std::string(err.description()));
+    // toml++ quotes the character it saw, a newline too: the message must stay one line.
+    std::string description;
+    for (const char c : err.description()) {
+      if (static_cast<unsigned char>(c) >= 0x20) {
+        description += c;
+      } else {
+        char escaped[8];
+        std::snprintf(escaped, sizeof escaped, "\\x%02X", static_cast<unsigned char>(c));
+        description += escaped;
+      }
+    }
+    errors.report(static_cast<std::int64_t>(err.source().begin.line), "(syntax)", description);
     return {};
   }
   return std::move(result).table();
