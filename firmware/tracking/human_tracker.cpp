@@ -10,6 +10,12 @@ void HumanTracker::configure(const TrackingConfig& config,
   estimate_.tracked = false;
 }
 
+namespace {
+// Measured joints farther than this from the camera in any axis are left out (the Kinect sees to
+// about 8 m; a 16-bit depth in mm ends at 65.5 m).
+constexpr double kMaxJointCoordinateM = 100.0;
+}  // namespace
+
 tracking::JointObservation<kJointCount> HumanTracker::observation(const SkeletonMeasurement& m,
                                                                   double min_confidence) {
   tracking::JointObservation<kJointCount> obs;
@@ -17,7 +23,12 @@ tracking::JointObservation<kJointCount> HumanTracker::observation(const Skeleton
   obs.person_detected = m.person_detected;
   for (std::size_t i = 0; i < kJointCount; ++i) {
     obs.position_m[i] = m.joint_kinect_m[i];
-    obs.usable[i] = m.visible[i] && m.confidence[i] >= min_confidence;
+    // A finite coordinate beyond kMaxJointCoordinateM is no measurement: 1e300 squared in the
+    // covariance algebra overflowed P (fuzzing, issue 18). NaN and inf stay for the tracker,
+    // which counts them (nonfinite_inputs).
+    const Eigen::Vector3d& p = m.joint_kinect_m[i];
+    const bool impossible = p.allFinite() && p.cwiseAbs().maxCoeff() > kMaxJointCoordinateM;
+    obs.usable[i] = m.visible[i] && m.confidence[i] >= min_confidence && !impossible;
   }
   return obs;
 }

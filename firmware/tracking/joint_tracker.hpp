@@ -41,7 +41,7 @@ struct JointPrediction {
 
 struct TrackerCounters {
   std::uint32_t updates = 0;
-  std::uint32_t nonfinite_inputs = 0;  // joints rejected for NaN/Inf or impossible coordinates
+  std::uint32_t nonfinite_inputs = 0;  // joints rejected for NaN/Inf coordinates
   std::uint32_t stale_inputs = 0;      // measurements older than the posterior
   std::uint32_t gated_joints = 0;      // joints rejected by the Mahalanobis gate
   std::uint32_t joint_reinits = 0;     // joints re-acquired after repeated rejection
@@ -201,15 +201,10 @@ class JointTracker {
     return m;
   }
 
-  // A coordinate beyond kMaxJointCoordinateM is no measurement either: finite values such as
-  // 1e300 squared in the covariance algebra overflow P (found by fuzzing, issue 18).
-  static constexpr double kMaxJointCoordinateM = 100.0;
-
   void reject_nonfinite(JointObservation<J>& obs) {
     for (int i = 0; i < J; ++i) {
       auto& use = obs.usable[static_cast<std::size_t>(i)];
-      const Eigen::Vector3d& p = obs.position_m[static_cast<std::size_t>(i)];
-      if (use && !(p.cwiseAbs().maxCoeff() <= kMaxJointCoordinateM)) {
+      if (use && !obs.position_m[static_cast<std::size_t>(i)].allFinite()) {
         use = false;
         ++counters_.nonfinite_inputs;
       }

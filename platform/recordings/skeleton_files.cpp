@@ -13,10 +13,10 @@ std::string where(const std::string& path, int line) {
   return path + ":" + std::to_string(line) + ": ";
 }
 
-// The frame number of a row: a whole number within 0-kMaxSkeletonFrameNumber (the float-to-long
-// conversion of anything else would be undefined).
+// The frame number of a row: a whole number within 1-kMaxSkeletonFrameNumber (the float-to-long
+// conversion of anything else would be undefined; frame 1 is time 0, so 0 would be negative).
 bool frame_number(double v, long& out) {
-  if (!(v >= 0.0 && v <= static_cast<double>(kMaxSkeletonFrameNumber)) || v != std::floor(v))
+  if (!(v >= 1.0 && v <= static_cast<double>(kMaxSkeletonFrameNumber)) || v != std::floor(v))
     return false;
   out = static_cast<long>(v);
   return true;
@@ -88,7 +88,7 @@ LoadResult parse_cad60(std::string_view text, const std::string& path) {
     }
     long frame = 0;
     if (!frame_number(v[0], frame)) {
-      r.error = where(path, line_no) + "frame: not a whole number within 0-" +
+      r.error = where(path, line_no) + "frame: not a whole number within 1-" +
                 std::to_string(kMaxSkeletonFrameNumber);
       return false;
     }
@@ -152,7 +152,7 @@ LoadResult parse_utkinect(std::string_view text, const std::string& path) {
     }
     long frame = 0;
     if (!frame_number(v[0], frame)) {
-      r.error = where(path, line_no) + "frame: not a whole number within 0-" +
+      r.error = where(path, line_no) + "frame: not a whole number within 1-" +
                 std::to_string(kMaxSkeletonFrameNumber);
       return false;
     }

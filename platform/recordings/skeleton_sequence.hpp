@@ -23,7 +23,7 @@ struct LoadResult {
 };
 
 // Documented limits (docs/tracking.md, "Recordings"): a frame number is a whole number within
-// 0-kMaxSkeletonFrameNumber (a year at 30 Hz), every CAD-60 value within +-kMaxCad60Value mm,
+// 1-kMaxSkeletonFrameNumber (a year at 30 Hz), every CAD-60 value within +-kMaxCad60Value mm,
 // every UTKinect value within +-kMaxUtkinectValue m, a file of at most kMaxSkeletonFileBytes.
 inline constexpr long kMaxSkeletonFrameNumber = 1'000'000'000;
 inline constexpr double kMaxCad60Value = 1e5;

@@ -1,15 +1,19 @@
 // A fakenect recording: the input is the INDEX text, a NUL byte, then the bytes of every file it
 // names (one PGM, written under each plain name; a name ending ".dir" becomes a directory). The
 // validator must refuse what fakenect cannot replay safely, and whatever it accepts must read as
-// full frames (the backend's on_depth reads 640x480 values from every depth entry).
+// full frames, and goes through the backend's on_depth as fakenect hands it over: the file's
+// bytes just past the header line, at whatever alignment that leaves (an odd one, for real files).
 #include <unistd.h>
 
 #include <array>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "hal/freenect/fakenect_recording.hpp"
+#include "hal/freenect/freenect_camera.hpp"
+#include "hal/posix/monotonic_clock.hpp"
 #include "tests/fuzz/fuzz_entries.hpp"
 
 namespace aca::fuzz {
@@ -59,6 +63,12 @@ int fakenect(const std::uint8_t* data, std::size_t size) {
       if (name.empty() || name[0] != 'd') continue;
       require(hal::read_fakenect_depth((dir / name).c_str(), g_raw.data(), error, sizeof error),
               "every accepted depth entry reads as a full frame");
+      std::ifstream in(dir / name, std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+      static hal::MonotonicClock clock;
+      static hal::FreenectCamera camera(clock);
+      camera.on_depth(bytes.data() + bytes.find('\n') + 1);
     }
   } else {
     require(error[0] != '\0', "a refusal says why");

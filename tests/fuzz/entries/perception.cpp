@@ -1,6 +1,7 @@
 // The depth pipeline on arbitrary frames: the input's first byte sets the background learning
-// length, the prior and the model fit; the rest, repeated as needed, is the frames' depth in mm
-// (little-endian 16-bit). Every output stays finite and within the sensor's reach.
+// length (1 or 2 frames), the prior and the model fit; the rest, repeated as needed, is the
+// frames' depth in mm (little-endian 16-bit); two frames are processed after learning. Every
+// output stays finite and within the sensor's reach.
 #include <cmath>
 
 #include "firmware/common/camera_pose.hpp"
@@ -12,8 +13,10 @@
 namespace aca::fuzz {
 namespace {
 
-// 65.535 m, the largest depth a 16-bit mm reading holds, with a margin for the body model.
-constexpr double kReachM = 70.0;
+// The largest depth a 16-bit mm reading holds, 65.535 m, is 80 m from the camera at the corner of
+// the 57 x 43 degree view; a margin for the body model. (70 m was too tight: fuzzing found a
+// "person" fitted at 65 m depth, 26 m up.)
+constexpr double kReachM = 100.0;
 
 perception::Perception g_perception;  // ~3 MB: static, as in the firmware
 hal::DepthFrame g_frame;
@@ -58,7 +61,7 @@ int perception(const std::uint8_t* data, std::size_t size) {
   static const int kCapsules = arm_capsules(kModel, RobotConfig{}.home_q_rad, capsules);
   const std::uint8_t flags = data[0];
   perception::PerceptionConfig config;
-  config.learn_frames = 1 + (flags & 3);
+  config.learn_frames = 1 + (flags & 1);  // few frames an input: each costs 60 ms instrumented
   config.model_fit = (flags & 4) != 0;
   config.up_kinect =
       (kBaseFromKinect.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();

@@ -67,7 +67,9 @@ int ukf(const std::uint8_t* data, std::size_t size) {
               "finite estimate");
       require(e.joint_cov_base_m2[i].allFinite(), "finite joint covariance");
     }
-    require(covariance_is_spd(), "P symmetric positive definite");
+    // P means something only while a person is tracked (never initialised: no usable joint yet).
+    if (g_tracker.tracker().tracked())
+      require(covariance_is_spd(), "P symmetric positive definite while tracking");
   }
   return 0;
 }
