@@ -117,6 +117,10 @@ void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
     f.velocity_rad_s = static_cast<double>(delta) * c.units.rad_per_count() / to_seconds(dt);
   }
   const State previous_state = f.state;
+  // A second TPDO answering the same SYNC (synchronous TPDOs come once a SYNC) at another
+  // position is forged: its speed cannot be checked (no time between them), so it is refused.
+  const bool second_answer_moved =
+      c.have_position && t == f.sample_time && pdo.position_counts != c.actual_counts;
   c.actual_counts = pdo.position_counts;
   c.have_position = true;
   c.last_tpdo = now;
@@ -128,6 +132,7 @@ void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
   // A statusword sampled before a fault reset took effect is no new evidence.
   if (t <= fault_reset_sync_) return;
   check_plausible(joint, previous_velocity, dt, previous_state, now);
+  if (second_answer_moved) latch(joint, DriveFaultKind::kImplausibleFeedback, now, f.statusword);
   if (dt > 0) c.have_velocity = true;
   const bool following_error = (pdo.statusword & cia402::kSwCspFollowingError) != 0;
   if (following_error && (f.state == State::kOperationEnabled || is_fault_state(f.state)))
