@@ -22,10 +22,10 @@ bool frame_number(double v, long& out) {
   return true;
 }
 
-// Every number of a row finite and within +-limit (coordinates in the file's units).
+// Every number of a row after its frame number finite and within +-limit (the file's units).
 bool all_within(const std::vector<double>& v, double limit) {
-  for (const double x : v) {
-    if (!(std::abs(x) <= limit)) return false;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    if (!(std::abs(v[i]) <= limit)) return false;
   }
   return true;
 }

@@ -156,7 +156,8 @@ TEST(TrackEval, CommandRejectsABadNoiseScale) {
   const int status = pclose(pipe);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 2);
-  EXPECT_NE(output.find("'-1' is not a non-negative number"), std::string::npos) << output;
+  EXPECT_NE(output.find("--noise-scale: '-1' is not a number within 0-100"), std::string::npos)
+      << output;
 }
 
 // The full targets, NOT met yet (docs/tracking.md, "Accuracy"): filtered RMSE <= 60 % of
