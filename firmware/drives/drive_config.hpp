@@ -4,6 +4,7 @@
 // The GRB3016's drive data are not public: the defaults below are assumptions (docs/drives.md).
 #include <array>
 #include <cstdint>
+#include <limits>
 
 #include "core/arm.hpp"
 
@@ -31,6 +32,12 @@ struct JointDriveConfig {
   // (safety_config()); it must not exceed the robot's qdd_max, at which the controller's own
   // protective stop brakes (docs/drives.md). ASSUMPTION: the robot's deceleration limits.
   double quick_stop_decel_radps2 = 10.0;
+  // Plausibility of the feedback: a TPDO beyond these latches kImplausibleFeedback. Unlimited
+  // here; the config loader derives them from the robot's joint limits (drive_plausibility.hpp).
+  double feedback_q_min_rad = -std::numeric_limits<double>::infinity();
+  double feedback_q_max_rad = std::numeric_limits<double>::infinity();
+  double feedback_speed_max_rad_s = std::numeric_limits<double>::infinity();
+  double feedback_accel_max_rad_s2 = std::numeric_limits<double>::infinity();
 };
 
 // The wrist drives brake faster, as the robot's limits allow (robot_config.hpp qdd_max).

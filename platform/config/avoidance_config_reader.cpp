@@ -134,7 +134,7 @@ void read_flacco(Section& s, FlaccoConfig& f) {
       .real("v_max_mps", f.v_max_mps, 0.0, 5.0);
   s.doc("distance scale rho of the repulsive magnitude V_max / (1 + exp((2 |D| / rho - 1) alpha))")
       .real("rho_m", f.rho_m, 0.01, 3.0);
-  s.doc("Scaled unscented transform (eq").real("alpha", f.alpha, 0.1, 100.0);
+  s.doc("steepness alpha of the repulsive magnitude's sigmoid").real("alpha", f.alpha, 0.1, 100.0);
   s.doc("EE position error -> EE velocity")
       .real("attract_gain_per_s", f.attract_gain_per_s, 0.0, 100.0);
   s.doc("EE orientation error -> angular velocity")

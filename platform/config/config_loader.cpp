@@ -127,6 +127,7 @@ void read_config(Section& root, Config& config) {
   Section drives = root.sub("drives");
   read_drive_config(drives, config.drives);
   drives.finish();
+  set_feedback_plausibility(config.robot.limits, config.drives);
   Section planning = root.sub("planning");
   planning
       .doc(
@@ -142,19 +143,29 @@ void read_config(Section& root, Config& config) {
   root.finish();
 }
 
-}  // namespace
-
-LoadResult load_config(const std::string& path) {
-  ErrorSink errors(path);
-  const toml::table table = parse_file(path, errors);
+// A parsed file (or text) into a validated config.
+LoadResult load_table(const toml::table& table, ErrorSink& errors) {
   if (!errors.ok()) return {std::nullopt, errors.message()};
-
   Config config;
   Section root(errors, table, "");
   read_config(root, config);
   if (errors.ok()) validate(root, config);
   if (!errors.ok()) return {std::nullopt, errors.message()};
   return {config, ""};
+}
+
+}  // namespace
+
+LoadResult load_config(const std::string& path) {
+  ErrorSink errors(path);
+  const toml::table table = parse_file(path, errors);
+  return load_table(table, errors);
+}
+
+LoadResult load_config_text(std::string_view text, const std::string& path) {
+  ErrorSink errors(path);
+  const toml::table table = parse_text(text, path, errors);
+  return load_table(table, errors);
 }
 
 ParameterCatalog describe_config() {

@@ -3,6 +3,7 @@
 // "FILE:LINE: KEY: what is wrong"; the caller exits with status 2.
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "firmware/control/config.hpp"
 #include "platform/config/parameter_catalog.hpp"
@@ -17,6 +18,8 @@ struct LoadResult {
 };
 
 LoadResult load_config(const std::string& path);
+// The same from text already in memory (path names it in messages): the fuzzers' entry.
+LoadResult load_config_text(std::string_view text, const std::string& path);
 
 // Every key the loader reads, with its default, range and meaning (docs/config.md).
 ParameterCatalog describe_config();

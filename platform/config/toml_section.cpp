@@ -1,8 +1,11 @@
 #include "platform/config/toml_section.hpp"
 
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <sstream>
+
+#include "platform/config/text_file.hpp"
+#include "platform/config/toml_guard.hpp"
 
 namespace aca::config {
 
@@ -198,22 +201,40 @@ void Section::finish() {
   }
 }
 
-toml::table parse_file(const std::string& path, ErrorSink& errors) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    errors.report(0, "(file)", "cannot open the file");
+toml::table parse_text(std::string_view text, const std::string& path, ErrorSink& errors) {
+  std::int64_t line = 0;
+  std::string problem;
+  if (!check_toml_text(text, line, problem)) {
+    errors.report(line, "(syntax)", problem);
     return {};
   }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  toml::parse_result result = toml::parse(buffer.str(), path);
+  toml::parse_result result = toml::parse(text, std::string_view{path});
   if (!result) {
     const auto& err = result.error();
-    errors.report(static_cast<std::int64_t>(err.source().begin.line), "(syntax)",
-                  std::string(err.description()));
+    // toml++ quotes the character it saw, a newline too: the message must stay one line.
+    std::string description;
+    for (const char c : err.description()) {
+      if (static_cast<unsigned char>(c) >= 0x20) {
+        description += c;
+      } else {
+        char escaped[8];
+        std::snprintf(escaped, sizeof escaped, "\\x%02X", static_cast<unsigned char>(c));
+        description += escaped;
+      }
+    }
+    errors.report(static_cast<std::int64_t>(err.source().begin.line), "(syntax)", description);
     return {};
   }
   return std::move(result).table();
+}
+
+toml::table parse_file(const std::string& path, ErrorSink& errors) {
+  std::string text, problem;
+  if (!read_text_file(path, kMaxTomlBytes, text, problem)) {
+    errors.report(0, "(file)", problem);
+    return {};
+  }
+  return parse_text(text, path, errors);
 }
 
 }  // namespace aca::config

@@ -6,7 +6,10 @@ namespace aca::config {
 // firmware/tracking/tracking_config.hpp and docs/tracking.md.
 void read_tracking_config(Section& s, TrackingConfig& out) {
   Section ukf = s.sub("ukf");
-  ukf.doc("Scaled unscented transform (eq").real("alpha", out.ukf.alpha, 1e-4, 1.0);
+  ukf.doc(
+         "scaled unscented transform alpha: lambda = alpha^2 (n + kappa) - n (spread of the sigma "
+         "points)")
+      .real("alpha", out.ukf.alpha, 1e-4, 1.0);
   ukf.doc("scaled unscented transform beta (2: optimal for Gaussians)")
       .real("beta", out.ukf.beta, 0.0, 10.0);
   ukf.doc("scaled unscented transform kappa (n + kappa > 0 at n = 90)")
