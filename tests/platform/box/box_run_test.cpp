@@ -76,7 +76,9 @@ TEST(BoxRun, FreenectCameraOnTheWalkinRecordingThroughFakenect) {
   EXPECT_LE(frames, 180);
   EXPECT_GE(with_person, 95) << json;
   EXPECT_LE(with_person, frames - 30 - 15) << json;  // never while learning nor in the empty room
-  EXPECT_GE(json_number(json, "measurements"), frames - 30 - 1);
+  // Each result after learning is fused, but for the last one and, on a loaded host, one that a
+  // newer result replaced in the latest-wins mailbox while the control thread was late.
+  EXPECT_GE(json_number(json, "measurements"), frames - 30 - 3) << json;
   EXPECT_EQ(json_number(json, "heap_allocations_in_loop"), 0) << json;
   EXPECT_EQ(json_text(json, "final_state"), "SAFE_STOP");
   EXPECT_NE(json.find("\"reason\": \"camera_lost\""), std::string::npos) << json;
