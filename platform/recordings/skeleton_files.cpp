@@ -61,6 +61,28 @@ void set_frame(SkeletonMeasurement& m, long frame_number, double rate_hz, std::u
   m.person_detected = true;
 }
 
+// One row of numbers: its count, its frame number (v[0]) and the range of its values, checked
+// alike in both formats; false with the FILE:LINE: message in error.
+bool check_row(const std::vector<double>& v, std::size_t count, double limit, const char* unit,
+               const std::string& where_text, long& frame, std::string& error) {
+  if (v.size() != count) {
+    error = where_text + "(row): expected " + std::to_string(count) + " numbers, found " +
+            std::to_string(v.size());
+    return false;
+  }
+  if (!frame_number(v[0], frame)) {
+    error = where_text + "frame: not a whole number within 1-" +
+            std::to_string(kMaxSkeletonFrameNumber);
+    return false;
+  }
+  if (!all_within(v, limit)) {
+    error = where_text + "(values): a value is not finite or beyond +-" +
+            std::to_string(static_cast<long>(limit)) + " (" + unit + ")";
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 // CAD-60 row: frame, 11 x (ORI 3x3, CONF, x, y, z, CONF), 4 x (x, y, z, CONF); 171 numbers.
@@ -81,22 +103,9 @@ LoadResult parse_cad60(std::string_view text, const std::string& path) {
     std::vector<double> v;
     double d;
     while (s >> d) v.push_back(d);
-    if (v.size() != 171) {
-      r.error =
-          where(path, line_no) + "(row): expected 171 numbers, found " + std::to_string(v.size());
-      return false;
-    }
     long frame = 0;
-    if (!frame_number(v[0], frame)) {
-      r.error = where(path, line_no) + "frame: not a whole number within 1-" +
-                std::to_string(kMaxSkeletonFrameNumber);
+    if (!check_row(v, 171, kMaxCad60Value, "mm", where(path, line_no), frame, r.error))
       return false;
-    }
-    if (!all_within(v, kMaxCad60Value)) {
-      r.error = where(path, line_no) + "(values): a value is not finite or beyond +-" +
-                std::to_string(static_cast<long>(kMaxCad60Value)) + " (mm)";
-      return false;
-    }
     std::array<Eigen::Vector3d, 16> pos;
     std::array<bool, 16> conf{};
     for (int j = 1; j <= 15; ++j) {
@@ -145,22 +154,9 @@ LoadResult parse_utkinect(std::string_view text, const std::string& path) {
     double d;
     while (s >> d) v.push_back(d);
     if (v.empty()) return true;
-    if (v.size() != 61) {
-      r.error =
-          where(path, line_no) + "(row): expected 61 numbers, found " + std::to_string(v.size());
-      return false;
-    }
     long frame = 0;
-    if (!frame_number(v[0], frame)) {
-      r.error = where(path, line_no) + "frame: not a whole number within 1-" +
-                std::to_string(kMaxSkeletonFrameNumber);
+    if (!check_row(v, 61, kMaxUtkinectValue, "m", where(path, line_no), frame, r.error))
       return false;
-    }
-    if (!all_within(v, kMaxUtkinectValue)) {
-      r.error = where(path, line_no) + "(values): a value is not finite or beyond +-" +
-                std::to_string(static_cast<long>(kMaxUtkinectValue)) + " (m)";
-      return false;
-    }
     if (frame <= last_frame) return true;  // the files repeat frame numbers
     last_frame = frame;
     SkeletonMeasurement m;
