@@ -405,7 +405,10 @@ void ControlLoop::write_outputs() {
   if (!supervisor_.motion_allowed()) state_.q_cmd_rad = state_.q_meas_rad;
   const bool enable =
       s == SupervisorState::kReady || s == SupervisorState::kRun || s == SupervisorState::kSafeStop;
-  drives_->transmit(state_.now, state_.q_cmd_rad, enable);
+  // Stamped when it goes out: the drives sample on the SYNC, and the feedback's speed and
+  // acceleration are differences over these stamps (the cycle's start is earlier by the
+  // compute, which varies).
+  drives_->transmit(io_.clock->now(), state_.q_cmd_rad, enable);
 }
 
 namespace {

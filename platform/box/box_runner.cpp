@@ -45,7 +45,7 @@ bool wired(BoxContext& c, ControlIo& io, std::string& error) {
   wiring::PacedCell* cell = c.options->cell;
   wiring::CellDevices devices;
   if (cell != nullptr) {
-    cell->boot(c.clock.now());
+    cell->boot(c.clock);
     devices = cell->devices();
   }
   c.cell_depth = devices.depth;

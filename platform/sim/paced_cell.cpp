@@ -7,8 +7,9 @@ void PacedCell::configure(const Config& config, const Scenario* scenario) {
   scenario_ = scenario != nullptr ? scenario : &empty_;
 }
 
-void PacedCell::boot(TimeNs now) {
-  world_.boot(*config_, *scenario_, now, ControlLoop::path_start(*config_));
+void PacedCell::boot(const hal::Clock& clock) {
+  world_.boot(*config_, *scenario_, clock.now(), ControlLoop::path_start(*config_));
+  world_.follow_clock(clock);
 }
 
 wiring::CellDevices PacedCell::devices() {

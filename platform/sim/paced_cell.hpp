@@ -12,7 +12,7 @@ class PacedCell final : public wiring::PacedCell {
  public:
   // config and scenario outlive the run; nullptr scenario: an empty cell.
   void configure(const Config& config, const Scenario* scenario);
-  void boot(TimeNs now) override;
+  void boot(const hal::Clock& clock) override;
   wiring::CellDevices devices() override;
   void step_to(TimeNs now) override { world_.step_to(now); }
 

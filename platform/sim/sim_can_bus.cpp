@@ -52,6 +52,7 @@ int SimCanBus::ControllerPort::send(const hal::CanFrame& frame) {
     ++b.status_.tx_queue_full_count;
     return 0;
   }
+  if (b.clock_ != nullptr && b.clock_->now() > b.now_) b.advance(b.clock_->now());
   if (b.lost(frame)) return 1;  // lost on the wire: the sender cannot tell
   ++b.delivered_;
   for (int i = 0; i < b.node_count_; ++i)

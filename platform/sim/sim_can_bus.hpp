@@ -9,6 +9,7 @@
 
 #include "core/time.hpp"
 #include "hal/can_port.hpp"
+#include "hal/clock.hpp"
 
 namespace aca::sim {
 
@@ -34,6 +35,11 @@ class SimCanBus {
   void attach(SimCanNode& node);
   void advance(TimeNs now);
   TimeNs now() const { return now_; }
+  // In real time (a paced cell): a frame the controller sends reaches the nodes at this clock's
+  // time, as on a wire, and the nodes run up to it first. A drive samples its position on the
+  // SYNC; between the cell's step and the send lie the render and the cycle's compute, which a
+  // loaded host stretches by milliseconds. nullptr (the lockstep sim): at the bus time.
+  void follow_clock(const hal::Clock* clock) { clock_ = clock; }
   // A node puts a frame on the bus: receivable on port() from now on.
   void node_send(const hal::CanFrame& frame);
   hal::CanPort& port() { return port_; }
@@ -70,6 +76,7 @@ class SimCanBus {
   int rx_head_ = 0;  // next to read
   int rx_count_ = 0;
   TimeNs now_ = 0;
+  const hal::Clock* clock_ = nullptr;
   hal::CanBusStatus status_{};
   int drop_count_ = 0;
   std::uint32_t drop_id_ = kAnyId;

@@ -343,6 +343,14 @@ void SimDrive::advance(TimeNs now) {
     motion_time_ += step;
     step_motion(dyn_.step_s);
   }
+  // The rest, in real time (a paced cell steps at any instant): the drive samples its position
+  // at the SYNC's time, not up to a step earlier (at 1.8 rad/s, 0.5 ms early in a 4 ms window is
+  // a 50 rad/s^2 step between two speeds). The lockstep sim steps on whole steps: none.
+  if (motion_time_ < now) {
+    const TimeNs rest = now - motion_time_;
+    motion_time_ = now;
+    step_motion(to_seconds(rest));
+  }
   now_ = now;
   if (heartbeat_ms_ == 0 || heartbeat_lost_ || nmt_ == Nmt::kStopped) return;
   if (now >= next_heartbeat_) {

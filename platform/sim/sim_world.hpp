@@ -10,8 +10,8 @@
 #include "firmware/tracking/body_model.hpp"
 #include "platform/sim/human/human_truth.hpp"
 #include "platform/sim/human/truth_body.hpp"
-#include "platform/sim/sim_depth_camera.hpp"
 #include "platform/sim/scenario.hpp"
+#include "platform/sim/sim_depth_camera.hpp"
 #include "platform/sim/sim_drive_set.hpp"
 #include "platform/sim/sim_skeleton_sensor.hpp"
 
@@ -33,6 +33,9 @@ class SimWorld {
   void boot(const Config& config, const Scenario& scenario, TimeNs epoch, const JointVector& q0);
   // Advances the cell to controller-clock time t (before the cycle of time t reads its inputs).
   void step_to(TimeNs t);
+  // Real time (after boot): the controller's frames reach the drives at the clock's time
+  // (SimCanBus::follow_clock); the clock outlives the run.
+  void follow_clock(const hal::Clock& clock) { drives_->bus().follow_clock(&clock); }
 
   hal::SkeletonSensor& skeleton_sensor() { return skeleton_; }
   // The simulated Kinect (uses_depth_camera() runs only; nullptr otherwise): it renders the arm's

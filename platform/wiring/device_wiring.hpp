@@ -10,6 +10,7 @@
 #include "core/time.hpp"
 #include "firmware/control/control_loop.hpp"
 #include "hal/can_port.hpp"
+#include "hal/clock.hpp"
 #include "hal/depth_camera.hpp"
 #include "hal/skeleton_sensor.hpp"
 
@@ -26,8 +27,9 @@ struct CellDevices {
 class PacedCell {
  public:
   virtual ~PacedCell() = default;
-  // Before the loop boots, at the runner's clock time now.
-  virtual void boot(TimeNs now) = 0;
+  // Before the loop boots: the cell starts at the clock's now and follows it (the clock outlives
+  // the run).
+  virtual void boot(const hal::Clock& clock) = 0;
   virtual CellDevices devices() = 0;
   // Moves the cell's drives, people and sensors on to now.
   virtual void step_to(TimeNs now) = 0;

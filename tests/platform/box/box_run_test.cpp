@@ -14,8 +14,8 @@
 #include <string>
 
 #include "platform/box/box_runner.hpp"
-#include "platform/sim/paced_cell.hpp"
 #include "platform/config/config_loader.hpp"
+#include "platform/sim/paced_cell.hpp"
 #include "tests/support/command_output.hpp"
 #include "tests/support/paths.hpp"
 
@@ -124,8 +124,12 @@ TEST(BoxRun, SimDepthCameraThroughThePerceptionThread) {
   EXPECT_EQ(run.perception->frame_time().count(), run.perception->frames());
   EXPECT_GE(static_cast<double>(run.report.measurements), frames - 30 - 2);
   EXPECT_EQ(run.report.heap_allocations_in_loop, 0u);
-  EXPECT_EQ(run.report.final_state, "SAFE_STOP");
-  EXPECT_EQ(run.report.stop_reason, "stop_commanded");
+  std::string faults;
+  for (const report::RunReport::Fault& f : run.report.faults)
+    faults +=
+        f.kind + " joint " + std::to_string(f.joint) + " at " + std::to_string(f.t_s) + " s; ";
+  EXPECT_EQ(run.report.final_state, "SAFE_STOP") << faults;
+  EXPECT_EQ(run.report.stop_reason, "stop_commanded") << faults;
 }
 
 }  // namespace
