@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(aca LANGUAGES CXX)
+project(aca VERSION 0.8.0 LANGUAGES CXX)
 
 # ACA: active collision avoidance firmware for the GRB3016 controller box.
 # Layers (see docs/ARCHITECTURE.md): firmware/ (platform-free) -> hal/ (interfaces + real drivers)
@@ -19,9 +19,14 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 option(ACA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 set(ACA_RT_STATE_BUDGET_BYTES "16777216" CACHE STRING "RAM budget of the .aca_rt_state section")
 
+# The tests and benchmarks are optional: a box builds `aca` without GoogleTest, Google Benchmark,
+# valgrind or matplotlib (ACA_BUILD_TESTS=OFF).
+option(ACA_BUILD_TESTS "Build the test suites and the benchmarks" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+if(ACA_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+endif()
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 # libfreenect is optional: without it the box has no Kinect backend and `aca perceive` is left
@@ -29,7 +34,13 @@ find_package(PkgConfig REQUIRED)
 option(ACA_WITH_FREENECT "Build the libfreenect Kinect backend" ON)
 if(ACA_WITH_FREENECT)
   pkg_check_modules(FREENECT REQUIRED IMPORTED_TARGET libfreenect)
+  # Debian's fakenect replay library lives in the target architecture's libdir.
+  pkg_get_variable(FREENECT_LIBDIR libfreenect libdir)
+  set(ACA_FAKENECT_DIR "${FREENECT_LIBDIR}/fakenect")
 endif()
+
+# sd_notify for the systemd unit (READY, WATCHDOG): optional, a build without it never tells.
+pkg_check_modules(SYSTEMD IMPORTED_TARGET libsystemd)
 
 option(ACA_FUZZ "Build the libFuzzer targets (clang; docs/fuzzing.md), with ASan and UBSan" OFF)
 if(ACA_FUZZ)
@@ -136,7 +147,13 @@ if(ACA_WITH_FREENECT)
   set(ACA_OPTIONAL_FREENECT hal_freenect)
 endif()
 aca_module(platform/wiring DEPS firmware_control hal_socketcan ${ACA_OPTIONAL_FREENECT})
-aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage hal_posix)
+set(ACA_OPTIONAL_SYSTEMD "")
+if(SYSTEMD_FOUND)
+  set(ACA_OPTIONAL_SYSTEMD LINK PkgConfig::SYSTEMD)
+endif()
+aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage hal_posix
+           ${ACA_OPTIONAL_SYSTEMD})
+target_compile_definitions(platform_box PRIVATE ACA_WITH_SYSTEMD=$<BOOL:${SYSTEMD_FOUND}>)
 aca_module(platform/sim/kinect DEPS firmware_robot hal)
 aca_module(platform/sim/human DEPS firmware_robot platform_recordings)
 aca_module(platform/sim DEPS platform_sim_kinect platform_sim_human platform_config platform_canlog
@@ -178,16 +195,24 @@ target_link_libraries(aca PRIVATE aca_platform)
 aca_declare_layer(platform_app platform/app platform_suite platform_sim platform_box platform_calibration
                   platform_config ${ACA_OPTIONAL_FREENECT})
 add_dependencies(aca layering)
-target_compile_definitions(aca PRIVATE ACA_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
-                           $<$<BOOL:${ACA_WITH_FREENECT}>:ACA_WITH_FREENECT=1>)
+target_compile_definitions(aca PRIVATE $<$<BOOL:${ACA_WITH_FREENECT}>:ACA_WITH_FREENECT=1
+                           ACA_FAKENECT_DIR="${ACA_FAKENECT_DIR}">)
+# The plot scripts beside the binary (build/tools), as they are installed beside /usr/bin/aca
+# (/usr/share/aca/tools): the binary finds them wherever it is (platform/app/tool_scripts.hpp).
+set(ACA_TOOL_SCRIPTS plot_run.py plot_cycletime.py perception_png.py)
+foreach(script ${ACA_TOOL_SCRIPTS})
+  configure_file(${PROJECT_SOURCE_DIR}/tools/${script} ${PROJECT_BINARY_DIR}/tools/${script} COPYONLY)
+endforeach()
 aca_rt_link(aca)
 add_custom_command(TARGET aca POST_BUILD
   COMMAND ${PROJECT_SOURCE_DIR}/tools/rt_section_report.sh $<TARGET_FILE:aca> ${ACA_RT_STATE_BUDGET_BYTES}
   VERBATIM)
 
+include(${PROJECT_SOURCE_DIR}/cmake/packaging.cmake)
+
 # --- tests -------------------------------------------------------------------------------------
 # The tests replay Kinect recordings: they need libfreenect (a box build may leave it out).
-if(NOT ACA_WITH_FREENECT)
+if(NOT ACA_WITH_FREENECT OR NOT ACA_BUILD_TESTS)
   return()
 endif()
 enable_testing()
@@ -196,7 +221,8 @@ add_library(aca_test_support STATIC ${SUPPORT_SOURCES})
 target_include_directories(aca_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aca_test_support PUBLIC firmware_common GTest::gtest)
 target_compile_definitions(aca_test_support PUBLIC
-  ACA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  ACA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ACA_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  ACA_FAKENECT_DIR="${ACA_FAKENECT_DIR}")
 
 # aca_test_suite(NAME LIBS ...): the folder's *.cpp -> executable test_NAME, one ctest entry.
 # Each suite's CMakeLists.txt names the libraries it tests, so a suite builds without the rest.
@@ -226,6 +252,10 @@ endforeach()
 # The layering check as a test too, so that `make test` names the offending include.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DMANIFEST=${ACA_LAYERING_MANIFEST}
          -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/tools/check_layering.cmake)
+
+# The Debian package, installed, run and removed (root only; skipped otherwise).
+add_test(NAME package COMMAND ${PROJECT_SOURCE_DIR}/tools/package_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(package PROPERTIES SKIP_RETURN_CODE 77 LABELS "slow;install")
 
 # Link-time budget test: linking a program whose real-time state exceeds the budget must fail.
 add_executable(rt_budget_exceeded EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/tests/link/rt_budget_exceeded.cpp)

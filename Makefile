@@ -8,6 +8,7 @@
 #   make fuzz       libFuzzer targets (clang, ASan+UBSan) in build-fuzz, FUZZ_SECONDS (60) each
 #   make format     clang-format every source file
 #   make config-doc regenerate docs/config.md from the config readers
+#   make package    the Debian package build/aca_<version>_<arch>.deb (README: Deploying on the box)
 JOBS ?= $(shell nproc)
 BUILD ?= build
 DEBUG_BUILD ?= build-debug
@@ -16,7 +17,7 @@ FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format config-doc clean
+.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format config-doc clean package
 
 all: $(BUILD)/aca
 
@@ -82,6 +83,9 @@ cycletime: $(BUILD)/aca
 
 config-doc: $(BUILD)/aca
 	$(BUILD)/aca check-config --doc > docs/config.md
+
+package: $(BUILD)/aca
+	cd $(BUILD) && cpack -G DEB
 
 format:
 	find core firmware hal platform tests tools -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i

@@ -4,7 +4,7 @@
 set -eu
 PACKAGES="cmake g++ make pkg-config libeigen3-dev libfreenect-dev libgtest-dev libgmock-dev \
 libbenchmark-dev libtomlplusplus-dev nlohmann-json3-dev can-utils parallel python3 python3-matplotlib \
-valgrind clang"
+valgrind clang libsystemd-dev"
 
 missing=""
 for p in $PACKAGES; do

@@ -28,7 +28,7 @@ bool validate_fakenect_recording(const char* dir, char* error, std::size_t error
 bool read_fakenect_depth(const char* path, std::uint16_t* raw, char* error, std::size_t error_size);
 
 // True when the libfreenect this process runs is fakenect (resolved by the dynamic loader, e.g.
-// via LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/fakenect).
+// via LD_LIBRARY_PATH=<libdir>/fakenect; libdir from pkg-config libfreenect).
 bool running_fakenect();
 
 }  // namespace aca::hal

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "firmware/common/camera_pose.hpp"
 #include "core/kinect_disparity.hpp"
+#include "firmware/common/camera_pose.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
 #include "platform/app/commands.hpp"
 #include "platform/calibration/kinect_extrinsics.hpp"

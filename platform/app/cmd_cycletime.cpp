@@ -8,6 +8,7 @@
 
 #include "platform/app/args.hpp"
 #include "platform/app/commands.hpp"
+#include "platform/app/tool_scripts.hpp"
 #include "platform/box/box_runner.hpp"
 #include "platform/config/config_loader.hpp"
 #include "platform/sim/paced_cell.hpp"
@@ -157,13 +158,8 @@ int cmd_cycletime(int argc, char** argv) {
     return 1;
   }
   if (args.has("plot")) {
-    const std::string command = std::string("/usr/bin/python3 ") + ACA_TOOLS_DIR +
-                                "/plot_cycletime.py " + json_path + " " + args.get("plot");
-    if (std::system(command.c_str()) != 0) {
-      std::fprintf(stderr, "aca cycletime: the plot needs python3-matplotlib (%s)\n",
-                   command.c_str());
+    if (!run_tool_script("cycletime", "plot_cycletime.py", json_path + " " + args.get("plot")))
       return 1;
-    }
   }
   return 0;
 }

@@ -20,6 +20,7 @@
 #include "hal/posix/monotonic_clock.hpp"
 #include "platform/app/args.hpp"
 #include "platform/app/commands.hpp"
+#include "platform/app/tool_scripts.hpp"
 #include "platform/storage/control_storage.hpp"
 
 namespace aca::app {
@@ -28,7 +29,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: aca perceive --recording DIR [--json OUT] [--png DIR] [--png-every N]\n"
     "                    [--learn-frames N]\n";
-constexpr const char* kFakenectLibDir = "/usr/lib/x86_64-linux-gnu/fakenect";
+// Debian's fakenect replay library, in the target architecture's libdir (pkg-config libfreenect).
+constexpr const char* kFakenectLibDir = ACA_FAKENECT_DIR;
 constexpr double kGiveUpStalledS = 3.0;  // a recording that stops without ending
 
 struct FrameRecord {
@@ -200,10 +202,8 @@ int cmd_perceive(int argc, char** argv) {
     return 1;
   }
   if (!png_dir.empty()) {
-    const std::string command = std::string("/usr/bin/python3 ") + ACA_TOOLS_DIR +
-                                "/perception_png.py --json " + json_path + " --dir " + png_dir;
-    if (std::system(command.c_str()) != 0) {
-      std::fprintf(stderr, "aca perceive: drawing the PNGs failed (needs python3-matplotlib)\n");
+    if (!run_tool_script("perceive", "perception_png.py",
+                         "--json " + json_path + " --dir " + png_dir)) {
       return 1;
     }
   }

@@ -14,12 +14,18 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: aca run --config FILE [--dry-run] [--duration S] [--no-rt] [--report FILE.json]\n"
-    "               [--telemetry FILE.csv]\n";
+    "               [--telemetry FILE.csv [--telemetry-max-mb N] [--telemetry-keep N]]\n"
+    "  the telemetry file rotates at N MB (default 64; 0: never) into FILE.1 ... FILE.K\n"
+    "  (default K = 4): about 265 MB an hour at 250 Hz\n";
+constexpr std::uint64_t kDefaultTelemetryMaxMb = 64;
+constexpr std::uint64_t kDefaultTelemetryKeep = 4;
 
 }  // namespace
 
 int cmd_run(int argc, char** argv) {
-  Args args(argc, argv, {"config", "duration", "report", "telemetry"}, {"dry-run", "no-rt"});
+  Args args(argc, argv,
+            {"config", "duration", "report", "telemetry", "telemetry-max-mb", "telemetry-keep"},
+            {"dry-run", "no-rt"});
   if (!args.ok() || !args.has("config")) {
     std::fprintf(stderr, "aca run: %s\n%s",
                  args.ok() ? "--config is required" : args.error().c_str(), kUsage);
@@ -34,6 +40,14 @@ int cmd_run(int argc, char** argv) {
   options.dry_run = args.has("dry-run");
   options.use_rt = !args.has("no-rt");
   options.telemetry_csv = args.get("telemetry");
+  std::uint64_t max_mb = kDefaultTelemetryMaxMb, keep = kDefaultTelemetryKeep;
+  if ((args.has("telemetry-max-mb") && !args.get_u64("telemetry-max-mb", max_mb, 0, 1u << 20)) ||
+      (args.has("telemetry-keep") && !args.get_u64("telemetry-keep", keep, 1, 1000))) {
+    std::fprintf(stderr, "aca run: %s\n%s", args.error().c_str(), kUsage);
+    return 2;
+  }
+  options.telemetry_max_bytes = max_mb << 20;
+  options.telemetry_keep = static_cast<int>(keep);
   options.cell = sim::paced_cell_for(*config.config, nullptr);
   if (args.has("duration")) {
     char* end = nullptr;

@@ -6,6 +6,7 @@
 
 #include "platform/app/args.hpp"
 #include "platform/app/commands.hpp"
+#include "platform/app/tool_scripts.hpp"
 #include "platform/config/config_loader.hpp"
 #include "platform/sim/sim_runner.hpp"
 #include "platform/suite/worker_pool.hpp"
@@ -93,12 +94,8 @@ bool parse_suite_options(Args& args, SuiteRequest* request) {
 // The plots are matplotlib's (tools/plot_run.py): Debian's python3-matplotlib.
 bool draw_plots(const std::string& telemetry, const std::string& dir, const Config& config) {
   std::filesystem::create_directories(dir);
-  const std::string command = std::string("/usr/bin/python3 ") + ACA_TOOLS_DIR + "/plot_run.py " +
-                              telemetry + " " + dir + " " +
-                              std::to_string(config.safety.d_hr_min_m);
-  if (std::system(command.c_str()) != 0) {
-    std::fprintf(stderr, "aca sim: plotting failed (%s); it needs python3-matplotlib\n",
-                 command.c_str());
+  if (!run_tool_script("sim", "plot_run.py",
+                       telemetry + " " + dir + " " + std::to_string(config.safety.d_hr_min_m))) {
     return false;
   }
   std::printf("plots: %s\n", dir.c_str());

@@ -2,9 +2,11 @@
 
 #include <atomic>
 #include <csignal>
+#include <chrono>
 #include <thread>
 
 #include "hal/posix/monotonic_clock.hpp"
+#include "platform/box/service_notify.hpp"
 #include "platform/box/depth_relay.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
@@ -32,6 +34,7 @@ struct BoxContext {
   std::atomic<bool> loop_done{false};
   std::atomic<bool> perception_ready{false};  // the loop booted: the task is configured
   std::atomic<bool> perception_stop{false};
+  std::atomic<std::uint64_t> cycles_run{0};  // the loop's health, as the service thread sees it
   TimeNs started = 0;
   TimeNs finished = 0;
 };
@@ -97,6 +100,7 @@ void control_thread(void* arg) {
       stopping = true;
     }
     c.loop.run_cycle(next);
+    c.cycles_run.fetch_add(1, std::memory_order_relaxed);
     if (stopping) ++cycles_after_stop;
     next += period;
     // A cycle that ran past the next boundary: skip the boundaries already gone, count them.
@@ -125,6 +129,26 @@ void perception_thread(BoxContext& c) {
     if (!task.poll(*c.camera)) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   memory::disarm_allocation_counter();
+}
+
+// Tells systemd (Type=notify) that the loop runs and, every half watchdog period, that it still
+// cycles: a control thread that hangs or dies stops the pings, and systemd kills the service.
+void service_thread(BoxContext& c, ServiceNotifier& notifier) {
+  const TimeNs period = notifier.watchdog_period();
+  const TimeNs nap = period > 0 ? period / 2 : 50 * kNsPerMs;
+  std::uint64_t seen = 0;
+  bool ready = false;
+  while (!c.loop_done.load()) {
+    const std::uint64_t cycles = c.cycles_run.load(std::memory_order_relaxed);
+    if (cycles > seen) {
+      if (!ready) notifier.ready();
+      ready = true;
+      if (period > 0) notifier.watchdog();
+      seen = cycles;
+    }
+    std::this_thread::sleep_for(std::chrono::nanoseconds(nap));
+  }
+  notifier.stopping();
 }
 
 // Drains the telemetry ring while the loop runs, so a long run never fills it.
@@ -157,7 +181,8 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   if (options.use_rt && config.rt.enabled) lock_memory(run.rt);
 
   report::TelemetryCsvWriter csv;
-  if (!options.telemetry_csv.empty() && !csv.open(options.telemetry_csv)) {
+  if (!options.telemetry_csv.empty() &&
+      !csv.open(options.telemetry_csv, options.telemetry_max_bytes, options.telemetry_keep)) {
     run.error = options.telemetry_csv + ": cannot write the telemetry file";
     return run;
   }
@@ -167,10 +192,15 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   // Everything the armed threads (control, perception) allocate from here to the end.
   const std::uint64_t before = memory::counted_allocations();
   std::thread perception([&] { perception_thread(context); });
+  context.cycles_run = 0;
+  ServiceNotifier notifier;
+  std::thread service;
+  if (notifier.under_service_manager()) service = std::thread([&] { service_thread(context, notifier); });
   const bool started = stack.run(control_thread, &context, run.error);
   context.loop_done = true;
   context.perception_stop = true;
   perception.join();
+  if (service.joinable()) service.join();
   wiring::release_devices();
   if (logger.joinable()) logger.join();
   const std::uint64_t allocations = memory::counted_allocations() - before;

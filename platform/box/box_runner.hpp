@@ -24,6 +24,9 @@ struct BoxOptions {
   bool dry_run = false;          // boot and run, but never start (drives stay disabled)
   bool use_rt = true;            // apply config.rt (SCHED_FIFO, affinity, mlockall)
   std::string telemetry_csv;
+  // The telemetry file's cap (bytes; 0: none) and how many rotated files it keeps.
+  std::uint64_t telemetry_max_bytes = 0;
+  int telemetry_keep = 4;
   // The simulated cell that serves the devices the config does not name as real; nullptr when
   // every device is real.
   wiring::PacedCell* cell = nullptr;

@@ -1,12 +1,38 @@
 #include "platform/report/telemetry_csv.hpp"
 
+#include <filesystem>
+#include <system_error>
+
 #include "firmware/control/supervisor.hpp"
 
 namespace aca::report {
 
-bool TelemetryCsvWriter::open(const std::string& path) {
+bool TelemetryCsvWriter::open(const std::string& path, std::uint64_t max_bytes, int keep) {
   close();
-  file_ = std::fopen(path.c_str(), "w");
+  path_ = path;
+  max_bytes_ = max_bytes;
+  keep_ = keep < 1 ? 1 : keep;
+  rotations_ = 0;
+  return open_file();
+}
+
+// The oldest goes, each other moves up by one, the current one becomes .1; a failed rename
+// (the folder went read-only) keeps logging into a fresh file rather than stopping.
+void TelemetryCsvWriter::rotate() {
+  close();
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const auto rotated = [this](int k) { return path_ + "." + std::to_string(k); };
+  fs::remove(rotated(keep_), ec);
+  for (int k = keep_ - 1; k >= 1; --k) fs::rename(rotated(k), rotated(k + 1), ec);
+  fs::rename(path_, rotated(1), ec);
+  ++rotations_;
+  open_file();
+}
+
+bool TelemetryCsvWriter::open_file() {
+  bytes_ = 0;
+  file_ = std::fopen(path_.c_str(), "w");
   if (file_ == nullptr) return false;
   std::setvbuf(file_, file_buffer_, _IOFBF, sizeof file_buffer_);
   std::fputs("cycle,t_s,state,action,rule,skeleton_seq,human_tracked", file_);
@@ -22,6 +48,8 @@ bool TelemetryCsvWriter::open(const std::string& path) {
   }
   for (const char* stage : kStageName) std::fprintf(file_, ",%s_us", stage);
   std::fputs(",compute_us\n", file_);
+  const long header = std::ftell(file_);
+  bytes_ = header > 0 ? static_cast<std::uint64_t>(header) : 0;
   return true;
 }
 
@@ -55,6 +83,8 @@ void TelemetryCsvWriter::write(const TelemetryRecord& r) {
   if (n > 0 && n < static_cast<int>(sizeof line_) - 1) {
     line_[n++] = '\n';
     std::fwrite(line_, 1, static_cast<std::size_t>(n), file_);
+    bytes_ += static_cast<std::uint64_t>(n);
+    if (max_bytes_ != kUnlimited && bytes_ >= max_bytes_) rotate();
   }
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Writes depth frames as a fakenect recording that Debian's libfreenect fakenect library replays
-// (LD_LIBRARY_PATH=/usr/lib/x86_64-linux-gnu/fakenect FAKENECT_PATH=DIR), in the layout of
-// ../shared/data/kinect/openiss-walkin:
+// (LD_LIBRARY_PATH=<libdir>/fakenect FAKENECT_PATH=DIR, libdir from pkg-config libfreenect), in
+// the layout of ../shared/data/kinect/openiss-walkin:
 //   DIR/INDEX.txt               one file name per line, in replay order;
 //   DIR/d-<time>-<timestamp>.pgm  "P5 640 480 65535\n" then 640x480 little-endian uint16 raw
 //                               11-bit disparities (kinect_disparity.hpp), 2047 = no reading.

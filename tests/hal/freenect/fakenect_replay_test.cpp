@@ -26,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 using RawFrame = std::vector<std::uint16_t>;
 
-constexpr const char* kFakenectLib = "/usr/lib/x86_64-linux-gnu/fakenect";
+constexpr const char* kFakenectLib = ACA_FAKENECT_DIR;  // pkg-config libfreenect libdir
 constexpr const char* kChildTest =
     "--gtest_filter=FakenectChild.DISABLED_Scenario --gtest_also_run_disabled_tests";
 

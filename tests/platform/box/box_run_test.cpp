@@ -24,7 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kFakenectLib = "/usr/lib/x86_64-linux-gnu/fakenect";
+constexpr const char* kFakenectLib = ACA_FAKENECT_DIR;  // pkg-config libfreenect libdir
 
 using CommandRun = test::CommandOutput;
 

@@ -156,7 +156,7 @@ TEST(FakenectReplayChild, ReceivesTheRecordedFrames) {
 }
 
 TEST(FakenectWriter, ReplaysThroughTheRealLibfreenectFakenect) {
-  const fs::path lib = "/usr/lib/x86_64-linux-gnu/fakenect/libfreenect.so.0.5";
+  const fs::path lib = fs::path(ACA_FAKENECT_DIR) / "libfreenect.so.0.5";
   ASSERT_TRUE(fs::exists(lib)) << "Debian's fakenect library is missing";
   fs::remove_all(recording_dir());
   {

@@ -1,0 +1,1 @@
+aca_test_suite(report LIBS platform_report)
