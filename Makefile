@@ -8,6 +8,7 @@
 #   make fuzz       libFuzzer targets (clang, ASan+UBSan) in build-fuzz, FUZZ_SECONDS (60) each
 #   make format     clang-format every source file
 #   make config-doc regenerate docs/config.md from the config readers
+#   make cross-aarch64  aca for an arm64 box (g++-aarch64-linux-gnu), smoke-run under qemu-aarch64
 #   make package    the Debian package build/aca_<version>_<arch>.deb (README: Deploying on the box)
 JOBS ?= $(shell nproc)
 BUILD ?= build
@@ -17,7 +18,7 @@ FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format config-doc clean package
+.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format config-doc clean package cross-aarch64
 
 all: $(BUILD)/aca
 
@@ -83,6 +84,15 @@ cycletime: $(BUILD)/aca
 
 config-doc: $(BUILD)/aca
 	$(BUILD)/aca check-config --doc > docs/config.md
+
+CROSS_BUILD ?= build-aarch64
+cross-aarch64:
+	DEPS_EXTRA="g++-aarch64-linux-gnu qemu-user" tools/install_deps.sh
+	cmake -S . -B $(CROSS_BUILD) -DCMAKE_TOOLCHAIN_FILE=cmake/aarch64-linux-gnu.cmake \
+	  -DCMAKE_BUILD_TYPE=Release -DACA_WITH_FREENECT=OFF -DACA_BUILD_TESTS=OFF $(CMAKE_FLAGS)
+	cmake --build $(CROSS_BUILD) -j $(JOBS) --target aca
+	qemu-aarch64 -L /usr/aarch64-linux-gnu $(CROSS_BUILD)/aca sim --scenario scenarios/paper.toml \
+	  --camera depth
 
 package: $(BUILD)/aca
 	cd $(BUILD) && cpack -G DEB

@@ -40,6 +40,11 @@ set(violations 0)
 foreach(module IN LISTS ACA_MODULES)
   allowed_folders(${module} allowed)
   file(GLOB files ${SOURCE_DIR}/${ACA_DIR_${module}}/*.cpp ${SOURCE_DIR}/${ACA_DIR_${module}}/*.hpp)
+  # Sources a build configuration leaves out (ACA_EXCLUDE_<module>: the Kinect commands without
+  # libfreenect) are not part of the module in it.
+  if(ACA_EXCLUDE_${module})
+    list(FILTER files EXCLUDE REGEX "${ACA_EXCLUDE_${module}}")
+  endif()
   foreach(file IN LISTS files)
     file(STRINGS ${file} lines REGEX "^[ \t]*#[ \t]*include[ \t]+\"(core|firmware|hal|platform)/")
     foreach(line IN LISTS lines)
