@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(aca LANGUAGES CXX)
+project(aca VERSION 0.1.0 LANGUAGES CXX)
 
 # ACA: active collision avoidance firmware for the GRB3016 controller box.
 # Layers (see docs/ARCHITECTURE.md): firmware/ (platform-free) -> hal/ (interfaces + real drivers)
@@ -136,7 +136,8 @@ if(ACA_WITH_FREENECT)
   set(ACA_OPTIONAL_FREENECT hal_freenect)
 endif()
 aca_module(platform/wiring DEPS firmware_control hal_socketcan ${ACA_OPTIONAL_FREENECT})
-aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage hal_posix)
+aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage platform_canlog
+           hal_posix)
 aca_module(platform/sim/kinect DEPS firmware_robot hal)
 aca_module(platform/sim/human DEPS firmware_robot platform_recordings)
 aca_module(platform/sim DEPS platform_sim_kinect platform_sim_human platform_config platform_canlog
@@ -181,6 +182,16 @@ add_dependencies(aca layering)
 target_compile_definitions(aca PRIVATE ACA_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
                            $<$<BOOL:${ACA_WITH_FREENECT}>:ACA_WITH_FREENECT=1>)
 aca_rt_link(aca)
+# `aca --version`: the project's version and the commit at configure time ("unknown" outside a
+# git checkout). Only main.cpp sees them, so a new commit recompiles one file.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE ACA_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE ACA_GIT_RESULT)
+if(NOT ACA_GIT_RESULT EQUAL 0 OR ACA_GIT_HASH STREQUAL "")
+  set(ACA_GIT_HASH "unknown")
+endif()
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/platform/app/main.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             ACA_VERSION="${PROJECT_VERSION}" ACA_GIT_HASH="${ACA_GIT_HASH}")
 add_custom_command(TARGET aca POST_BUILD
   COMMAND ${PROJECT_SOURCE_DIR}/tools/rt_section_report.sh $<TARGET_FILE:aca> ${ACA_RT_STATE_BUDGET_BYTES}
   VERBATIM)

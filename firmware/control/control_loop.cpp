@@ -62,6 +62,9 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   drives_.emplace(config.drives, *io_.can);
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
+  energized_ = false;
+  shutdown_ = ShutdownPhase::kNone;
+  shutdown_requested_ = false;
   last_input_time_ = io_.clock->now();
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
 }
@@ -128,19 +131,60 @@ void ControlLoop::apply_command() {
   if (has_pending_command_) {
     has_pending_command_ = false;
     if (pending_command_ == SupervisorEvent::kStart) {
-      start_requested_ = true;
+      start_requested_ = shutdown_ == ShutdownPhase::kNone;
+      energized_ = energized_ || start_requested_;
     } else {
-      if (pending_command_ == SupervisorEvent::kFaultReset) drives_->fault_reset();
+      // A reset the drives refuse (a bus-off the kernel has not restarted yet) leaves FAULT.
+      const bool refused =
+          pending_command_ == SupervisorEvent::kFaultReset && !drives_->fault_reset();
       if (pending_command_ == SupervisorEvent::kStop) start_requested_ = false;
-      supervisor_.handle(pending_command_, state_.now, cycle_);
+      if (!refused) supervisor_.handle(pending_command_, state_.now, cycle_);
     }
   }
+  if (shutdown_requested_ && shutdown_ == ShutdownPhase::kNone) begin_shutdown();
   if (start_requested_ && supervisor_.state() == SupervisorState::kReady &&
       drives_->feedback().all_enabled && may_start()) {
     // The path starts where the arm is, never where it was told to be.
     state_.q_cmd_rad = state_.q_meas_rad;
     supervisor_.handle(SupervisorEvent::kStart, state_.now, cycle_);
     start_requested_ = false;
+  }
+}
+
+// Drives that are enabled (and may be moving) are ramped to standstill first; otherwise (a dry
+// run, FAULT: the drives quick-stop on their own) the hold waits for their standstill.
+void ControlLoop::begin_shutdown() {
+  start_requested_ = false;
+  supervisor_.handle(SupervisorEvent::kStop, state_.now, cycle_);
+  const DriveFeedback& f = drives_->feedback();
+  JointVector decel;
+  for (int j = 0; j < kArmJoints; ++j) {
+    decel[j] = config_->drives.joints[static_cast<std::size_t>(j)].quick_stop_decel_radps2;
+  }
+  const bool moving = energized_ && f.all_enabled && supervisor_.state() != SupervisorState::kFault;
+  stop_ramp_.start(state_.q_cmd_rad, moving ? f.velocity_rad_s : JointVector::Zero(), decel);
+  shutdown_ = moving ? ShutdownPhase::kRamp : ShutdownPhase::kHold;
+  hold_since_ = state_.now;
+}
+
+// Ramp -> hold until the drives report standstill (bounded: a drive that never settles does not
+// keep the process alive) -> disable and NMT pre-operational -> done.
+void ControlLoop::advance_shutdown() {
+  constexpr double kStandstillRadS = 1e-3;
+  constexpr TimeNs kMaxHoldNs = 1000 * kNsPerMs;
+  const double dt = to_seconds(config_->loop.period_ns);
+  if (shutdown_ == ShutdownPhase::kRamp) {
+    state_.q_cmd_rad = stop_ramp_.step(dt);
+    if (stop_ramp_.stopped()) {
+      shutdown_ = ShutdownPhase::kHold;
+      hold_since_ = state_.now;
+    }
+  } else if (shutdown_ == ShutdownPhase::kHold) {
+    const bool still = drives_->feedback().velocity_rad_s.cwiseAbs().maxCoeff() < kStandstillRadS;
+    if ((still && state_.now > hold_since_) || state_.now - hold_since_ > kMaxHoldNs) {
+      drives_->shut_down();
+      shutdown_ = ShutdownPhase::kDisable;
+    }
   }
 }
 
@@ -402,13 +446,20 @@ void ControlLoop::write_outputs() {
       stats_.faults[static_cast<std::size_t>(stats_.fault_count - 1)].quick_stop_cycle = cycle_;
     }
   }
-  if (!supervisor_.motion_allowed()) state_.q_cmd_rad = state_.q_meas_rad;
-  const bool enable =
-      s == SupervisorState::kReady || s == SupervisorState::kRun || s == SupervisorState::kSafeStop;
+  if (shutdown_ != ShutdownPhase::kNone) {
+    advance_shutdown();  // the ramp's command, held from its end on
+  } else if (!supervisor_.motion_allowed()) {
+    state_.q_cmd_rad = state_.q_meas_rad;
+  }
+  const bool enable = energized_ && (s == SupervisorState::kReady || s == SupervisorState::kRun ||
+                                     s == SupervisorState::kSafeStop);
   // Stamped when it goes out: the drives sample on the SYNC, and the feedback's speed and
   // acceleration are differences over these stamps (the cycle's start is earlier by the
   // compute, which varies).
   drives_->transmit(io_.clock->now(), state_.q_cmd_rad, enable);
+  if (shutdown_ == ShutdownPhase::kDisable && drives_->feedback().shut_down) {
+    shutdown_ = ShutdownPhase::kDone;
+  }
 }
 
 namespace {

@@ -18,6 +18,7 @@
 #include "firmware/control/config.hpp"
 #include "firmware/control/cycle_timing.hpp"
 #include "firmware/control/perception_task.hpp"
+#include "firmware/control/stop_ramp.hpp"
 #include "firmware/control/supervisor.hpp"
 #include "firmware/control/telemetry.hpp"
 #include "firmware/drives/drive_master.hpp"
@@ -136,6 +137,12 @@ class ControlLoop {
   void boot(const Config& config, const ControlIo& io, ControlStorage& storage);
   // Operator commands (start, stop, resume, fault reset); applied at the start of the next cycle.
   void command(SupervisorEvent event) { pending_command_ = event, has_pending_command_ = true; }
+  // The orderly end, applied at the start of the next cycle: the arm is stopped (RUN ->
+  // SAFE_STOP, the command ramped to standstill at each drive's quick-stop deceleration, then
+  // held until the drives report standstill), then the drives are disabled and put to NMT
+  // pre-operational (DriveMaster::shut_down()). shutdown_complete() once that went out.
+  void request_shutdown() { shutdown_requested_ = true; }
+  bool shutdown_complete() const { return shutdown_ == ShutdownPhase::kDone; }
   // The drive master (for tools and tests); empty before boot().
   const DriveMaster* drives() const { return drives_ ? &*drives_ : nullptr; }
   // One cycle; intended_wakeup is when the platform meant to start it (for wake-up latency).
@@ -165,6 +172,8 @@ class ControlLoop {
   void take_perception(const perception::PerceptionResult& r);
   bool take_skeleton(const SkeletonMeasurement& m);
   bool may_start() const;
+  void begin_shutdown();
+  void advance_shutdown();
   void estimate_track_human();
   void decide_rule_table();
   void plan_avoidance_step();
@@ -181,8 +190,16 @@ class ControlLoop {
   PathState path_state_;
   JointVector start_q_ = JointVector::Zero();
   RunStatistics stats_;
-  std::optional<DriveMaster> drives_;     // in place: no heap
-  bool start_requested_ = false;          // RUN as soon as every drive is enabled
+  std::optional<DriveMaster> drives_;  // in place: no heap
+  bool start_requested_ = false;       // RUN as soon as every drive is enabled
+  // The drives are enabled only once a start was commanded (never in a dry run), and from then
+  // on in READY, RUN and SAFE_STOP (holding the arm), until the shutdown.
+  bool energized_ = false;
+  enum class ShutdownPhase : std::uint8_t { kNone, kRamp, kHold, kDisable, kDone };
+  ShutdownPhase shutdown_ = ShutdownPhase::kNone;
+  bool shutdown_requested_ = false;
+  TimeNs hold_since_ = 0;
+  StopRamp stop_ramp_;
   const HumanEstimate* human_ = nullptr;  // this cycle's estimate, when a person is tracked
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;

@@ -2,6 +2,7 @@
 
 #include "firmware/drives/canopen.hpp"
 #include "firmware/drives/cia402.hpp"
+#include "firmware/drives/drive_config.hpp"
 
 namespace aca::canopen {
 
@@ -21,15 +22,23 @@ BootStep check(std::uint16_t index, std::uint8_t sub, std::uint32_t mask, std::u
   return s;
 }
 
+BootStep check_identity(std::uint8_t sub, std::uint32_t expect) {
+  BootStep s = check(kIdentity, sub, 0xFFFFFFFFu, expect);
+  s.identity = true;
+  return s;
+}
+
 }  // namespace
 
-BootPlan make_boot_plan(std::uint8_t node, std::uint16_t heartbeat_ms,
-                        std::uint32_t following_error_counts) {
+BootPlan make_boot_plan(std::uint8_t node, const BootParameters& p) {
   using namespace cia402;
   const std::uint32_t rpdo_id = kRpdo1Base + node;
   const std::uint32_t tpdo_id = kTpdo1Base + node;
   return {{
       check(kDeviceType, 0, 0xFFFF, kDeviceProfile),
+      check_identity(1, p.vendor_id),
+      check_identity(2, p.product_code),
+      check(kDeviceName, 0, 0, 0),
       write(kRpdo1Comm, 1, 4, kPdoCobIdInvalid | rpdo_id),
       write(kRpdo1Map, 0, 1, 0),
       write(kRpdo1Map, 1, 4, pdo_map_entry(kControlword, 0, 16)),
@@ -46,8 +55,12 @@ BootPlan make_boot_plan(std::uint8_t node, std::uint16_t heartbeat_ms,
       write(kTpdo1Comm, 1, 4, tpdo_id),
       write(kModesOfOperation, 0, 1, static_cast<std::uint8_t>(kModeCsp)),
       check(kModesOfOperationDisplay, 0, 0xFF, static_cast<std::uint8_t>(kModeCsp)),
-      write(kFollowingErrorWindow, 0, 4, following_error_counts),
-      write(kHeartbeatProducer, 0, 2, heartbeat_ms),
+      write(kFollowingErrorWindow, 0, 4, p.following_error_counts),
+      write(kQuickStopOption, 0, 2, p.quick_stop_option),
+      write(kAbortConnectionOption, 0, 2, kAbortConnectionQuickStop),
+      write(kHeartbeatConsumer, 1, 4,
+            static_cast<std::uint32_t>(p.master_node) << 16 | p.master_timeout_ms),
+      write(kHeartbeatProducer, 0, 2, p.heartbeat_ms),
   }};
 }
 

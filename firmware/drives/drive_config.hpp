@@ -18,6 +18,30 @@ struct CanBusConfig {
   std::uint32_t bitrate_bps = 1'000'000;
   std::array<std::uint8_t, kArmJoints> node_ids{1, 2, 3, 4, 5, 6};
   double heartbeat_period_s = 0.1;  // drives' heartbeat producer time (written to 0x1017)
+  // The master's own heartbeat (its 0x1017): produced with this node id and period; every
+  // drive's consumer (0x1016) watches it with master_heartbeat_timeout_s, and a drive that
+  // misses it quick-stops (0x6007), so a dead master never leaves the arm holding torque
+  // unsupervised.
+  std::uint8_t master_node_id = 127;
+  double master_heartbeat_period_s = 0.05;
+  double master_heartbeat_timeout_s = 0.25;
+};
+
+// CiA 402 0x6007, abort connection option code: what a drive does when it loses the master.
+inline constexpr std::uint16_t kAbortConnectionQuickStop = 3;
+// CiA 402 0x605A, quick stop option codes the master may write (ramp, then switch on disabled:
+// 1, 2; ramp, then stay in quick stop active holding the position: 5, 6). 0 (power off at once,
+// the arm falls) and the current/voltage-limit codes are refused by the config reader.
+inline constexpr bool quick_stop_option_allowed(std::int32_t code) {
+  return code == 1 || code == 2 || code == 5 || code == 6;
+}
+
+// The identity every drive must report (0x1018 sub 1 vendor id, sub 2 product code); a drive
+// that reports another is refused at boot (kIdentityMismatch) and never enabled. ASSUMPTION:
+// the values of the simulated drive; the real GRB3016 drives' must be read on the cell.
+struct DriveIdentity {
+  std::uint32_t vendor_id = 0x00000ACA;
+  std::uint32_t product_code = 0x00003016;
 };
 
 // Position units of one joint: q_rad = offset_rad + direction * 2 pi * counts /
@@ -57,6 +81,10 @@ struct DriveConfig {
   double heartbeat_timeout_s = 0.25;         // heartbeat consumer time (> producer period)
   double boot_timeout_s = 2.0;               // reset communication -> every drive operational (NMT)
   double following_error_window_rad = 0.05;  // joint side, written to 0x6065 in counts
+  std::int32_t quick_stop_option = 6;        // 0x605A: quick stop ramp, then hold (CiA 402)
+  DriveIdentity identity;
+  // A test bench: real drives with a simulated camera are accepted (config check).
+  bool bench = false;
 };
 
 }  // namespace aca

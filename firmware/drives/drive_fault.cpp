@@ -28,6 +28,8 @@ const char* drive_fault_name(DriveFaultKind kind) {
       return "transition_timeout";
     case DriveFaultKind::kImplausibleFeedback:
       return "implausible_feedback";
+    case DriveFaultKind::kIdentityMismatch:
+      return "identity_mismatch";
   }
   return "unknown";
 }

@@ -21,6 +21,7 @@ enum class DriveFaultKind : std::uint8_t {
   // Feedback no healthy drive produces: a position outside the joint's range, a jump beyond its
   // speed or acceleration, operation enabled that was never commanded (forged or corrupt TPDOs).
   kImplausibleFeedback,
+  kIdentityMismatch,  // 0x1018 vendor id or product code is not the configured drive's
 };
 
 const char* drive_fault_name(DriveFaultKind kind);

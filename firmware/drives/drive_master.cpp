@@ -31,17 +31,25 @@ DriveMaster::DriveMaster(const DriveConfig& config, hal::CanPort& port)
       sdo_timeout_(from_seconds(config.sdo_timeout_s)),
       transition_timeout_(from_seconds(config.transition_timeout_s)),
       heartbeat_timeout_(from_seconds(config.heartbeat_timeout_s)),
-      boot_timeout_(from_seconds(config.boot_timeout_s)) {
+      boot_timeout_(from_seconds(config.boot_timeout_s)),
+      master_heartbeat_period_(from_seconds(config.bus.master_heartbeat_period_s)) {
   joint_of_node_.fill(-1);
-  const auto heartbeat_ms = static_cast<std::uint16_t>(config.bus.heartbeat_period_s * 1e3 + 0.5);
+  const auto ms = [](double s) { return static_cast<std::uint16_t>(s * 1e3 + 0.5); };
+  canopen::BootParameters p;
+  p.heartbeat_ms = ms(config.bus.heartbeat_period_s);
+  p.master_node = config.bus.master_node_id;
+  p.master_timeout_ms = ms(config.bus.master_heartbeat_timeout_s);
+  p.quick_stop_option = static_cast<std::uint16_t>(config.quick_stop_option);
+  p.vendor_id = config.identity.vendor_id;
+  p.product_code = config.identity.product_code;
   for (int j = 0; j < kArmJoints; ++j) {
     Channel& c = channels_[static_cast<std::size_t>(j)];
     c.node = config.bus.node_ids[static_cast<std::size_t>(j)];
     c.units = JointUnits(config.joints[static_cast<std::size_t>(j)]);
     const double window_counts =
         config.following_error_window_rad * std::abs(c.units.counts_per_rad());
-    c.plan = canopen::make_boot_plan(c.node, heartbeat_ms,
-                                     static_cast<std::uint32_t>(window_counts + 0.5));
+    p.following_error_counts = static_cast<std::uint32_t>(window_counts + 0.5);
+    c.plan = canopen::make_boot_plan(c.node, p);
     joint_of_node_[c.node & 0x7F] = static_cast<std::int8_t>(j);
   }
   tx_full_seen_ = port.status().tx_queue_full_count;
@@ -129,6 +137,7 @@ void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
   f.q_rad = c.units.rad_from_counts(pdo.position_counts);
   f.statusword = pdo.statusword;
   f.state = cia402::decode_statusword(pdo.statusword);
+  if (f.state == State::kOperationEnabled) feedback_.ever_enabled = true;
   // A statusword sampled before a fault reset took effect is no new evidence.
   if (t <= fault_reset_sync_) return;
   check_plausible(joint, previous_velocity, dt, previous_state, now);
@@ -212,10 +221,14 @@ void DriveMaster::advance_boot(int joint, TimeNs now) {
   switch (c.sdo.status()) {
     case canopen::SdoClient::Status::kDone:
       if (step.request.upload && (c.sdo.value() & step.expect_mask) != step.expect) {
-        latch(joint, DriveFaultKind::kBootFailed, now, c.sdo.value());
+        latch(joint,
+              step.identity ? DriveFaultKind::kIdentityMismatch : DriveFaultKind::kBootFailed, now,
+              c.sdo.value());
         f.phase = DrivePhase::kFailed;
         return;
       }
+      if (step.request.upload && step.request.index == canopen::kDeviceName)
+        keep_device_name(joint);
       // The heartbeat producer is the last step: the consumer starts watching from here.
       if (step.request.index == 0x1017) {
         c.heartbeat_armed = true;
@@ -246,6 +259,15 @@ void DriveMaster::advance_boot(int joint, TimeNs now) {
   }
 }
 
+void DriveMaster::keep_device_name(int joint) {
+  const canopen::SdoClient& sdo = channels_[static_cast<std::size_t>(joint)].sdo;
+  std::array<char, 32>& name = feedback_.joints[static_cast<std::size_t>(joint)].device_name;
+  name.fill('\0');
+  for (int i = 0; i < sdo.length() && i + 1 < static_cast<int>(name.size()); ++i) {
+    name[static_cast<std::size_t>(i)] = static_cast<char>(sdo.data()[i]);
+  }
+}
+
 void DriveMaster::check_timeouts(int joint, TimeNs now) {
   Channel& c = channels_[static_cast<std::size_t>(joint)];
   JointFeedback& f = feedback_.joints[static_cast<std::size_t>(joint)];
@@ -256,7 +278,8 @@ void DriveMaster::check_timeouts(int joint, TimeNs now) {
     latch(joint, DriveFaultKind::kBootTimeout, now, 0);
     f.phase = DrivePhase::kFailed;
   }
-  if (f.phase != DrivePhase::kOperational) return;
+  // The shutdown watches its own steps (and NMT pre-operational ends the TPDOs).
+  if (f.phase != DrivePhase::kOperational || shutdown_ != ShutdownStep::kNone) return;
   if (!f.fresh && last_sync_ >= 0 && c.have_position) ++feedback_.counters.tpdo_missed;
   // Single lost TPDOs are tolerated (counted); a drive that stops answering SYNC is not.
   if (now - c.last_tpdo > heartbeat_timeout_) latch(joint, DriveFaultKind::kPdoTimeout, now, 0);
@@ -277,7 +300,11 @@ void DriveMaster::check_bus(TimeNs now) {
   feedback_.bus_state = status.state;
   if (status.state == hal::BusState::kBusOff || send_failed_) {
     latch(-1, DriveFaultKind::kBusOff, now, static_cast<std::uint32_t>(status.state));
+    if (!feedback_.bus_off_latched) restarts_at_bus_off_ = status.restart_count;
+    feedback_.bus_off_latched = true;
   }
+  feedback_.bus_restarted = feedback_.bus_off_latched && status.state != hal::BusState::kBusOff &&
+                            status.restart_count != restarts_at_bus_off_;
   if (status.tx_queue_full_count != tx_full_seen_) {
     latch(-1, DriveFaultKind::kTxQueueFull, now, status.tx_queue_full_count);
     tx_full_seen_ = status.tx_queue_full_count;
@@ -331,8 +358,13 @@ void DriveMaster::start_boot(TimeNs now) {
 }
 
 void DriveMaster::transmit(TimeNs now, const JointVector& q_target_rad, bool enable) {
+  transmit_heartbeat(now);
+  if (shutdown_ != ShutdownStep::kNone) return transmit_shutdown(now);
   if (boot_started_at_ < 0) start_boot(now);
   for (int j = 0; j < kArmJoints; ++j) {
+    // A segmented transfer's next frame, or the abort of one that broke (even of a failed boot).
+    hal::CanFrame sdo_frame;
+    if (channels_[static_cast<std::size_t>(j)].sdo.next_frame(now, sdo_frame)) send(sdo_frame);
     const DrivePhase phase = feedback_.joints[static_cast<std::size_t>(j)].phase;
     if (phase == DrivePhase::kConfiguring) transmit_boot(j, now);
     if (phase == DrivePhase::kStarting) {
@@ -360,7 +392,7 @@ void DriveMaster::transmit_boot(int joint, TimeNs now) {
   }
   if (c.sdo.status() != canopen::SdoClient::Status::kIdle) return;
   // Start before sending: a refused send then ends as an SDO timeout and is retried.
-  c.sdo.start(request, now);
+  c.sdo.start(c.node, request, now);
   send(canopen::sdo_request_frame(c.node, request));
 }
 
@@ -371,7 +403,7 @@ void DriveMaster::transmit_cyclic(int joint, const JointVector& q_target_rad, bo
   c.goal = feedback_.quick_stop ? Goal::kQuickStop
            : faulted            ? Goal::kQuickStop
            : enable             ? Goal::kEnabled
-                                : Goal::kSwitchedOn;
+                                : Goal::kDisabled;
   if (c.goal == Goal::kEnabled) c.enable_commanded = true;
   canopen::Rpdo1 pdo;
   pdo.controlword = cia402::step_towards(f.state, c.goal).controlword;
@@ -382,6 +414,63 @@ void DriveMaster::transmit_cyclic(int joint, const JointVector& q_target_rad, bo
   if (c.goal == Goal::kEnabled && f.state == State::kOperationEnabled && std::isfinite(q))
     pdo.target_counts = c.units.counts_from_rad(q);
   send(canopen::encode_rpdo1(c.node, pdo));
+}
+
+// The master's heartbeat (producer, its own node id): the drives' consumers watch it.
+void DriveMaster::transmit_heartbeat(TimeNs now) {
+  if (master_heartbeat_period_ <= 0 ||
+      (next_master_heartbeat_ >= 0 && now < next_master_heartbeat_))
+    return;
+  if (send(canopen::heartbeat_frame(config_.bus.master_node_id, canopen::NmtState::kOperational)))
+    next_master_heartbeat_ = now + master_heartbeat_period_;
+}
+
+// A step is reached by a drive when its statusword shows it: after shutdown no drive may be in
+// switched on or operation enabled, after disable voltage none may have voltage on (a drive in
+// fault is left alone: leaving it needs a fault reset). A drive that is not operational
+// (failed boot) sends no statusword and has no say.
+bool DriveMaster::shutdown_step_reached(const JointFeedback& f) const {
+  if (f.phase != DrivePhase::kOperational) return true;
+  const bool switched_on = f.state == State::kOperationEnabled || f.state == State::kSwitchedOn;
+  if (shutdown_ == ShutdownStep::kShutdown) return !switched_on;
+  return !switched_on && f.state != State::kReadyToSwitchOn && f.state != State::kQuickStopActive;
+}
+
+void DriveMaster::transmit_shutdown(TimeNs now) {
+  if (shutdown_ == ShutdownStep::kPreOperational) {
+    if (!feedback_.shut_down) {
+      feedback_.shut_down = send(canopen::nmt_frame(canopen::NmtCommand::kEnterPreOperational, 0));
+    }
+    return;
+  }
+  if (shutdown_step_since_ < 0) shutdown_step_since_ = now;
+  bool reached = true;
+  for (const JointFeedback& f : feedback_.joints) reached = reached && shutdown_step_reached(f);
+  const bool late = now - shutdown_step_since_ > transition_timeout_;
+  if (reached || late) {
+    for (int j = 0; j < kArmJoints && !reached; ++j) {
+      const JointFeedback& f = feedback_.joints[static_cast<std::size_t>(j)];
+      if (!shutdown_step_reached(f))
+        latch(j, DriveFaultKind::kTransitionTimeout, now, f.statusword);
+    }
+    shutdown_ = shutdown_ == ShutdownStep::kShutdown ? ShutdownStep::kDisableVoltage
+                                                     : ShutdownStep::kPreOperational;
+    shutdown_step_since_ = now;
+    if (shutdown_ == ShutdownStep::kPreOperational) return transmit_shutdown(now);
+  }
+  for (int j = 0; j < kArmJoints; ++j) {
+    const Channel& c = channels_[static_cast<std::size_t>(j)];
+    const JointFeedback& f = feedback_.joints[static_cast<std::size_t>(j)];
+    if (f.phase != DrivePhase::kOperational) continue;
+    const bool switched_on = f.state == State::kOperationEnabled || f.state == State::kSwitchedOn;
+    canopen::Rpdo1 pdo;
+    pdo.controlword = shutdown_ == ShutdownStep::kShutdown && switched_on
+                          ? cia402::kCwShutdown
+                          : cia402::kCwDisableVoltage;
+    pdo.target_counts = c.actual_counts;  // hold where it stands until the power is off
+    send(canopen::encode_rpdo1(c.node, pdo));
+  }
+  if (send(canopen::sync_frame())) last_sync_ = now;
 }
 
 bool DriveMaster::send(const hal::CanFrame& frame) {
@@ -401,7 +490,15 @@ void DriveMaster::quick_stop_all() {
   feedback_.quick_stop = true;
 }
 
-void DriveMaster::fault_reset() {
+void DriveMaster::shut_down() {
+  if (shutdown_ == ShutdownStep::kNone) shutdown_ = ShutdownStep::kShutdown;
+}
+
+bool DriveMaster::fault_reset() {
+  const bool after_bus_off = feedback_.bus_off_latched;
+  if (after_bus_off && !feedback_.bus_restarted) return false;
+  feedback_.bus_off_latched = false;
+  feedback_.bus_restarted = false;
   feedback_.quick_stop = false;
   feedback_.fault = DriveFault{};
   fault_reset_sync_ = last_sync_;
@@ -416,7 +513,9 @@ void DriveMaster::fault_reset() {
     restart = restart || f.phase == DrivePhase::kFailed;
   }
   tx_full_seen_ = port_.status().tx_queue_full_count;
-  if (restart) boot_started_at_ = -1;  // the next transmit() resets and reconfigures every drive
+  // The next transmit() resets and reconfigures every drive.
+  if (restart || after_bus_off) boot_started_at_ = -1;
+  return true;
 }
 
 }  // namespace aca

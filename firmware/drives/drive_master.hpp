@@ -45,7 +45,8 @@ struct JointFeedback {
   cia402::State state = cia402::State::kUnknown;
   DrivePhase phase = DrivePhase::kIdle;
   std::uint16_t last_emcy_code = 0;
-  DriveFault fault;  // first fault of this drive since the last fault_reset()
+  DriveFault fault;                    // first fault of this drive since the last fault_reset()
+  std::array<char, 32> device_name{};  // 0x1008 as read at boot (truncated, NUL-terminated)
 };
 
 struct DriveCounters {
@@ -62,11 +63,15 @@ struct DriveFeedback {
   std::array<JointFeedback, kArmJoints> joints{};
   JointVector q_actual_rad = JointVector::Zero();
   JointVector velocity_rad_s = JointVector::Zero();
-  bool booted = false;         // every drive NMT operational
-  bool all_enabled = false;    // every drive in operation enabled
-  TimeNs all_enabled_at = -1;  // first time all_enabled became true (-1: never)
-  bool quick_stop = false;     // quick_stop_all() latched, until fault_reset()
-  DriveFault fault;            // first fault of any drive or of the bus since fault_reset()
+  bool booted = false;           // every drive NMT operational
+  bool all_enabled = false;      // every drive in operation enabled
+  TimeNs all_enabled_at = -1;    // first time all_enabled became true (-1: never)
+  bool ever_enabled = false;     // some drive reported operation enabled since the master began
+  bool quick_stop = false;       // quick_stop_all() latched, until fault_reset()
+  bool shut_down = false;        // shut_down() done: drives disabled, NMT pre-operational
+  bool bus_off_latched = false;  // a bus-off since the last accepted fault_reset()
+  bool bus_restarted = false;    // ... and the controller has been restarted since
+  DriveFault fault;              // first fault of any drive or of the bus since fault_reset()
   hal::BusState bus_state = hal::BusState::kErrorActive;
   DriveCounters counters;
 };
@@ -77,10 +82,11 @@ class DriveMaster {
 
   // Drains the port (bounded), updates feedback and latches faults. Call first in a cycle.
   void receive(TimeNs now);
-  // Boot steps, or the RPDOs (controlword + target) and the SYNC. q_target_rad is used only by
-  // drives in operation enabled with enable set: every other drive is sent its own actual
-  // position, so a drive never jumps when it is enabled. The caller must start the path from
-  // feedback().q_actual_rad.
+  // Boot steps, or the RPDOs (controlword + target) and the SYNC, and the master's heartbeat
+  // when it is due. q_target_rad is used only by drives in operation enabled with enable set:
+  // every other drive is sent its own actual position, so a drive never jumps when it is
+  // enabled. The caller must start the path from feedback().q_actual_rad. Without enable the
+  // drives are kept in switch on disabled (no voltage on the motors).
   void transmit(TimeNs now, const JointVector& q_target_rad, bool enable);
   void cycle(TimeNs now, const JointVector& q_target_rad, bool enable) {
     receive(now);
@@ -94,9 +100,21 @@ class DriveMaster {
   // The explicit recovery: clears the latched faults and the quick stop, sends a fault reset
   // (rising edge of controlword bit 7) to drives in fault, re-arms the heartbeat consumers and
   // restarts the boot of failed drives. Drives re-enable only when transmit() is given enable.
-  void fault_reset();
+  // After a bus-off it waits for the kernel's restart of the controller (the port's
+  // restart_count past the one at the bus-off, the bus no longer off): before that the reset is
+  // refused (false, everything stays latched); after it every drive is booted again, since
+  // none can be trusted to have kept its state (the heartbeat consumers quick-stopped them).
+  bool fault_reset();
+  // The orderly end (the arm already at standstill): from the next transmit() on, every drive
+  // gets CiA 402 shutdown (operation enabled -> ready to switch on), then disable voltage
+  // (-> switch on disabled), each step waiting for the statuswords (at most the transition
+  // timeout, latched when it runs out); then NMT enter pre-operational to every node, after
+  // which transmit() sends only the master's heartbeat. feedback().shut_down tells when.
+  void shut_down();
 
  private:
+  enum class ShutdownStep : std::uint8_t { kNone, kShutdown, kDisableVoltage, kPreOperational };
+
   struct Channel {
     std::uint8_t node = 0;
     JointUnits units;
@@ -128,10 +146,14 @@ class DriveMaster {
   void on_emcy(int joint, const hal::CanFrame& frame, TimeNs now);
   void advance_boot(int joint, TimeNs now);
   void check_timeouts(int joint, TimeNs now);
+  void keep_device_name(int joint);
   void check_bus(TimeNs now);
   void update_summary(TimeNs now);
   void transmit_boot(int joint, TimeNs now);
   void transmit_cyclic(int joint, const JointVector& q_target_rad, bool enable);
+  void transmit_shutdown(TimeNs now);
+  bool shutdown_step_reached(const JointFeedback& f) const;
+  void transmit_heartbeat(TimeNs now);
   void latch(int joint, DriveFaultKind kind, TimeNs now, std::uint32_t code);
   bool send(const hal::CanFrame& frame);
 
@@ -147,6 +169,11 @@ class DriveMaster {
   TimeNs transition_timeout_ = 0;
   TimeNs heartbeat_timeout_ = 0;
   TimeNs boot_timeout_ = 0;
+  TimeNs master_heartbeat_period_ = 0;
+  TimeNs next_master_heartbeat_ = -1;  // -1: the first transmit() sends one
+  ShutdownStep shutdown_ = ShutdownStep::kNone;
+  std::uint32_t restarts_at_bus_off_ = 0;
+  TimeNs shutdown_step_since_ = -1;
   std::uint32_t tx_full_seen_ = 0;
   bool send_failed_ = false;
   DriveFeedback feedback_;

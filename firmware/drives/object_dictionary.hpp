@@ -7,7 +7,12 @@
 namespace aca::canopen {
 
 inline constexpr std::uint16_t kDeviceType = 0x1000;
+inline constexpr std::uint16_t kDeviceName = 0x1008;         // visible string (> 4 bytes)
+inline constexpr std::uint16_t kHeartbeatConsumer = 0x1016;  // sub 1: node << 16 | time in ms
 inline constexpr std::uint16_t kHeartbeatProducer = 0x1017;
+inline constexpr std::uint16_t kIdentity = 0x1018;  // sub 1 vendor id, sub 2 product code
+inline constexpr std::uint16_t kAbortConnectionOption = 0x6007;  // CiA 402
+inline constexpr std::uint16_t kQuickStopOption = 0x605A;        // CiA 402
 inline constexpr std::uint16_t kRpdo1Comm = 0x1400;  // sub 1 COB-ID, sub 2 transmission type
 inline constexpr std::uint16_t kRpdo1Map = 0x1600;   // sub 0 count, subs 1.. mapping entries
 inline constexpr std::uint16_t kTpdo1Comm = 0x1800;
@@ -22,6 +27,7 @@ constexpr std::uint32_t pdo_map_entry(std::uint16_t index, std::uint8_t sub, std
 }
 
 // SDO abort codes (CiA 301, table 22).
+inline constexpr std::uint32_t kSdoAbortToggle = 0x05030000;
 inline constexpr std::uint32_t kSdoAbortTimeout = 0x05040000;
 inline constexpr std::uint32_t kSdoAbortBadCommand = 0x05040001;
 inline constexpr std::uint32_t kSdoAbortReadOnly = 0x06010002;

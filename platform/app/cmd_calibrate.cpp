@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "firmware/common/camera_pose.hpp"
 #include "core/kinect_disparity.hpp"
+#include "firmware/common/camera_pose.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
 #include "platform/app/commands.hpp"
 #include "platform/calibration/kinect_extrinsics.hpp"
@@ -67,6 +67,8 @@ bool load_views(const std::string& path, std::vector<calibration::CalibrationVie
 
 }  // namespace
 
+const char* const kCalibrateUsage = "usage: aca calibrate --views FILE --config FILE\n";
+
 int cmd_calibrate(int argc, char** argv) {
   std::string views_path, config_path;
   for (int i = 1; i < argc; ++i) {
@@ -80,7 +82,7 @@ int cmd_calibrate(int argc, char** argv) {
     }
   }
   if (views_path.empty() || config_path.empty()) {
-    std::fprintf(stderr, "usage: aca calibrate --views FILE --config FILE\n");
+    std::fputs(kCalibrateUsage, stderr);
     return 2;
   }
   const config::LoadResult loaded = config::load_config(config_path);

@@ -15,6 +15,8 @@ constexpr const char* kUsage =
 
 }  // namespace
 
+const char* const kCheckConfigUsage = kUsage;
+
 int cmd_check_config(int argc, char** argv) {
   if (argc == 2 && std::string_view(argv[1]) == "--doc") {
     std::fputs(config::config_markdown(config::describe_config()).c_str(), stdout);

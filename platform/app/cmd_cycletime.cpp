@@ -97,6 +97,8 @@ bool write_json(const std::string& path, const box::BoxRun& run) {
 
 }  // namespace
 
+const char* const kCycletimeUsage = kUsage;
+
 int cmd_cycletime(int argc, char** argv) {
   Args args(argc, argv, {"cycles", "period-us", "json", "plot", "config", "scenario", "camera"},
             {"rt"});

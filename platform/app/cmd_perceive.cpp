@@ -121,6 +121,8 @@ void print_summary(const std::vector<FrameRecord>& frames) {
 
 }  // namespace
 
+const char* const kPerceiveUsage = kUsage;
+
 int cmd_perceive(int argc, char** argv) {
   Args args(argc, argv, {"recording", "json", "png", "png-every", "learn-frames"});
   std::uint64_t png_every = 30, learn_frames = 30;

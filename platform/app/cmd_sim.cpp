@@ -165,6 +165,8 @@ int suite_command(Args& args) {
 
 }  // namespace
 
+const char* const kSimUsage = kUsage;
+
 int cmd_sim(int argc, char** argv) {
   Args args(argc, argv,
             {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite",

@@ -16,6 +16,8 @@ constexpr const char* kUsage = "usage: aca suite-merge SHARD.json... [--report F
 
 }  // namespace
 
+const char* const kSuiteMergeUsage = kUsage;
+
 int cmd_suite_merge(int argc, char** argv) {
   std::vector<std::string> paths;
   std::string out_path;

@@ -17,11 +17,13 @@
 namespace aca::app {
 namespace {
 
+constexpr const char* kUsage =
+    "usage: aca track-eval --bvh FILE | --cad60 FILE | --utkinect FILE [--json OUT] "
+    "[--set \"KEY = VALUE\"]... [--lateral-px PX] [--depth M] [--noise-scale S] "
+    "[--fir-bound TAPS [--fir-fit FILE]]\n";
+
 int usage() {
-  std::fprintf(stderr,
-               "usage: aca track-eval --bvh FILE | --cad60 FILE | --utkinect FILE [--json OUT] "
-               "[--set \"KEY = VALUE\"]... [--lateral-px PX] [--depth M] [--noise-scale S] "
-               "[--fir-bound TAPS [--fir-fit FILE]]\n");
+  std::fputs(kUsage, stderr);
   return 2;
 }
 
@@ -84,6 +86,8 @@ void print_skeleton(const recordings::SkeletonEval& e) {
 }
 
 }  // namespace
+
+const char* const kTrackEvalUsage = kUsage;
 
 int cmd_track_eval(int argc, char** argv) {
   std::string kind, file, json_out, overrides, fir_fit_file;

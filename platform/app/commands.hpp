@@ -1,6 +1,7 @@
 #pragma once
 // Entry points of the aca subcommands; each returns the process exit status
-// (0 success, 1 run-time failure, 2 bad input).
+// (0 success, 1 run-time failure, 2 bad input; aca run has more, platform/box/exit_status.hpp).
+// Each has its usage text (printed by `aca COMMAND --help`, exit 0).
 
 #include <cstdint>
 #include <string>
@@ -34,5 +35,14 @@ int cmd_run(int argc, char** argv);
 int cmd_cycletime(int argc, char** argv);
 int cmd_perceive(int argc, char** argv);
 int cmd_calibrate(int argc, char** argv);
+
+extern const char* const kCheckConfigUsage;
+extern const char* const kTrackEvalUsage;
+extern const char* const kSimUsage;
+extern const char* const kSuiteMergeUsage;
+extern const char* const kRunUsage;
+extern const char* const kCycletimeUsage;
+extern const char* const kPerceiveUsage;
+extern const char* const kCalibrateUsage;
 
 }  // namespace aca::app

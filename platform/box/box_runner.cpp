@@ -4,8 +4,13 @@
 #include <csignal>
 #include <thread>
 
+#include <cstdio>
+#include <optional>
+
 #include "hal/posix/monotonic_clock.hpp"
 #include "platform/box/depth_relay.hpp"
+#include "platform/canlog/candump_writer.hpp"
+#include "platform/canlog/logging_can_port.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
 #include "platform/report/telemetry_csv.hpp"
@@ -15,6 +20,16 @@ namespace aca::box {
 namespace {
 
 std::atomic<bool> g_stop_requested{false};
+
+// The process's start on the loop's clock: the report's times count from it (a static
+// initialised before main, so close enough to the exec for a figure in seconds).
+const TimeNs g_process_start = hal::MonotonicClock{}.now();
+
+// The orderly shutdown (ramp, hold, disable, NMT pre-operational) takes well under a second; a
+// drive that never answers must not keep the process alive past this.
+constexpr TimeNs kShutdownBudgetNs = 3000 * kNsPerMs;
+
+canlog::CanLogRing g_can_log;  // --canlog: every frame, drained by the logger thread
 
 void on_signal(int) {
   g_stop_requested.store(true);
@@ -34,6 +49,8 @@ struct BoxContext {
   std::atomic<bool> perception_stop{false};
   TimeNs started = 0;
   TimeNs finished = 0;
+  std::optional<canlog::LoggingCanPort> logged_can;
+  std::FILE* canlog = nullptr;
 };
 
 // The devices: the config's real backends, the simulated cell's for the rest. The cell's depth
@@ -58,6 +75,10 @@ bool wired(BoxContext& c, ControlIo& io, std::string& error) {
     return false;
   }
   c.camera = io.camera;
+  if (c.canlog != nullptr) {
+    c.logged_can.emplace(*io.can, c.clock, g_can_log);
+    io.can = &*c.logged_can;
+  }
   return true;
 }
 
@@ -78,26 +99,22 @@ void control_thread(void* arg) {
   c.started = c.clock.now();
   TimeNs next = c.started;
   memory::arm_allocation_counter();
-  // The stop is commanded kStopCycles before the end, so the drives see it and the run has
-  // exactly max_cycles cycles.
-  constexpr std::uint64_t kStopCycles = 3;
-  bool stopping = false;
-  std::uint64_t cycles_after_stop = 0;
-  while (cycles_after_stop < kStopCycles) {
+  // At the end (duration, max_cycles, SIGINT or SIGTERM) the loop shuts down in order: the
+  // cycles run on until the drives are disabled and pre-operational (bounded).
+  TimeNs stop_deadline = -1;
+  while (stop_deadline < 0 || (!c.loop.shutdown_complete() && next < stop_deadline)) {
     c.clock.sleep_until(next);
     if (c.options->cell != nullptr) {
       c.options->cell->step_to(c.clock.now());
       if (c.cell_depth != nullptr) c.relay.forward(*c.cell_depth);
     }
-    const bool limit =
-        (end > 0 && next - c.started >= end) ||
-        (c.options->max_cycles > 0 && c.loop.cycles() + kStopCycles >= c.options->max_cycles);
-    if (!stopping && (limit || g_stop_requested.load())) {
-      c.loop.command(SupervisorEvent::kStop);
-      stopping = true;
+    const bool limit = (end > 0 && next - c.started >= end) ||
+                       (c.options->max_cycles > 0 && c.loop.cycles() >= c.options->max_cycles);
+    if (stop_deadline < 0 && (limit || g_stop_requested.load())) {
+      c.loop.request_shutdown();
+      stop_deadline = next + kShutdownBudgetNs;
     }
     c.loop.run_cycle(next);
-    if (stopping) ++cycles_after_stop;
     next += period;
     // A cycle that ran past the next boundary: skip the boundaries already gone, count them.
     const TimeNs now = c.clock.now();
@@ -127,12 +144,13 @@ void perception_thread(BoxContext& c) {
   memory::disarm_allocation_counter();
 }
 
-// Drains the telemetry ring while the loop runs, so a long run never fills it.
+// Drains the telemetry and CAN log rings while the loop runs, so a long run never fills them.
 void logger_thread(BoxContext& c, report::TelemetryCsvWriter& csv) {
   TelemetryRecord r;
   while (true) {
     const bool done = c.loop_done.load();
-    while (c.loop.telemetry().pop(r)) csv.write(r);
+    while (csv.is_open() && c.loop.telemetry().pop(r)) csv.write(r);
+    if (c.canlog != nullptr) canlog::drain_candump(g_can_log, c.canlog, 0, "can0");
     if (done) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -161,9 +179,20 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
     run.error = options.telemetry_csv + ": cannot write the telemetry file";
     return run;
   }
+  context.canlog = nullptr;
+  context.logged_can.reset();
+  if (!options.canlog.empty()) {
+    context.canlog = std::fopen(options.canlog.c_str(), "w");
+    if (context.canlog == nullptr) {
+      run.error = options.canlog + ": cannot write the CAN log";
+      return run;
+    }
+  }
   memory::PaintedStack stack(config.rt.stack_bytes);
   std::thread logger;
-  if (csv.is_open()) logger = std::thread([&] { logger_thread(context, csv); });
+  if (csv.is_open() || context.canlog != nullptr) {
+    logger = std::thread([&] { logger_thread(context, csv); });
+  }
   // Everything the armed threads (control, perception) allocate from here to the end.
   const std::uint64_t before = memory::counted_allocations();
   std::thread perception([&] { perception_thread(context); });
@@ -173,10 +202,12 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   perception.join();
   wiring::release_devices();
   if (logger.joinable()) logger.join();
+  if (context.canlog != nullptr) std::fclose(context.canlog);
   const std::uint64_t allocations = memory::counted_allocations() - before;
   if (!started || !run.error.empty()) return run;
 
-  run.report = report::collect_report(context.loop, config);
+  run.report = report::collect_report(context.loop, config, g_process_start);
+  run.shutdown_complete = context.loop.shutdown_complete();
   run.timing = &context.loop.timing();
   if (context.camera != nullptr) run.perception = &context.loop.perception_task();
   run.report.heap_allocations_in_loop = allocations;

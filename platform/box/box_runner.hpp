@@ -19,11 +19,14 @@
 namespace aca::box {
 
 struct BoxOptions {
-  double duration_s = 0.0;       // 0: until SIGINT/SIGTERM
-  std::uint64_t max_cycles = 0;  // 0: no limit
-  bool dry_run = false;          // boot and run, but never start (drives stay disabled)
-  bool use_rt = true;            // apply config.rt (SCHED_FIFO, affinity, mlockall)
+  // The run ends after duration_s (0: no limit), max_cycles cycles (0: no limit) or on SIGINT /
+  // SIGTERM, whichever comes first, with the orderly shutdown's cycles after it.
+  double duration_s = 0.0;
+  std::uint64_t max_cycles = 0;
+  bool dry_run = false;  // boot and run, but never start (drives stay disabled)
+  bool use_rt = true;    // apply config.rt (SCHED_FIFO, affinity, mlockall)
   std::string telemetry_csv;
+  std::string canlog;  // candump -l log of every CAN frame the loop sent or received; empty: none
   // The simulated cell that serves the devices the config does not name as real; nullptr when
   // every device is real.
   wiring::PacedCell* cell = nullptr;
@@ -34,6 +37,7 @@ struct BoxRun {
   std::string error;
   RtReport rt;
   std::uint64_t missed_wakeups = 0;  // periods skipped because a cycle ran past them
+  bool shutdown_complete = false;    // the drives were disabled and put pre-operational
   report::RunReport report;
   const CycleTiming* timing = nullptr;  // the loop's histograms (static; valid after the run)
   const PerceptionTask* perception = nullptr;  // depth cameras: per-frame time, frame counts

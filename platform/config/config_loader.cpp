@@ -96,6 +96,13 @@ void validate(Section& root, const Config& config) {
                   config.drives.bus.bitrate_bps);
     root.error_at("loop", message);
   }
+  // Real drives beside people need a real camera: a simulated one sees nobody in the cell.
+  if (config.drives.bus.backend == CanBackend::kSocketCan &&
+      config.camera.backend != CameraBackend::kFreenect && !config.drives.bench) {
+    root.error_at("camera",
+                  "a simulated camera with real drives (drives.bus.backend = \"socketcan\") is "
+                  "refused unless drives.bench = true");
+  }
   // The guard's T_s assumes the drives' quick-stop deceleration; the controller's own protective
   // stop brakes at the robot's qdd_max, which must be at least as hard.
   for (int j = 0; j < kArmJoints; ++j) {

@@ -2,10 +2,31 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 
 namespace aca::config {
 
 namespace {
+
+// Two drives on one node id answer each other's SDOs and PDOs: the bus cannot work. The master's
+// id is a node of the bus as well.
+void check_node_ids(Section& bus, const CanBusConfig& out) {
+  for (std::size_t j = 0; j < out.node_ids.size(); ++j) {
+    for (std::size_t k = 0; k < j; ++k) {
+      if (out.node_ids[j] == out.node_ids[k]) {
+        bus.error_at("node_ids", "node id " + std::to_string(out.node_ids[j]) +
+                                     " is given to joints " + std::to_string(k + 1) + " and " +
+                                     std::to_string(j + 1));
+        return;
+      }
+    }
+    if (out.node_ids[j] == out.master_node_id) {
+      bus.error_at("master_node_id",
+                   "is the node id of joint " + std::to_string(j + 1) + "'s drive");
+      return;
+    }
+  }
+}
 
 void read_bus(Section& bus, CanBusConfig& out) {
   bus.doc("CAN backend: the simulated bus and drives, or a SocketCAN interface")
@@ -30,6 +51,19 @@ void read_bus(Section& bus, CanBusConfig& out) {
   }
   bus.doc("the drives' heartbeat producer time")
       .real("heartbeat_period_s", out.heartbeat_period_s, 0.01, 10.0);
+  bus.doc("the master's own node id: its heartbeat's (0x700 + id), which the drives consume")
+      .integer_as("master_node_id", out.master_node_id, 1, 127);
+  bus.doc("the master's heartbeat producer time")
+      .real("master_heartbeat_period_s", out.master_heartbeat_period_s, 0.01, 10.0);
+  bus.doc(
+         "each drive's consumer time for the master's heartbeat (0x1016); past it the drive "
+         "quick-stops (0x6007)")
+      .real("master_heartbeat_timeout_s", out.master_heartbeat_timeout_s, 0.02, 60.0);
+  check_node_ids(bus, out);
+  if (out.master_heartbeat_timeout_s <= out.master_heartbeat_period_s * 1.5) {
+    bus.error_at("master_heartbeat_timeout_s",
+                 "must exceed 1.5 x master_heartbeat_period_s (one late heartbeat is no loss)");
+  }
   bus.finish();
 }
 
@@ -98,6 +132,24 @@ void read_drive_config(Section& section, DriveConfig& out) {
       .real("boot_timeout_s", out.boot_timeout_s, 0.1, 60.0);
   section.doc("joint side; written to 0x6065 in counts")
       .real("following_error_window_rad", out.following_error_window_rad, 1e-4, 1.0);
+  section
+      .doc(
+          "0x605A, written at boot: 1 or 2 ramp then switch on disabled, 5 or 6 ramp then hold "
+          "in quick stop active (slow-down ramp / quick-stop ramp)")
+      .integer_as("quick_stop_option", out.quick_stop_option, 1, 6);
+  if (!quick_stop_option_allowed(out.quick_stop_option))
+    section.error_at("quick_stop_option", "must be 1, 2, 5 or 6 (a quick stop that ramps)");
+  section
+      .doc(
+          "a test bench: real drives (bus.backend = socketcan) may run with a simulated camera; "
+          "refused otherwise, since such a cell does not see the people in it")
+      .boolean("bench", out.bench);
+  Section identity = section.sub("identity");
+  identity.doc("vendor id every drive must report in 0x1018 sub 1 (checked at boot)")
+      .integer_as("vendor_id", out.identity.vendor_id, 0, 0xFFFFFFFFll);
+  identity.doc("product code every drive must report in 0x1018 sub 2 (checked at boot)")
+      .integer_as("product_code", out.identity.product_code, 0, 0xFFFFFFFFll);
+  identity.finish();
   if (out.heartbeat_timeout_s <= out.bus.heartbeat_period_s * 1.5) {
     section.error_at("heartbeat_timeout_s",
                      "must exceed 1.5 x drives.bus.heartbeat_period_s (one late heartbeat is no "

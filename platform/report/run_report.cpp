@@ -17,7 +17,7 @@ LatencySummary summarize(const CycleHistogram& h) {
   return s;
 }
 
-RunReport collect_report(const ControlLoop& loop, const Config& config) {
+RunReport collect_report(const ControlLoop& loop, const Config& config, TimeNs origin_ns) {
   RunReport r;
   const CycleTiming& t = loop.timing();
   r.cycles = loop.cycles();
@@ -49,7 +49,10 @@ RunReport collect_report(const ControlLoop& loop, const Config& config) {
   r.increased_route_mm = (stats.avoidance_route_m - stats.avoidance_path_m) * 1e3;
   r.min_separation_m =
       stats.min_separation_m < 1e8 ? stats.min_separation_m : RunReport::kNoSeparation;
-  if (stats.drives_enabled_at >= 0) r.drives_enabled_s = to_seconds(stats.drives_enabled_at);
+  if (stats.drives_enabled_at >= 0) {
+    r.drives_enabled_s = to_seconds(stats.drives_enabled_at - origin_ns);
+  }
+  r.drives_ever_enabled = loop.drives() != nullptr && loop.drives()->feedback().ever_enabled;
   for (int i = 0; i < stats.fault_count; ++i) {
     const FaultRecord& f = stats.faults[static_cast<std::size_t>(i)];
     r.faults.push_back({to_seconds(f.fault.detected_at), drive_fault_name(f.fault.kind),
@@ -166,6 +169,7 @@ void write_fields(JsonWriter& json, const RunReport& r) {
   } else {
     json.number("drives_enabled_s", r.drives_enabled_s);
   }
+  json.boolean("drives_ever_enabled", r.drives_ever_enabled);
   json.begin_array("faults");
   for (const RunReport::Fault& f : r.faults) {
     json.begin_object()
@@ -189,10 +193,14 @@ void print_summary(std::FILE* out, const RunReport& r) {
                "overruns %llu)\n",
                r.compute.p50_us, r.compute.p99_us, r.compute.p999_us, r.compute.max_us, r.period_us,
                static_cast<unsigned long long>(r.overruns));
-  std::fprintf(out,
-               "drives enabled after %.3f s; working path: %.1f cycles, end effector within "
-               "%.3f mm of the path\n",
-               r.drives_enabled_s, r.path_cycles, r.ee_path_error_max_mm);
+  if (r.drives_enabled_s >= 0) {
+    std::fprintf(out, "drives enabled after %.3f s; ", r.drives_enabled_s);
+  } else {
+    std::fprintf(out, "drives never all enabled%s; ",
+                 r.drives_ever_enabled ? " (some were)" : ", none ever");
+  }
+  std::fprintf(out, "working path: %.1f cycles, end effector within %.3f mm of the path\n",
+               r.path_cycles, r.ee_path_error_max_mm);
   std::fprintf(out,
                "production: path progress %.2f m of %.2f m in an empty cell, throughput ratio "
                "%.3f; %lld action changes, %.1f per min\n",

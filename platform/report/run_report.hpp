@@ -78,7 +78,10 @@ struct RunReport {
   std::int64_t person_frames = 0;
   std::int64_t person_frames_detected = 0;
   std::array<double, kJointCount> skeleton_error_mm{};
-  double drives_enabled_s = -1;  // simulated time until all six drives were enabled (-1: never)
+  // Time from the run's origin (the simulation's start; `aca run`: the process start) until all
+  // six drives were enabled (-1: never), and whether any drive ever reported operation enabled.
+  double drives_enabled_s = -1;
+  bool drives_ever_enabled = false;
   struct Fault {
     double t_s;
     std::string kind;
@@ -89,7 +92,8 @@ struct RunReport {
 };
 
 // Fills everything the loop itself knows; the caller adds memory, hash and timing figures.
-RunReport collect_report(const ControlLoop& loop, const Config& config);
+// origin_ns: the clock time the report's times count from.
+RunReport collect_report(const ControlLoop& loop, const Config& config, TimeNs origin_ns = 0);
 
 // Writes the report's fields into an open JSON object (callers add their own fields around).
 void write_fields(JsonWriter& json, const RunReport& r);

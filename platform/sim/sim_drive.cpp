@@ -16,6 +16,9 @@ using cia402::State;
 using namespace canopen;
 
 constexpr std::uint8_t kErrorRegisterGeneric = 0x01;
+// 0x1008, longer than 4 bytes: uploaded in segments (CiA 301 7.2.4.3.5).
+constexpr char kDeviceNameText[] = "ACA simulated CiA 402 servo";
+constexpr int kDeviceNameBytes = sizeof kDeviceNameText - 1;
 
 bool mappable_rx(std::uint32_t entry) {
   return entry == pdo_map_entry(cia402::kControlword, 0, 16) ||
@@ -63,6 +66,8 @@ void SimDrive::reset_communication() {
   tpdo_count_ = 1;
   tpdo_map_[0] = pdo_map_entry(cia402::kStatusword, 0, 16);
   tpdo_map_[1] = 0;
+  heartbeat_consumer_ = 0;  // communication objects (0x1000-0x1FFF) take their defaults
+  master_heartbeat_at_ = -1;
   nmt_ = Nmt::kPreOperational;
   rpdo_pending_ = false;
   last_sync_ = -1;
@@ -83,6 +88,9 @@ void SimDrive::on_frame(const hal::CanFrame& frame, TimeNs now) {
     on_sync(now);
   } else if (frame.id == kSdoRxBase + node_) {
     on_sdo(frame);
+  } else if (heartbeat_consumer_ != 0 &&
+             frame.id == kHeartbeatBase + ((heartbeat_consumer_ >> 16) & 0x7F)) {
+    master_heartbeat_at_ = now;  // CiA 301: the consumer runs from the first heartbeat on
   } else if (frame.id == (rpdo_cob_ & 0x7FF) && (rpdo_cob_ & kPdoCobIdInvalid) == 0 &&
              nmt_ == Nmt::kOperational) {
     if (frame.dlc != mapped_bytes(rpdo_map_, rpdo_count_)) return;  // PDO length error
@@ -114,6 +122,8 @@ void SimDrive::on_nmt(const hal::CanFrame& frame) {
     case NmtCommand::kResetNode:
       mode_ = 0;
       following_window_counts_ = 0;
+      abort_connection_ = 1;
+      quick_stop_option_ = 2;
       [[fallthrough]];
     case NmtCommand::kResetCommunication:
       reset_communication();
@@ -165,7 +175,9 @@ void SimDrive::on_sync(TimeNs now) {
 // --- SDO server --------------------------------------------------------------------------------
 
 bool SimDrive::lookup(std::uint16_t index, std::uint8_t sub, Entry& out, std::uint32_t& abort) {
-  static std::uint32_t two = 2;  // highest sub-index of the PDO communication records
+  static std::uint32_t two = 2;   // highest sub-index of the PDO communication records
+  static std::uint32_t one = 1;   // of the heartbeat consumer list (one master)
+  static std::uint32_t four = 4;  // of the identity record
   struct Row {
     std::uint16_t index;
     std::uint8_t sub;
@@ -174,6 +186,13 @@ bool SimDrive::lookup(std::uint16_t index, std::uint8_t sub, Entry& out, std::ui
   const Row rows[] = {
       {kDeviceType, 0, {&device_type_, 4, false}},
       {kHeartbeatProducer, 0, {&heartbeat_ms_, 2, true}},
+      {kHeartbeatConsumer, 0, {&one, 1, false}},
+      {kHeartbeatConsumer, 1, {&heartbeat_consumer_, 4, true}},
+      {kIdentity, 0, {&four, 1, false}},
+      {kIdentity, 1, {&vendor_id_, 4, false}},
+      {kIdentity, 2, {&product_code_, 4, false}},
+      {kAbortConnectionOption, 0, {&abort_connection_, 2, true}},
+      {kQuickStopOption, 0, {&quick_stop_option_, 2, true}},
       {kRpdo1Comm, 0, {&two, 1, false}},
       {kRpdo1Comm, 1, {&rpdo_cob_, 4, true}},
       {kRpdo1Comm, 2, {&rpdo_type_, 1, true}},
@@ -220,6 +239,11 @@ std::uint32_t SimDrive::check_write(std::uint16_t index, std::uint8_t sub,
     }
     return (rx ? mappable_rx(value) : mappable_tx(value)) ? 0 : kSdoAbortCannotMap;
   }
+  // This drive implements no action on a lost master but fault, disable voltage, quick stop;
+  // and quick stops with the ramp (1, 2, 5, 6) or without (0, power off).
+  if (index == kAbortConnectionOption && (value < 1 || value > 3)) return kSdoAbortInvalidValue;
+  if (index == kQuickStopOption && value > 6) return kSdoAbortInvalidValue;
+  if (index == kQuickStopOption && (value == 3 || value == 4)) return kSdoAbortInvalidValue;
   if (index == cia402::kModesOfOperation && value != 0 &&
       value != static_cast<std::uint8_t>(cia402::kModeCsp))
     return kSdoAbortInvalidValue;
@@ -236,8 +260,17 @@ void SimDrive::on_sdo(const hal::CanFrame& frame) {
     bus_.node_send(sdo_abort_frame(reply_id, index, sub, code));
   };
   const int ccs = cmd >> 5;
-  if (ccs == 4) return;  // the client aborted: nothing to answer
+  if (ccs == 4) {  // the client aborted: nothing to answer
+    name_upload_active_ = false;
+    return;
+  }
+  if (ccs == 3) return on_upload_segment(cmd);
   if (ccs != 1 && ccs != 2) return abort(kSdoAbortBadCommand);
+  name_upload_active_ = false;  // a new transfer ends an unfinished one
+  if (index == kDeviceName && sub == 0) {
+    if (ccs == 1) return abort(kSdoAbortReadOnly);
+    return start_name_upload();
+  }
   Entry e{};
   std::uint32_t code = 0;
   if (!lookup(index, sub, e, code)) return abort(code);
@@ -263,6 +296,49 @@ void SimDrive::on_sdo(const hal::CanFrame& frame) {
   if (index == kHeartbeatProducer) next_heartbeat_ = now_ + static_cast<TimeNs>(value) * kNsPerMs;
   if (index == cia402::kControlword) apply_controlword(static_cast<std::uint16_t>(value));
   reply.data[0] = 0x60;
+  bus_.node_send(reply);
+}
+
+void SimDrive::start_name_upload() {
+  hal::CanFrame reply;
+  reply.id = kSdoTxBase + node_;
+  reply.dlc = 8;
+  reply.data[0] = 0x41;  // scs 2, not expedited, size indicated
+  put_le(reply, 1, 2, kDeviceName);
+  reply.data[3] = 0;
+  put_le(reply, 4, 4, kDeviceNameBytes);
+  name_upload_active_ = true;
+  name_upload_toggle_ = false;
+  name_upload_offset_ = 0;
+  bus_.node_send(reply);
+}
+
+// One upload segment request: the next 7 bytes (fewer in the last, c set), if the toggle bit
+// alternated; else the transfer is aborted.
+void SimDrive::on_upload_segment(std::uint8_t cmd) {
+  const std::uint32_t reply_id = kSdoTxBase + node_;
+  if (!name_upload_active_) {
+    return bus_.node_send(sdo_abort_frame(reply_id, kDeviceName, 0, kSdoAbortBadCommand));
+  }
+  if (((cmd & 0x10) != 0) != name_upload_toggle_) {
+    name_upload_active_ = false;
+    return bus_.node_send(sdo_abort_frame(reply_id, kDeviceName, 0, kSdoAbortToggle));
+  }
+  const int left = kDeviceNameBytes - name_upload_offset_;
+  const int bytes = left < 7 ? left : 7;
+  const bool last = bytes == left;
+  hal::CanFrame reply;
+  reply.id = reply_id;
+  reply.dlc = 8;
+  reply.data[0] = static_cast<std::uint8_t>((name_upload_toggle_ ? 0x10 : 0) | (7 - bytes) << 1 |
+                                            (last ? 1 : 0));
+  for (int i = 0; i < bytes; ++i) {
+    reply.data[static_cast<std::size_t>(1 + i)] =
+        static_cast<std::uint8_t>(kDeviceNameText[name_upload_offset_ + i]);
+  }
+  name_upload_offset_ += bytes;
+  name_upload_toggle_ = !name_upload_toggle_;
+  name_upload_active_ = !last;
   bus_.node_send(reply);
 }
 
@@ -300,7 +376,8 @@ void SimDrive::apply_controlword(std::uint16_t cw) {
       if (switch_on) state_ = State::kSwitchedOn;
       if (shutdown) state_ = State::kReadyToSwitchOn;
       if (disable_voltage) state_ = State::kSwitchOnDisabled;
-      if (quick_stop) state_ = State::kQuickStopActive;
+      if (quick_stop)
+        state_ = quick_stop_option_ == 0 ? State::kSwitchOnDisabled : State::kQuickStopActive;
       break;
     case State::kQuickStopActive:
       if (disable_voltage) state_ = State::kSwitchOnDisabled;
@@ -352,6 +429,7 @@ void SimDrive::advance(TimeNs now) {
     step_motion(to_seconds(rest));
   }
   now_ = now;
+  watch_master(now);
   if (heartbeat_ms_ == 0 || heartbeat_lost_ || nmt_ == Nmt::kStopped) return;
   if (now >= next_heartbeat_) {
     const NmtState s =
@@ -360,6 +438,30 @@ void SimDrive::advance(TimeNs now) {
     const TimeNs period = static_cast<TimeNs>(heartbeat_ms_) * kNsPerMs;
     next_heartbeat_ = std::max(next_heartbeat_ + period, now - period + 1);
     if (next_heartbeat_ <= now) next_heartbeat_ = now + period;
+  }
+}
+
+// The heartbeat consumer: a master heartbeat older than the consumer time is a heartbeat event
+// (once per loss; a heartbeat that comes back re-arms it).
+void SimDrive::watch_master(TimeNs now) {
+  const auto timeout = static_cast<TimeNs>(heartbeat_consumer_ & 0xFFFF) * kNsPerMs;
+  if (timeout == 0 || master_heartbeat_at_ < 0 || now - master_heartbeat_at_ <= timeout) return;
+  master_heartbeat_at_ = -1;
+  on_master_lost();
+}
+
+// CiA 402 0x6007: 1 fault, 2 disable voltage, 3 quick stop; and an EMCY (heartbeat error).
+void SimDrive::on_master_lost() {
+  constexpr std::uint16_t kEmcyHeartbeat = 0x8130;
+  master_missed_ = true;
+  if (abort_connection_ == 1) return enter_fault(kEmcyHeartbeat);
+  if (nmt_ != Nmt::kStopped)
+    bus_.node_send(emcy_frame(node_, kEmcyHeartbeat, kErrorRegisterGeneric));
+  if (state_ == State::kFault || state_ == State::kFaultReactionActive) return;
+  if (abort_connection_ == 2) {
+    state_ = State::kSwitchOnDisabled;
+  } else if (state_ == State::kOperationEnabled) {
+    state_ = quick_stop_option_ == 0 ? State::kSwitchOnDisabled : State::kQuickStopActive;
   }
 }
 
@@ -393,6 +495,8 @@ void SimDrive::step_motion(double dt) {
     if (jammed_) v_rad_s_ = 0.0;
     q_rad_ += v_rad_s_ * dt;
     if (state_ == State::kFaultReactionActive && v_rad_s_ == 0.0) state_ = State::kFault;
+    if (state_ == State::kQuickStopActive && v_rad_s_ == 0.0 && quick_stop_disables())
+      state_ = State::kSwitchOnDisabled;
     return;
   }
   v_rad_s_ = 0.0;  // power stage off, holding brake engaged

@@ -3,7 +3,9 @@
 // master configures, the CiA 402 state machine driven by the controlword of RPDO1 at SYNC,
 // TPDO1 on SYNC, cyclic synchronous position tracking (second order with velocity feedforward,
 // velocity and acceleration limits), following-error detection -> fault + EMCY, heartbeat
-// producer. It holds the true joint angle (ground truth for the sim cell).
+// producer, and a heartbeat consumer of the master (0x1016): a missed master heartbeat is acted
+// on as 0x6007 says (quick stop), the quick stop as 0x605A says. It holds the true joint angle
+// (ground truth for the sim cell).
 #include <cstdint>
 
 #include "firmware/drives/cia402.hpp"
@@ -38,6 +40,9 @@ class SimDrive final : public SimCanNode {
   cia402::State state() const { return state_; }
   std::uint8_t node() const { return node_; }
   bool operational() const { return nmt_ == Nmt::kOperational; }
+  bool pre_operational() const { return nmt_ == Nmt::kPreOperational; }
+  // The master's heartbeat was missed (0x1016 consumer timeout) since the last reset.
+  bool master_heartbeat_missed() const { return master_missed_; }
 
   // --- fault injection ---
   // A drive fault with this EMCY error code (default: continuous over-current).
@@ -49,6 +54,11 @@ class SimDrive final : public SimCanNode {
   // The joint is mechanically blocked: it cannot move, so a moving target ends in a following
   // error.
   void set_jammed(bool jammed) { jammed_ = jammed; }
+  // Another drive's identity (0x1018), as a wrong part on the bus would report.
+  void set_identity(std::uint32_t vendor_id, std::uint32_t product_code) {
+    vendor_id_ = vendor_id;
+    product_code_ = product_code;
+  }
 
  private:
   enum class Nmt : std::uint8_t { kPreOperational, kOperational, kStopped };
@@ -60,6 +70,8 @@ class SimDrive final : public SimCanNode {
 
   void on_nmt(const hal::CanFrame& frame);
   void on_sdo(const hal::CanFrame& frame);
+  void start_name_upload();
+  void on_upload_segment(std::uint8_t cmd);
   void on_sync(TimeNs now);
   void reset_communication();
   bool lookup(std::uint16_t index, std::uint8_t sub, Entry& out, std::uint32_t& abort);
@@ -67,6 +79,10 @@ class SimDrive final : public SimCanNode {
   void apply_controlword(std::uint16_t cw);
   void enter_fault(std::uint16_t emcy_code);
   void step_motion(double dt);
+  void watch_master(TimeNs now);
+  void on_master_lost();
+  // Quick stop option 0x605A: after the ramp, switch on disabled (1, 2) or hold (5, 6).
+  bool quick_stop_disables() const { return quick_stop_option_ == 1 || quick_stop_option_ == 2; }
   std::uint16_t statusword() const;
 
   SimCanBus& bus_;
@@ -94,6 +110,17 @@ class SimDrive final : public SimCanNode {
   std::uint32_t target_counts_ = 0;
   std::uint32_t status_value_ = 0;
   std::uint32_t position_value_ = 0;
+  std::uint32_t vendor_id_ = 0x00000ACA;  // 0x1018: the default DriveIdentity's
+  std::uint32_t product_code_ = 0x00003016;
+  std::uint32_t heartbeat_consumer_ = 0;  // 0x1016 sub 1: node << 16 | time in ms
+  std::uint32_t abort_connection_ = 1;    // 0x6007 (CiA 402 default: fault)
+  std::uint32_t quick_stop_option_ = 2;   // 0x605A (CiA 402 default)
+  TimeNs master_heartbeat_at_ = -1;       // last master heartbeat (-1: none since reset)
+  bool master_missed_ = false;
+  // The segmented upload of the device name (0x1008) in progress, if any.
+  bool name_upload_active_ = false;
+  bool name_upload_toggle_ = false;
+  int name_upload_offset_ = 0;
 
   Nmt nmt_ = Nmt::kPreOperational;
   cia402::State state_ = cia402::State::kSwitchOnDisabled;

@@ -125,30 +125,54 @@ TEST(Pdo, RpdoAndTpdoLayout) {
 }
 
 TEST(BootPlan, FramesOfNodeThree) {
-  const BootPlan plan = make_boot_plan(3, 100, 1000);
-  // Device type check first, then the RPDO mapping procedure of CiA 301 7.4.8.
+  BootParameters p;
+  p.heartbeat_ms = 100;
+  p.following_error_counts = 1000;
+  p.master_node = 0x7F;
+  p.master_timeout_ms = 250;
+  p.quick_stop_option = 6;
+  p.vendor_id = 0x00000ACA;
+  p.product_code = 0x00003016;
+  const BootPlan plan = make_boot_plan(3, p);
+  // Device type and identity checks first, then the RPDO mapping procedure of CiA 301 7.4.8.
   EXPECT_TRUE(
       frame_is(sdo_request_frame(3, plan[0].request), 0x603, {0x40, 0x00, 0x10, 0x00, 0, 0, 0, 0}));
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[1].request), 0x603,
+  EXPECT_TRUE(
+      frame_is(sdo_request_frame(3, plan[1].request), 0x603, {0x40, 0x18, 0x10, 0x01, 0, 0, 0, 0}));
+  EXPECT_TRUE(plan[1].identity && plan[2].identity);
+  EXPECT_EQ(plan[1].expect, 0x00000ACAu);
+  EXPECT_EQ(plan[2].expect, 0x00003016u);
+  EXPECT_EQ(plan[2].request.sub, 2);
+  EXPECT_TRUE(plan[3].request.upload);  // the device name, for the record
+  EXPECT_EQ(plan[3].request.index, 0x1008);
+  const int o = 3;  // the identity checks and the name before the mapping
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 1].request), 0x603,
                        {0x23, 0x00, 0x14, 0x01, 0x03, 0x02, 0x00, 0x80}));  // RPDO1 invalid
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[2].request), 0x603,
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 2].request), 0x603,
                        {0x2F, 0x00, 0x16, 0x00, 0x00, 0, 0, 0}));  // clear mapping
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[4].request), 0x603,
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 4].request), 0x603,
                        {0x23, 0x00, 0x16, 0x02, 0x20, 0x00, 0x7A, 0x60}));  // 0x607A, 32 bit
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[6].request), 0x603,
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 6].request), 0x603,
                        {0x2F, 0x00, 0x14, 0x02, 0x01, 0, 0, 0}));  // synchronous every SYNC
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[7].request), 0x603,
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 7].request), 0x603,
                        {0x23, 0x00, 0x14, 0x01, 0x03, 0x02, 0x00, 0x00}));  // RPDO1 valid
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[11].request), 0x603,
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 11].request), 0x603,
                        {0x23, 0x00, 0x1A, 0x02, 0x20, 0x00, 0x64, 0x60}));  // 0x6064, 32 bit
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[15].request), 0x603,
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 15].request), 0x603,
                        {0x2F, 0x60, 0x60, 0x00, 0x08, 0, 0, 0}));  // CSP
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[17].request), 0x603,
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 17].request), 0x603,
                        {0x23, 0x65, 0x60, 0x00, 0xE8, 0x03, 0x00, 0x00}));
-  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[18].request), 0x603,
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 18].request), 0x603,
+                       {0x2B, 0x5A, 0x60, 0x00, 0x06, 0x00, 0, 0}));  // quick stop: ramp, hold
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 19].request), 0x603,
+                       {0x2B, 0x07, 0x60, 0x00, 0x03, 0x00, 0, 0}));  // lost master: quick stop
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[o + 20].request), 0x603,
+                       {0x23, 0x16, 0x10, 0x01, 0xFA, 0x00, 0x7F, 0x00}));  // node 127, 250 ms
+  // The drive's own heartbeat last: the master's consumer starts from it.
+  EXPECT_TRUE(frame_is(sdo_request_frame(3, plan[kBootSteps - 1].request), 0x603,
                        {0x2B, 0x17, 0x10, 0x00, 0x64, 0x00, 0, 0}));
-  EXPECT_TRUE(plan[16].request.upload);
-  EXPECT_EQ(plan[16].request.index, 0x6061);
+  EXPECT_TRUE(plan[o + 16].request.upload);
+  EXPECT_EQ(plan[o + 16].request.index, 0x6061);
 }
 
 }  // namespace

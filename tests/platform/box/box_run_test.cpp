@@ -67,7 +67,8 @@ TEST(BoxRun, FreenectCameraOnTheWalkinRecordingThroughFakenect) {
   const CommandRun r = aca_run_on_fakenect(
       recording, "--config " + test::source_dir() + "/config/fakenect_walkin.toml" +
                      " --no-rt --duration 8.5 --report " + report.string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // The recording's end is a camera loss: exit status 4 (platform/box/exit_status.hpp).
+  ASSERT_EQ(r.exit_code, 4) << r.output;
   const std::string json = read_text(report);
   fs::remove(report);
   const double frames = json_number(json, "perception_frames");

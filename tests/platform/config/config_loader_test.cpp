@@ -82,6 +82,26 @@ TEST(ConfigLoader, MissingFileIsAnError) {
   EXPECT_NE(result.error.find("/nonexistent/aca.toml"), std::string::npos);
 }
 
+// A test bench may pair real drives with a simulated camera, when the config says so; the
+// lifecycle keys reach the drive config.
+TEST(ConfigLoader, BenchAcceptsRealDrivesWithASimulatedCamera) {
+  const auto result = config::load_config_text(
+      "[camera]\nbackend = \"sim_skeleton\"\n[drives]\nbench = true\nquick_stop_option = 2\n"
+      "[drives.identity]\nvendor_id = 0x1234\nproduct_code = 7\n[drives.bus]\n"
+      "backend = \"socketcan\"\nmaster_node_id = 100\nmaster_heartbeat_period_s = 0.02\n"
+      "master_heartbeat_timeout_s = 0.1\n",
+      "bench.toml");
+  ASSERT_TRUE(result.config.has_value()) << result.error;
+  const DriveConfig& d = result.config->drives;
+  EXPECT_TRUE(d.bench);
+  EXPECT_EQ(d.quick_stop_option, 2);
+  EXPECT_EQ(d.identity.vendor_id, 0x1234u);
+  EXPECT_EQ(d.identity.product_code, 7u);
+  EXPECT_EQ(d.bus.master_node_id, 100);
+  EXPECT_DOUBLE_EQ(d.bus.master_heartbeat_period_s, 0.02);
+  EXPECT_DOUBLE_EQ(d.bus.master_heartbeat_timeout_s, 0.1);
+}
+
 // Every malformed example is rejected with its one expected FILE:LINE: KEY: message.
 TEST(ConfigLoader, RejectsEachMalformedExampleAtTheRightLine) {
   const auto cases = test::bad_input_cases("bad_configs");

@@ -1,0 +1,1 @@
+aca_test_suite(app_lifecycle LIBS firmware_common)
