@@ -38,9 +38,10 @@ TEST(DriveMaster, BootStartsWithResetCommunicationThenSdoAfterBootUp) {
   DriveMaster master(config, port);
   const JointVector q = JointVector::Zero();
   master.cycle(4 * kNsPerMs, q, true);
-  ASSERT_EQ(port.sent_count, 2);
-  EXPECT_TRUE(frame_is(port.sent[0], 0x000, {0x82, 0x00}));  // reset communication, all nodes
-  EXPECT_TRUE(frame_is(port.sent[1], 0x080, {}));            // SYNC every cycle
+  ASSERT_EQ(port.sent_count, 3);
+  EXPECT_TRUE(frame_is(port.sent[0], 0x77F, {0x05}));        // the master's heartbeat, node 127
+  EXPECT_TRUE(frame_is(port.sent[1], 0x000, {0x82, 0x00}));  // reset communication, all nodes
+  EXPECT_TRUE(frame_is(port.sent[2], 0x080, {}));            // SYNC every cycle
   port.clear_sent();
   port.queue(frame(0x703, {0x00}));  // boot-up of node 3
   master.cycle(8 * kNsPerMs, q, true);

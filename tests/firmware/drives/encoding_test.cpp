@@ -53,16 +53,20 @@ TEST(SdoDecoding, ResponsesOfEverySize) {
   EXPECT_STREQ(sdo_abort_text(0x12345678), "unknown abort code");
 }
 
-TEST(SdoDecoding, TruncatedOrSegmentedIsMalformed) {
+TEST(SdoDecoding, TruncatedOrBlockIsMalformedSegmentedIsTaken) {
   EXPECT_EQ(decode_sdo_response(frame(0x585, {0x60, 0x60, 0x60})).reply, SdoReply::kMalformed);
-  // Segmented upload initiate (e = 0): not used by this master.
-  EXPECT_EQ(decode_sdo_response(frame(0x585, {0x41, 0x08, 0x10, 0x00, 0x20, 0, 0, 0})).reply,
-            SdoReply::kMalformed);
+  EXPECT_EQ(decode_sdo_response(frame(0x585, {0xC0, 0x08, 0x10, 0x00, 0, 0, 0, 0})).reply,
+            SdoReply::kMalformed);  // block upload: not used by this master
+  // Segmented upload initiate (e = 0, s = 1): the size in data[4..7].
+  const SdoResponse r = decode_sdo_response(frame(0x585, {0x41, 0x08, 0x10, 0x00, 0x20, 0, 0, 0}));
+  EXPECT_EQ(r.reply, SdoReply::kUploadSegmented);
+  EXPECT_EQ(r.value, 0x20u);
+  EXPECT_EQ(r.index, 0x1008);
 }
 
 TEST(SdoClient, CompletesTimesOutAndIgnoresStrangers) {
   SdoClient c;
-  c.start({false, 0x6060, 0, 1, 8}, 0);
+  c.start(3, {false, 0x6060, 0, 1, 8}, 0);
   c.on_response(frame(0x583, {0x60, 0x61, 0x60, 0x00, 0, 0, 0, 0}));  // other object
   EXPECT_EQ(c.status(), SdoClient::Status::kPending);
   EXPECT_EQ(c.mismatched(), 1u);
@@ -70,7 +74,7 @@ TEST(SdoClient, CompletesTimesOutAndIgnoresStrangers) {
   EXPECT_EQ(c.status(), SdoClient::Status::kPending);
   c.on_response(frame(0x583, {0x60, 0x60, 0x60, 0x00, 0, 0, 0, 0}));
   EXPECT_EQ(c.status(), SdoClient::Status::kDone);
-  c.start({true, 0x1000, 0, 4, 0}, 100 * kNsPerMs);
+  c.start(3, {true, 0x1000, 0, 4, 0}, 100 * kNsPerMs);
   c.poll(150 * kNsPerMs, 50 * kNsPerMs);
   EXPECT_EQ(c.status(), SdoClient::Status::kTimedOut);
 }

@@ -94,14 +94,15 @@ TEST(SimDrivesMemory, NoAllocationInSteadyState) {
 namespace aca::test {
 namespace {
 
-TEST(SimDrivesBoot, WithoutEnableTheDrivesWaitSwitchedOn) {
+// No voltage on a motor before a start (a dry run): switch on disabled, not switched on.
+TEST(SimDrivesBoot, WithoutEnableTheDrivesWaitSwitchOnDisabled) {
   SimRig rig;
   for (int n = 0; n < 100; ++n) rig.step(rig.master.feedback().q_actual_rad, false);
   EXPECT_TRUE(rig.master.feedback().booted);
   EXPECT_FALSE(rig.master.feedback().all_enabled);
   EXPECT_EQ(rig.master.feedback().fault.kind, DriveFaultKind::kNone);
   for (int j = 0; j < kArmJoints; ++j)
-    EXPECT_EQ(rig.drives.drive(j).state(), cia402::State::kSwitchedOn) << j;
+    EXPECT_EQ(rig.drives.drive(j).state(), cia402::State::kSwitchOnDisabled) << j;
   ASSERT_TRUE(rig.boot(3.0));  // enable then brings them up
 }
 

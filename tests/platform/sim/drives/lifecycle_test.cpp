@@ -175,6 +175,8 @@ TEST(SimDrivesLifecycle, BusOffWaitsForTheRestartThenRebootsOnlyOnAFaultReset) {
   SimRig rig;
   ASSERT_TRUE(rig.boot());
   const JointVector hold = rig.master.feedback().q_actual_rad;
+  // CiA 301: a consumer starts at the first heartbeat it sees after it was configured.
+  for (int n = 0; n < 25; ++n) rig.step(hold, true);
   rig.drives.bus().set_bus_off(true);
   for (int n = 0; n < 100; ++n) rig.step(hold, true);  // 0.4 s: the drives lose the master
   EXPECT_EQ(rig.master.feedback().fault.kind, DriveFaultKind::kBusOff);

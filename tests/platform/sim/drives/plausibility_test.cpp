@@ -75,10 +75,10 @@ TEST(SimDrivesPlausibility, JumpBeyondTheSpeedLimitLatches) {
 
 TEST(SimDrivesPlausibility, EnabledWithoutTheEnableCommandLatches) {
   PlausibleRig rig;
-  // Booted and switched on, never told to enable.
+  // Booted, never told to enable: switch on disabled.
   for (int cycle = 0; cycle < 250; ++cycle) rig.step(rig.master.feedback().q_actual_rad, false);
   ASSERT_TRUE(rig.master.feedback().booted);
-  ASSERT_EQ(rig.master.feedback().joints[2].state, cia402::State::kSwitchedOn);
+  ASSERT_EQ(rig.master.feedback().joints[2].state, cia402::State::kSwitchOnDisabled);
   const JointUnits units(rig.config.joints[2]);
   rig.forge(2, 0x0027, units.counts_from_rad(rig.master.feedback().q_actual_rad[2]));
   rig.step(rig.master.feedback().q_actual_rad, false);
