@@ -2,10 +2,9 @@
 
 #include <atomic>
 #include <csignal>
-#include <thread>
-
 #include <cstdio>
 #include <optional>
+#include <thread>
 
 #include "hal/posix/monotonic_clock.hpp"
 #include "platform/box/depth_relay.hpp"
