@@ -55,7 +55,7 @@ RunReport collect_report(const ControlLoop& loop, const Config& config, TimeNs o
   r.drives_ever_enabled = loop.drives() != nullptr && loop.drives()->feedback().ever_enabled;
   for (int i = 0; i < stats.fault_count; ++i) {
     const FaultRecord& f = stats.faults[static_cast<std::size_t>(i)];
-    r.faults.push_back({to_seconds(f.fault.detected_at), drive_fault_name(f.fault.kind),
+    r.faults.push_back({to_seconds(f.fault.detected_at - origin_ns), drive_fault_name(f.fault.kind),
                         f.fault.joint,
                         static_cast<std::int64_t>(f.quick_stop_cycle - f.detected_cycle)});
   }

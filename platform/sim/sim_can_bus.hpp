@@ -40,6 +40,7 @@ class SimCanBus {
   // SYNC; between the cell's step and the send lie the render and the cycle's compute, which a
   // loaded host stretches by milliseconds. nullptr (the lockstep sim): at the bus time.
   void follow_clock(const hal::Clock* clock) { clock_ = clock; }
+  bool follows_clock() const { return clock_ != nullptr; }
   // A node puts a frame on the bus: receivable on port() from now on.
   void node_send(const hal::CanFrame& frame);
   hal::CanPort& port() { return port_; }

@@ -82,14 +82,14 @@ void SimDrive::reset_communication() {
 void SimDrive::on_frame(const hal::CanFrame& frame, TimeNs now) {
   now_ = now;
   if (frame.extended || frame.rtr) return;
+  if (!is_master_heartbeat(frame)) watch_master(now);
   if (frame.id == kNmtId) {
     on_nmt(frame);
   } else if (frame.id == kSyncId) {
     on_sync(now);
   } else if (frame.id == kSdoRxBase + node_) {
     on_sdo(frame);
-  } else if (heartbeat_consumer_ != 0 &&
-             frame.id == kHeartbeatBase + ((heartbeat_consumer_ >> 16) & 0x7F)) {
+  } else if (is_master_heartbeat(frame)) {
     master_heartbeat_at_ = now;  // CiA 301: the consumer runs from the first heartbeat on
   } else if (frame.id == (rpdo_cob_ & 0x7FF) && (rpdo_cob_ & kPdoCobIdInvalid) == 0 &&
              nmt_ == Nmt::kOperational) {
@@ -429,7 +429,10 @@ void SimDrive::advance(TimeNs now) {
     step_motion(to_seconds(rest));
   }
   now_ = now;
-  watch_master(now);
+  // In a paced cell a host stall moves the whole cell's time past the consumer time before the
+  // master had its turn to send (its heartbeat is the first frame of its next cycle): there the
+  // master's silence is judged when its other frames arrive. The lockstep bus has no stalls.
+  if (!bus_.follows_clock()) watch_master(now);
   if (heartbeat_ms_ == 0 || heartbeat_lost_ || nmt_ == Nmt::kStopped) return;
   if (now >= next_heartbeat_) {
     const NmtState s =
@@ -439,6 +442,11 @@ void SimDrive::advance(TimeNs now) {
     next_heartbeat_ = std::max(next_heartbeat_ + period, now - period + 1);
     if (next_heartbeat_ <= now) next_heartbeat_ = now + period;
   }
+}
+
+bool SimDrive::is_master_heartbeat(const hal::CanFrame& frame) const {
+  return heartbeat_consumer_ != 0 &&
+         frame.id == kHeartbeatBase + ((heartbeat_consumer_ >> 16) & 0x7F);
 }
 
 // The heartbeat consumer: a master heartbeat older than the consumer time is a heartbeat event

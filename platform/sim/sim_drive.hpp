@@ -80,6 +80,7 @@ class SimDrive final : public SimCanNode {
   void enter_fault(std::uint16_t emcy_code);
   void step_motion(double dt);
   void watch_master(TimeNs now);
+  bool is_master_heartbeat(const hal::CanFrame& frame) const;
   void on_master_lost();
   // Quick stop option 0x605A: after the ramp, switch on disabled (1, 2) or hold (5, 6).
   bool quick_stop_disables() const { return quick_stop_option_ == 1 || quick_stop_option_ == 2; }

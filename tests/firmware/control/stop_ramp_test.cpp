@@ -30,8 +30,9 @@ TEST(StopRamp, EachJointBrakesAtItsDecelerationToStandstill) {
     ++steps;
   }
   EXPECT_EQ(steps, 50);  // the fastest joint: 2 rad/s at 10 rad/s^2 in 4 ms steps
+  // v^2 / 2a, less the discretisation: the last step's half period at most.
   for (int j = 0; j < kArmJoints; ++j) {
-    EXPECT_NEAR(ramp.q_rad()[j], v[j] * std::abs(v[j]) / (2 * a[j]), 1e-9) << j;
+    EXPECT_NEAR(ramp.q_rad()[j], v[j] * std::abs(v[j]) / (2 * a[j]), std::abs(v[j]) * dt / 2) << j;
   }
   const JointVector held = ramp.q_rad();
   EXPECT_EQ(ramp.step(dt), held);  // at standstill it holds

@@ -83,7 +83,8 @@ struct BootedMaster {
   std::optional<DriveMaster> master;
   TimeNs now = 0;
 
-  // Boots; with enable, until every drive is enabled, else until all are switched on.
+  // Boots; with enable, until every drive is enabled, else until all are configured and kept
+  // in switch on disabled (no voltage without enable).
   explicit BootedMaster(bool enable) {
     master.emplace(config, port);
     for (int cycle = 0; cycle < 1000; ++cycle) {
@@ -93,7 +94,7 @@ struct BootedMaster {
       const DriveFeedback& f = master->feedback();
       bool ready = enable ? f.all_enabled : f.booted;
       for (const JointFeedback& j : f.joints)
-        ready = ready && (enable || j.state == cia402::State::kSwitchedOn);
+        ready = ready && (enable || j.state == cia402::State::kSwitchOnDisabled);
       if (ready && cycle > 10) return;
     }
     require(false, "the simulated drives boot the master");

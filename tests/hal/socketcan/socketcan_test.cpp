@@ -183,12 +183,18 @@ TEST_F(SocketPairPort, DriveMasterRaisesTheFullQueueAsABusFault) {
   }
   EXPECT_EQ(master.feedback().fault.kind, DriveFaultKind::kTxQueueFull);
   EXPECT_EQ(master.feedback().fault.joint, -1);
-  // The first datagram on the wire is NMT reset communication to every node.
+  // The first datagrams on the wire: the master's heartbeat (node 127, operational), then NMT
+  // reset communication to every node.
   can_frame first;
   ASSERT_EQ(::recv(peer, &first, sizeof first, 0), static_cast<ssize_t>(sizeof first));
-  EXPECT_EQ(first.can_id, 0x000u);
-  EXPECT_EQ(first.len, 2);
-  EXPECT_EQ(first.data[0], 0x82);
+  EXPECT_EQ(first.can_id, 0x77Fu);
+  EXPECT_EQ(first.len, 1);
+  EXPECT_EQ(first.data[0], 0x05);
+  can_frame second;
+  ASSERT_EQ(::recv(peer, &second, sizeof second, 0), static_cast<ssize_t>(sizeof second));
+  EXPECT_EQ(second.can_id, 0x000u);
+  EXPECT_EQ(second.len, 2);
+  EXPECT_EQ(second.data[0], 0x82);
 }
 
 TEST_F(SocketPairPort, ClosedPortIsAnError) {

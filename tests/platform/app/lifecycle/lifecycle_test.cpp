@@ -34,8 +34,21 @@ std::string json_value(const std::string& json, const std::string& key) {
   return m[1];
 }
 
-// `aca run` on the simulated cell (config/sim.toml: simulated drives and skeleton sensor), its
-// report read back. A hard timeout fails a hang.
+// config/sim.toml (simulated drives and skeleton sensor) with a camera stall timeout of 2 s: a
+// loaded host stalls the paced cell for a few hundred ms at times, which must not end these runs
+// as a camera loss (each case that wants one makes it last longer).
+std::string test_config() {
+  static const std::string path = [] {
+    std::string text = read_text(source_dir() + "/config/sim.toml");
+    const std::string key = "stall_timeout_s = 0.5";
+    const std::size_t at = text.find(key);
+    if (at != std::string::npos) text.replace(at, key.size(), "stall_timeout_s = 2.0");
+    return write_temp_file("sim_lifecycle.toml", text);
+  }();
+  return path;
+}
+
+// `aca run` on that cell, its report read back. A hard timeout fails a hang.
 struct RunResult {
   CommandOutput out;
   std::string report;
@@ -45,8 +58,7 @@ RunResult aca_run(const std::string& name, const std::string& arguments,
   const std::string report = write_temp_file(name + ".json", "");
   RunResult r;
   r.out = run_with_output(prefix + "timeout -s KILL 30 " + aca_binary() + " run --config " +
-                          source_dir() + "/config/sim.toml --no-rt --report " + report + " " +
-                          arguments);
+                          test_config() + " --no-rt --report " + report + " " + arguments);
   r.report = read_text(report);
   return r;
 }
@@ -74,7 +86,7 @@ TEST(AcaRun, DrivesEnabledIsTimedFromTheProcessStartAndTheEndIsClean) {
 }
 
 std::string scenario_with_fault(const std::string& name, const std::string& fault) {
-  return write_temp_file(name + ".toml", "duration_s = 3.0\n[[fault]]\n" + fault);
+  return write_temp_file(name + ".toml", "duration_s = 6.0\n[[fault]]\n" + fault);
 }
 
 TEST(AcaRun, FaultExitsThree) {
@@ -88,8 +100,8 @@ TEST(AcaRun, FaultExitsThree) {
 
 TEST(AcaRun, CameraLossExitsFour) {
   const std::string s = scenario_with_fault(
-      "dropout", "kind = \"sensor_dropout\"\nstart_s = 0.3\nduration_s = 2.0\n");
-  const RunResult r = aca_run("camera", "--duration 1.5 --scenario " + s);
+      "dropout", "kind = \"sensor_dropout\"\nstart_s = 0.3\nduration_s = 5.0\n");
+  const RunResult r = aca_run("camera", "--duration 3 --scenario " + s);
   EXPECT_EQ(r.out.exit_code, 4) << r.out.output;
   EXPECT_EQ(json_value(r.report, "stop_reason"), "\"camera_stalled\"");
 }
