@@ -63,6 +63,8 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
   energized_ = false;
+  q_cmd_sent_rad_ = start_q_;
+  q_cmd_velocity_rad_s_ = JointVector::Zero();
   shutdown_ = ShutdownPhase::kNone;
   shutdown_requested_ = false;
   last_input_time_ = io_.clock->now();
@@ -162,7 +164,8 @@ void ControlLoop::begin_shutdown() {
     decel[j] = config_->drives.joints[static_cast<std::size_t>(j)].quick_stop_decel_radps2;
   }
   const bool moving = energized_ && f.all_enabled && supervisor_.state() != SupervisorState::kFault;
-  stop_ramp_.start(state_.q_cmd_rad, moving ? f.velocity_rad_s : JointVector::Zero(), decel);
+  // From the command's own velocity, so that the command stays smooth where the ramp begins.
+  stop_ramp_.start(state_.q_cmd_rad, moving ? q_cmd_velocity_rad_s_ : JointVector::Zero(), decel);
   shutdown_ = moving ? ShutdownPhase::kRamp : ShutdownPhase::kHold;
   hold_since_ = state_.now;
 }
@@ -457,6 +460,9 @@ void ControlLoop::write_outputs() {
   // acceleration are differences over these stamps (the cycle's start is earlier by the
   // compute, which varies).
   drives_->transmit(io_.clock->now(), state_.q_cmd_rad, enable);
+  q_cmd_velocity_rad_s_ =
+      (state_.q_cmd_rad - q_cmd_sent_rad_) / to_seconds(config_->loop.period_ns);
+  q_cmd_sent_rad_ = state_.q_cmd_rad;
   if (shutdown_ == ShutdownPhase::kDisable && drives_->feedback().shut_down) {
     shutdown_ = ShutdownPhase::kDone;
   }

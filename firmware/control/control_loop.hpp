@@ -200,6 +200,8 @@ class ControlLoop {
   bool shutdown_requested_ = false;
   TimeNs hold_since_ = 0;
   StopRamp stop_ramp_;
+  JointVector q_cmd_sent_rad_ = JointVector::Zero();        // the last command sent
+  JointVector q_cmd_velocity_rad_s_ = JointVector::Zero();  // its change over the last period
   const HumanEstimate* human_ = nullptr;  // this cycle's estimate, when a person is tracked
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;
