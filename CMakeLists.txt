@@ -152,8 +152,8 @@ set(ACA_OPTIONAL_SYSTEMD "")
 if(SYSTEMD_FOUND)
   set(ACA_OPTIONAL_SYSTEMD LINK PkgConfig::SYSTEMD)
 endif()
-aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage hal_posix
-           ${ACA_OPTIONAL_SYSTEMD})
+aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage platform_canlog
+           hal_posix ${ACA_OPTIONAL_SYSTEMD})
 target_compile_definitions(platform_box PRIVATE ACA_WITH_SYSTEMD=$<BOOL:${SYSTEMD_FOUND}>)
 aca_module(platform/sim/kinect DEPS firmware_robot hal)
 aca_module(platform/sim/human DEPS firmware_robot platform_recordings)
@@ -207,6 +207,16 @@ foreach(script ${ACA_TOOL_SCRIPTS})
   configure_file(${PROJECT_SOURCE_DIR}/tools/${script} ${PROJECT_BINARY_DIR}/tools/${script} COPYONLY)
 endforeach()
 aca_rt_link(aca)
+# `aca --version`: the project's version and the commit at configure time ("unknown" outside a
+# git checkout). Only main.cpp sees them, so a new commit recompiles one file.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse --short=12 HEAD
+                OUTPUT_VARIABLE ACA_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE ACA_GIT_RESULT)
+if(NOT ACA_GIT_RESULT EQUAL 0 OR ACA_GIT_HASH STREQUAL "")
+  set(ACA_GIT_HASH "unknown")
+endif()
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/platform/app/main.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             ACA_VERSION="${PROJECT_VERSION}" ACA_GIT_HASH="${ACA_GIT_HASH}")
 add_custom_command(TARGET aca POST_BUILD
   COMMAND ${PROJECT_SOURCE_DIR}/tools/rt_section_report.sh $<TARGET_FILE:aca> ${ACA_RT_STATE_BUDGET_BYTES}
   VERBATIM)
