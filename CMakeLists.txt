@@ -136,7 +136,9 @@ if(ACA_WITH_FREENECT)
   set(ACA_OPTIONAL_FREENECT hal_freenect)
 endif()
 aca_module(platform/wiring DEPS firmware_control hal_socketcan ${ACA_OPTIONAL_FREENECT})
-aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage hal_posix)
+aca_module(platform/operator DEPS firmware_control platform_report)
+aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage hal_posix
+           platform_operator)
 aca_module(platform/sim/kinect DEPS firmware_robot hal)
 aca_module(platform/sim/human DEPS firmware_robot platform_recordings)
 aca_module(platform/sim DEPS platform_sim_kinect platform_sim_human platform_config platform_canlog
@@ -176,7 +178,7 @@ add_executable(aca ${APP_SOURCES} $<TARGET_OBJECTS:aca_alloc_counter>)
 target_compile_options(aca PRIVATE ${ACA_WARNINGS})
 target_link_libraries(aca PRIVATE aca_platform)
 aca_declare_layer(platform_app platform/app platform_suite platform_sim platform_box platform_calibration
-                  platform_config ${ACA_OPTIONAL_FREENECT})
+                  platform_config platform_operator ${ACA_OPTIONAL_FREENECT})
 add_dependencies(aca layering)
 target_compile_definitions(aca PRIVATE ACA_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
                            $<$<BOOL:${ACA_WITH_FREENECT}>:ACA_WITH_FREENECT=1>)

@@ -1,10 +1,11 @@
 #!/bin/sh
 # Installs the Debian packages the build, the tests and the plots need, only those missing.
+# chromium: the status page's test renders it headless (tests/platform/operator).
 # Called by the Makefile before every build; a no-op (one dpkg-query) once all are present.
 set -eu
 PACKAGES="cmake g++ make pkg-config libeigen3-dev libfreenect-dev libgtest-dev libgmock-dev \
 libbenchmark-dev libtomlplusplus-dev nlohmann-json3-dev can-utils parallel python3 python3-matplotlib \
-valgrind clang"
+valgrind clang chromium"
 
 missing=""
 for p in $PACKAGES; do

@@ -7,6 +7,7 @@
 #include "core/time.hpp"
 #include "firmware/common/camera_pose.hpp"
 #include "firmware/common/safety_params.hpp"
+#include "firmware/control/operator_config.hpp"
 #include "firmware/drives/drive_config.hpp"
 #include "firmware/planning/planning_config.hpp"
 #include "firmware/robot/robot_config.hpp"
@@ -71,6 +72,7 @@ struct Config {
   SeparationConfig separation;
   SpeedFilterConfig speed_filter;
   PlanningConfig planning;
+  OperatorConfig operator_ui;  // [operator]: aca ctl, the status page, the speed mode
 };
 
 // The safety module's configuration assembled from the controller's.

@@ -1,5 +1,7 @@
 #include "firmware/control/control_loop.hpp"
 
+#include <limits>
+
 #include "core/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
 #include "firmware/robot/path_check.hpp"
@@ -62,6 +64,9 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   drives_.emplace(config.drives, *io_.can);
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
+  reduced_speed_ = config.operator_ui.reduced_speed_at_start;
+  last_tcp_time_ = -1;
+  compute_max_ns_ = 0;
   last_input_time_ = io_.clock->now();
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
 }
@@ -106,6 +111,7 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   // Telemetry records the compute time up to here; its own time shows in the next histograms.
   const TimeNs compute = mark - start;
   timed(Stage::kTelemetry, [&] { record_telemetry(compute, stage_ns); });
+  if (operator_ != nullptr) publish_status(compute);
 
   const TimeNs total = io_.stopwatch->ticks_ns() - start;
   storage_->timing.compute.add(total);
@@ -122,25 +128,59 @@ void ControlLoop::run_cycle(TimeNs intended_wakeup) {
   ++cycle_;
 }
 
-// Operator commands. Start waits until every drive is enabled; a fault reset also resets the
-// drives (the explicit recovery step, docs/ARCHITECTURE.md).
+// Operator commands: the platform's (command()) and the operator interface's mailbox. Start
+// waits until every drive is enabled.
 void ControlLoop::apply_command() {
   if (has_pending_command_) {
     has_pending_command_ = false;
-    if (pending_command_ == SupervisorEvent::kStart) {
-      start_requested_ = true;
-    } else {
-      if (pending_command_ == SupervisorEvent::kFaultReset) drives_->fault_reset();
-      if (pending_command_ == SupervisorEvent::kStop) start_requested_ = false;
-      supervisor_.handle(pending_command_, state_.now, cycle_);
-    }
+    handle_command(pending_command_);
   }
+  take_operator_commands();
   if (start_requested_ && supervisor_.state() == SupervisorState::kReady &&
       drives_->feedback().all_enabled && may_start()) {
     // The path starts where the arm is, never where it was told to be.
     state_.q_cmd_rad = state_.q_meas_rad;
     supervisor_.handle(SupervisorEvent::kStart, state_.now, cycle_);
     start_requested_ = false;
+  }
+}
+
+// A fault reset also resets the drives (the explicit recovery step, docs/ARCHITECTURE.md).
+void ControlLoop::handle_command(SupervisorEvent event) {
+  if (event == SupervisorEvent::kStart) {
+    start_requested_ = true;
+    return;
+  }
+  if (event == SupervisorEvent::kFaultReset) drives_->fault_reset();
+  if (event == SupervisorEvent::kStop) start_requested_ = false;
+  supervisor_.handle(event, state_.now, cycle_);
+}
+
+// The mailbox holds at most kCommandCapacity commands, so the drain is bounded.
+void ControlLoop::take_operator_commands() {
+  if (operator_ == nullptr) return;
+  OperatorCommand c;
+  while (operator_->take_command(c)) {
+    switch (c) {
+      case OperatorCommand::kStart:
+        handle_command(SupervisorEvent::kStart);
+        break;
+      case OperatorCommand::kStop:
+        handle_command(SupervisorEvent::kStop);
+        break;
+      case OperatorCommand::kResume:
+        handle_command(SupervisorEvent::kResume);
+        break;
+      case OperatorCommand::kFaultReset:
+        handle_command(SupervisorEvent::kFaultReset);
+        break;
+      case OperatorCommand::kReducedSpeedOn:
+        reduced_speed_ = true;
+        break;
+      case OperatorCommand::kReducedSpeedOff:
+        reduced_speed_ = false;
+        break;
+    }
   }
 }
 
@@ -353,9 +393,12 @@ void ControlLoop::plan_avoidance_step() {
   AvoidanceController& avoidance = storage_->avoidance;
   const Eigen::Vector3d ee_before = flange_pose(robot_, state_.q_cmd_rad).translation();
   const double s_before = path_state_.s_m;
+  avoidance.set_path_speed_limit(tcp_speed_limit_mps());
+  const JointVector q_before = state_.q_cmd_rad;
   const PlanStep& step =
       avoidance.plan(robot_, path_, path_state_, state_.q_cmd_rad, to_seconds(state_.now), dt);
   state_.q_cmd_rad = step.q_next_rad;
+  limit_tcp_speed(q_before);
   state_.replans = step.replans;
   if (path_state_.s_m < s_before) stats_.path_cycles += 1.0;  // wrapped past waypoint 0
   stats_.path_progress_m += path_progress_since(s_before);
@@ -366,6 +409,30 @@ void ControlLoop::plan_avoidance_step() {
   state_.path_error_m = (state_.ee_base_m - path_.sample(s_nearest).p_base_m).norm();
   if (state_.on_path && state_.path_error_m > stats_.ee_path_error_max_m) {
     stats_.ee_path_error_max_m = state_.path_error_m;
+  }
+}
+
+double ControlLoop::tcp_speed_limit_mps() const {
+  return reduced_speed_ ? config_->operator_ui.reduced_speed_mps
+                        : std::numeric_limits<double>::infinity();
+}
+
+// Reduced speed's hard cap on whatever the planner did (an avoidance detour does not follow the
+// path's capped time law): the joint step is scaled down until the flange moves at most
+// kMargin * v dt this cycle. A scaled step is shorter along the same joint direction, so the
+// separation guard's verdict on it still holds. The flange is the TCP: the path is the flange's.
+void ControlLoop::limit_tcp_speed(const JointVector& q_from_rad) {
+  const double limit = tcp_speed_limit_mps();
+  if (!(limit < std::numeric_limits<double>::infinity())) return;
+  // The drives lag and the kinematics are not linear in the step: stay a little below.
+  constexpr double kMargin = 0.95;
+  constexpr int kMaxPasses = 4;
+  const double max_step_m = kMargin * limit * to_seconds(config_->loop.period_ns);
+  const Eigen::Vector3d from = flange_pose(robot_, q_from_rad).translation();
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    const double step_m = (flange_pose(robot_, state_.q_cmd_rad).translation() - from).norm();
+    if (step_m <= max_step_m) return;
+    state_.q_cmd_rad = q_from_rad + (max_step_m / step_m) * (state_.q_cmd_rad - q_from_rad);
   }
 }
 
@@ -409,6 +476,37 @@ void ControlLoop::write_outputs() {
   // acceleration are differences over these stamps (the cycle's start is earlier by the
   // compute, which varies).
   drives_->transmit(io_.clock->now(), state_.q_cmd_rad, enable);
+}
+
+// The operator's snapshot: only copies of this cycle's figures, so the operator thread never
+// reads the loop's own state.
+void ControlLoop::publish_status(TimeNs compute_ns) {
+  StatusSnapshot& s = operator_->next_status();
+  s.cycle = cycle_;
+  s.time_ns = state_.now;
+  s.state = supervisor_.state();
+  s.has_stop_reason = supervisor_.has_stop_reason();
+  s.stop_reason = supervisor_.stop_reason();
+  s.separation_m = state_.human.min_separation_m;
+  s.people = (state_.human.tracked ? 1 : 0) + (state_.untracked.has_point ? 1 : 0);
+  for (int j = 0; j < kArmJoints; ++j) {
+    s.drive_state[static_cast<std::size_t>(j)] =
+        drives_->feedback().joints[static_cast<std::size_t>(j)].state;
+  }
+  if (compute_ns > compute_max_ns_) compute_max_ns_ = compute_ns;
+  s.cycle_compute_us = static_cast<double>(compute_ns) * 1e-3;
+  s.cycle_compute_max_us = static_cast<double>(compute_max_ns_) * 1e-3;
+  s.overruns = storage_->timing.overruns;
+  const Eigen::Vector3d tcp = flange_pose(robot_, state_.q_meas_rad).translation();
+  s.tcp_speed_mps = last_tcp_time_ >= 0 && state_.now > last_tcp_time_
+                        ? (tcp - last_tcp_base_m_).norm() / to_seconds(state_.now - last_tcp_time_)
+                        : 0.0;
+  last_tcp_base_m_ = tcp;
+  last_tcp_time_ = state_.now;
+  s.reduced_speed = reduced_speed_;
+  s.speed_limit_mps = reduced_speed_ ? config_->operator_ui.reduced_speed_mps : 0.0;
+  s.start_requested = start_requested_;
+  operator_->publish_status();
 }
 
 namespace {

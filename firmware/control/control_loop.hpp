@@ -17,6 +17,7 @@
 #include "firmware/control/avoidance_count.hpp"
 #include "firmware/control/config.hpp"
 #include "firmware/control/cycle_timing.hpp"
+#include "firmware/control/operator_channel.hpp"
 #include "firmware/control/perception_task.hpp"
 #include "firmware/control/supervisor.hpp"
 #include "firmware/control/telemetry.hpp"
@@ -136,6 +137,12 @@ class ControlLoop {
   void boot(const Config& config, const ControlIo& io, ControlStorage& storage);
   // Operator commands (start, stop, resume, fault reset); applied at the start of the next cycle.
   void command(SupervisorEvent event) { pending_command_ = event, has_pending_command_ = true; }
+  // The operator interface's channel (platform/operator): its commands are drained at the start
+  // of every cycle, and every cycle publishes a status snapshot into it. nullptr: none. Set
+  // before boot(); the channel must outlive the loop's cycles.
+  void attach_operator(OperatorChannel* channel) { operator_ = channel; }
+  // Reduced speed (ISO 10218-1): the TCP moves at most operator.reduced_speed_mps.
+  bool reduced_speed() const { return reduced_speed_; }
   // The drive master (for tools and tests); empty before boot().
   const DriveMaster* drives() const { return drives_ ? &*drives_ : nullptr; }
   // One cycle; intended_wakeup is when the platform meant to start it (for wake-up latency).
@@ -159,6 +166,11 @@ class ControlLoop {
   void receive_drives();
   void read_sensors();
   void apply_command();
+  void handle_command(SupervisorEvent event);
+  void take_operator_commands();
+  double tcp_speed_limit_mps() const;
+  void limit_tcp_speed(const JointVector& q_from_rad);
+  void publish_status(TimeNs compute_ns);
   void supervise_camera();
   void supervise_drives();
   void perceive_depth();
@@ -196,6 +208,11 @@ class ControlLoop {
   int consecutive_overruns_ = 0;
   bool has_pending_command_ = false;
   SupervisorEvent pending_command_ = SupervisorEvent::kStart;
+  OperatorChannel* operator_ = nullptr;
+  bool reduced_speed_ = false;
+  Eigen::Vector3d last_tcp_base_m_ = Eigen::Vector3d::Zero();  // flange at q_meas, last cycle
+  TimeNs last_tcp_time_ = -1;
+  TimeNs compute_max_ns_ = 0;
 };
 
 }  // namespace aca

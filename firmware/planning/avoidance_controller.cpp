@@ -7,6 +7,7 @@ void AvoidanceController::configure(const SafetyConfig& safety, const PlanningCo
   safety_ = safety;
   planning_ = planning;
   strategy_ = strategy;
+  path_speed_limit_mps_ = std::numeric_limits<double>::infinity();
   rules_.configure(safety);
   speed_filter_.configure(safety.speed_filter);
   planner_.configure(safety, planning);
@@ -56,7 +57,7 @@ const PlanStep& AvoidanceController::plan(const RobotModel& model, const Working
   in_.dt_s = dt_s;
   in_.now_s = now_s;
   last_.step = plan_step(strategy_, in_, planner_);
-  if (last_.path_followed) path.advance(state, dt_s);
+  if (last_.path_followed) path.advance(state, dt_s, 1.0, path_speed_limit_mps_);
   return last_.step;
 }
 

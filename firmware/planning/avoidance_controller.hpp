@@ -6,6 +6,8 @@
 // it, within kKeepUpM); KEEP_AWAY, STOP and RETURN hold its point, without feed-forward, as the
 // target to return to. The Flacco baseline always tracks the moving path (its repulsion acts
 // on top of it).
+#include <limits>
+
 #include "firmware/planning/plan.hpp"
 #include "firmware/robot/path.hpp"
 #include "firmware/safety/approach_speed.hpp"
@@ -52,6 +54,10 @@ class AvoidanceController {
     in_.scene.untracked_point_base_m = p_base_m;
   }
 
+  // Caps the working path's progress rate (the flange's speed along it), m/s; infinity: none.
+  // Reduced speed (ISO 10218-1) sets it; the loop caps any other motion itself.
+  void set_path_speed_limit(double v_mps) { path_speed_limit_mps_ = v_mps; }
+
   const AvoidanceCycle& last() const { return last_; }
   const PlanInput& input() const { return in_; }
   const RuleEngine& rules() const { return rules_; }
@@ -64,6 +70,7 @@ class AvoidanceController {
   SafetyConfig safety_;
   PlanningConfig planning_;
   Strategy strategy_ = Strategy::kExpert;
+  double path_speed_limit_mps_ = std::numeric_limits<double>::infinity();
   RuleEngine rules_;
   HumanSpeedFilter speed_filter_;  // the rule table's speed signals
   PlannerState planner_;

@@ -90,7 +90,8 @@ PoseTarget WorkingPath::target(const PathState& state) const {
   return t;
 }
 
-void WorkingPath::advance(PathState& state, double dt_s, double speed_scale) const {
+void WorkingPath::advance(PathState& state, double dt_s, double speed_scale,
+                          double v_limit_mps) const {
   if (state.dwell_left_s > 0.0) {
     state.s_dot_mps = 0.0;
     state.dwell_left_s -= dt_s;
@@ -102,7 +103,8 @@ void WorkingPath::advance(PathState& state, double dt_s, double speed_scale) con
   const Segment& seg = segments_[static_cast<std::size_t>(segment_at(state.s_m))];
   const double remaining = seg.s0 + seg.length - state.s_m;
   const double a = seg.a_max * time_scale_ * time_scale_;
-  const double v_cap = seg.v_max * time_scale_ * std::clamp(speed_scale, 0.0, 1.0);
+  const double v_cap =
+      std::min(seg.v_max * time_scale_ * std::clamp(speed_scale, 0.0, 1.0), v_limit_mps);
   // The braking curve, evaluated where this step ends: v_new^2 = 2 a (remaining - ds) with
   // ds = (v + v_new) dt / 2, solved for v_new.
   const double v = state.s_dot_mps;

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 
 #include "firmware/robot/ik.hpp"
 #include "firmware/robot/robot_config.hpp"
@@ -48,8 +49,10 @@ class WorkingPath {
   // Pose at the state's progress with the velocity feed-forward of its progress rate.
   PoseTarget target(const PathState& state) const;
   // Moves the state on by dt. speed_scale in (0, 1] slows the profile (e.g. the IK's
-  // velocity_scale, or a safety override).
-  void advance(PathState& state, double dt_s, double speed_scale = 1.0) const;
+  // velocity_scale, or a safety override); v_limit_mps caps the progress rate, the flange's
+  // speed along the path, in m/s (reduced speed).
+  void advance(PathState& state, double dt_s, double speed_scale = 1.0,
+               double v_limit_mps = std::numeric_limits<double>::infinity()) const;
   // Progress of the path point closest to p_base (for rejoining).
   double closest_progress(const Eigen::Vector3d& p_base) const;
 

@@ -14,12 +14,14 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: aca run --config FILE [--dry-run] [--duration S] [--no-rt] [--report FILE.json]\n"
-    "               [--telemetry FILE.csv]\n";
+    "               [--telemetry FILE.csv] [--scenario FILE]\n"
+    "  --scenario: the simulated cell's people and faults (simulated backends only)\n";
 
 }  // namespace
 
 int cmd_run(int argc, char** argv) {
-  Args args(argc, argv, {"config", "duration", "report", "telemetry"}, {"dry-run", "no-rt"});
+  Args args(argc, argv, {"config", "duration", "report", "telemetry", "scenario"},
+            {"dry-run", "no-rt"});
   if (!args.ok() || !args.has("config")) {
     std::fprintf(stderr, "aca run: %s\n%s",
                  args.ok() ? "--config is required" : args.error().c_str(), kUsage);
@@ -34,7 +36,15 @@ int cmd_run(int argc, char** argv) {
   options.dry_run = args.has("dry-run");
   options.use_rt = !args.has("no-rt");
   options.telemetry_csv = args.get("telemetry");
-  options.cell = sim::paced_cell_for(*config.config, nullptr);
+  sim::ScenarioLoad scenario;
+  if (args.has("scenario")) {
+    scenario = sim::load_scenario(args.get("scenario"));
+    if (!scenario.ok) {
+      std::fprintf(stderr, "%s\n", scenario.error.c_str());
+      return 2;
+    }
+  }
+  options.cell = sim::paced_cell_for(*config.config, scenario.ok ? &scenario.scenario : nullptr);
   if (args.has("duration")) {
     char* end = nullptr;
     options.duration_s = std::strtod(args.get("duration").c_str(), &end);

@@ -31,6 +31,7 @@ int run_suite(const Config& config, const SuiteRequest& request);
 // aca suite-merge REPORT... [--report FILE]: shard reports into the suite's report.
 int cmd_suite_merge(int argc, char** argv);
 int cmd_run(int argc, char** argv);
+int cmd_ctl(int argc, char** argv);
 int cmd_cycletime(int argc, char** argv);
 int cmd_perceive(int argc, char** argv);
 int cmd_calibrate(int argc, char** argv);

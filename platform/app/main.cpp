@@ -20,6 +20,7 @@ constexpr Command kCommands[] = {
     {"suite-merge", aca::app::cmd_suite_merge,
      "SHARD.json... [--report FILE]  merge the shards of a suite"},
     {"run", aca::app::cmd_run, "--config FILE [--dry-run] ...  run the controller in real time"},
+    {"ctl", aca::app::cmd_ctl, "COMMAND --config FILE  operator commands to a running aca run"},
     {"cycletime", aca::app::cmd_cycletime, "[--cycles N] [--rt] ...  measure the cycle time"},
 #if ACA_WITH_FREENECT
     {"perceive", aca::app::cmd_perceive,

@@ -8,6 +8,7 @@
 #include "platform/box/depth_relay.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
+#include "platform/operator/operator_service.hpp"
 #include "platform/report/telemetry_csv.hpp"
 #include "platform/storage/control_storage.hpp"
 
@@ -29,6 +30,7 @@ struct BoxContext {
   hal::DepthCamera* cell_depth = nullptr;  // the cell's simulated Kinect, relayed
   hal::DepthCamera* camera = nullptr;      // what the perception thread polls (depth cameras)
   ControlLoop loop;
+  OperatorChannel operator_channel;  // the loop's status snapshot and command mailbox
   std::atomic<bool> loop_done{false};
   std::atomic<bool> perception_ready{false};  // the loop booted: the task is configured
   std::atomic<bool> perception_stop{false};
@@ -69,8 +71,11 @@ void control_thread(void* arg) {
     c.loop_done = true;
     return;
   }
+  c.loop.attach_operator(&c.operator_channel);
   c.loop.boot(*c.config, io, platform::control_storage());
-  if (!c.options->dry_run) c.loop.command(SupervisorEvent::kStart);
+  if (!c.options->dry_run && c.config->operator_ui.start_at_boot) {
+    c.loop.command(SupervisorEvent::kStart);
+  }
   if (c.camera != nullptr) c.perception_ready.store(true, std::memory_order_release);
 
   const TimeNs period = c.config->loop.period_ns;
@@ -127,6 +132,17 @@ void perception_thread(BoxContext& c) {
   memory::disarm_allocation_counter();
 }
 
+// The operator interface (aca ctl, the status page, the terminal line) at normal priority,
+// until the loop is done; it touches only the loop's operator channel.
+void operator_thread(BoxContext& c, op::OperatorService& service) {
+  while (!c.loop_done.load()) {
+    service.service();
+    std::this_thread::sleep_for(op::OperatorService::kPeriod);
+  }
+  service.service();  // the final state, for a last look
+  service.close();
+}
+
 // Drains the telemetry ring while the loop runs, so a long run never fills it.
 void logger_thread(BoxContext& c, report::TelemetryCsvWriter& csv) {
   TelemetryRecord r;
@@ -161,16 +177,21 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
     run.error = options.telemetry_csv + ": cannot write the telemetry file";
     return run;
   }
+  context.operator_channel.reset();
+  static op::OperatorService operator_service(context.operator_channel);
+  if (!operator_service.open(config.operator_ui, run.error)) return run;
   memory::PaintedStack stack(config.rt.stack_bytes);
   std::thread logger;
   if (csv.is_open()) logger = std::thread([&] { logger_thread(context, csv); });
   // Everything the armed threads (control, perception) allocate from here to the end.
   const std::uint64_t before = memory::counted_allocations();
   std::thread perception([&] { perception_thread(context); });
+  std::thread operator_ui([&] { operator_thread(context, operator_service); });
   const bool started = stack.run(control_thread, &context, run.error);
   context.loop_done = true;
   context.perception_stop = true;
   perception.join();
+  operator_ui.join();
   wiring::release_devices();
   if (logger.joinable()) logger.join();
   const std::uint64_t allocations = memory::counted_allocations() - before;

@@ -6,6 +6,7 @@
 #include "firmware/drives/bus_load.hpp"
 #include "platform/config/avoidance_config_reader.hpp"
 #include "platform/config/drive_config_reader.hpp"
+#include "platform/config/operator_config_reader.hpp"
 #include "platform/config/robot_config_reader.hpp"
 #include "platform/config/toml_section.hpp"
 #include "platform/config/tracking_config_reader.hpp"
@@ -140,6 +141,8 @@ void read_config(Section& root, Config& config) {
   Section tracking = root.sub("tracking");
   read_tracking_config(tracking, config.tracking);
   tracking.finish();
+  Section operator_ui = root.sub("operator");
+  read_operator_config(operator_ui, config.operator_ui);
   root.finish();
 }
 

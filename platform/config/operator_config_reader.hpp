@@ -1,0 +1,10 @@
+#pragma once
+#include "firmware/control/operator_config.hpp"
+#include "platform/config/toml_section.hpp"
+
+namespace aca::config {
+
+// Reads the [operator] table of the config into out (defaults stay where keys are absent).
+void read_operator_config(Section& section, OperatorConfig& out);
+
+}  // namespace aca::config

@@ -1,0 +1,1 @@
+aca_test_suite(operator LIBS aca_platform)

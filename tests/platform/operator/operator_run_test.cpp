@@ -1,0 +1,183 @@
+// The operator interface of a real `aca run` child on simulated backends, with the paper's
+// person in the cell: /status.json's fields, the status page in headless Chromium (a screenshot
+// and the rendered text), and `aca ctl` stopping, resuming and slowing the arm. One child serves
+// the whole suite (booting one costs ~1 s); the tests run in order: page first, then commands.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "tests/platform/operator/raw_client.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/command_output.hpp"
+#include "tests/support/paths.hpp"
+#include "tests/support/temp_file.hpp"
+
+namespace aca {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+constexpr double kRunSeconds = 30.0;  // longer than the suite; ended by SIGTERM
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class OperatorRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    port_ = test::free_tcp_port();
+    socket_ =
+        (fs::temp_directory_path() / ("aca_op_" + std::to_string(getpid()) + ".sock")).string();
+    const std::string config = read_file(test::source_dir() + "/config/sim.toml") +
+                               "\n[operator]\nsocket_path = \"" + socket_ +
+                               "\"\nstatus_port = " + std::to_string(port_) + "\n";
+    const std::string config_path = test::write_temp_file("operator_run.toml", config);
+    child_ = new test::ChildProcess(
+        test::aca_binary() + " run --no-rt --config " + config_path + " --scenario " +
+        test::source_dir() + "/scenarios/paper.toml --duration " + std::to_string(kRunSeconds));
+  }
+  static void TearDownTestSuite() {
+    delete child_;
+    child_ = nullptr;
+  }
+
+  // The newest /status.json, or null when the child does not answer.
+  static json status() {
+    const test::RawReply r = test::http_get(port_, "/status.json");
+    if (r.text.rfind("HTTP/1.1 200 ", 0) != 0) return json();
+    return json::parse(test::http_body(r.text), nullptr, false);
+  }
+  // Polls the status until pred holds (true) or timeout_s passes (false).
+  static bool wait_for(const std::function<bool(const json&)>& pred, double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < end) {
+      const json s = status();
+      if (s.is_object() && pred(s)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
+  static bool in_state(const std::string& state, double timeout_s) {
+    return wait_for([&](const json& s) { return s["state"] == state; }, timeout_s);
+  }
+  static test::CommandOutput ctl(const std::string& command) {
+    return test::run_with_output("timeout 10 " + test::aca_binary() + " ctl --socket " + socket_ +
+                                 " " + command);
+  }
+
+  static inline std::uint16_t port_ = 0;
+  static inline std::string socket_;
+  static inline test::ChildProcess* child_ = nullptr;
+};
+
+TEST_F(OperatorRun, StatusJsonHasTheFieldsAndLiveFigures) {
+  ASSERT_TRUE(in_state("RUN", 10.0)) << child_->output();
+  const json s = status();
+  for (const char* key : {"state", "stop_reason", "separation_m", "people", "drives",
+                          "cycle_compute_us", "tcp_speed_mps", "reduced_speed"}) {
+    EXPECT_TRUE(s.contains(key)) << key << " in " << s.dump();
+  }
+  EXPECT_TRUE(s["stop_reason"].is_null());
+  ASSERT_EQ(s["drives"].size(), 6u);
+  for (const json& d : s["drives"]) EXPECT_EQ(d["state"], "operation enabled") << s.dump();
+  EXPECT_GT(s["cycle_compute_us"].get<double>(), 0.0);
+  EXPECT_LT(s["cycle_compute_us"].get<double>(), 4000.0);
+  // The snapshot is live: the cycle count moves on.
+  const auto cycle = s["cycle"].get<std::uint64_t>();
+  EXPECT_TRUE(
+      wait_for([&](const json& t) { return t["cycle"].get<std::uint64_t>() > cycle; }, 1.0));
+  // The paper's person walks in: the controller sees and tracks him.
+  EXPECT_TRUE(wait_for(
+      [](const json& t) { return t["people"].get<int>() >= 1 && t["separation_m"].is_number(); },
+      6.0))
+      << status().dump();
+}
+
+bool has_chromium() {
+  return test::run_with_output("command -v chromium").exit_code == 0;
+}
+
+// Headless Chromium renders the page for a few seconds of polling; the DOM it dumps shows the
+// live figures, and the screenshot is kept in the build folder for a look.
+TEST_F(OperatorRun, TheStatusPageRendersInHeadlessChromium) {
+  if (!has_chromium()) GTEST_SKIP() << "chromium is not installed (tools/install_deps.sh)";
+  ASSERT_TRUE(in_state("RUN", 10.0)) << child_->output();
+  const std::string url = "http://127.0.0.1:" + std::to_string(port_) + "/";
+  const std::string flags =
+      "timeout 20 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
+      "--no-first-run --user-data-dir=" +
+      (fs::temp_directory_path() / ("aca_chromium_" + std::to_string(getpid()))).string() +
+      " --virtual-time-budget=3000 ";
+  const test::CommandOutput dom = test::run_with_output(flags + "--dump-dom " + url);
+  ASSERT_EQ(dom.exit_code, 0) << dom.output;
+  EXPECT_NE(dom.output.find("ACA controller"), std::string::npos);
+  EXPECT_NE(dom.output.find("class=\"state RUN\""), std::string::npos) << dom.output;
+  EXPECT_NE(dom.output.find("operation enabled"), std::string::npos);
+  EXPECT_NE(dom.output.find("<canvas"), std::string::npos);
+  EXPECT_EQ(dom.output.find("no answer from the controller"), std::string::npos);
+  const std::string png = test::binary_dir() + "/status_page.png";
+  fs::remove(png);
+  const test::CommandOutput shot = test::run_with_output(
+      flags + "--window-size=800,720 --hide-scrollbars --screenshot=" + png + " " + url);
+  ASSERT_EQ(shot.exit_code, 0) << shot.output;
+  ASSERT_TRUE(fs::exists(png)) << shot.output;
+  // A rendered page, not a blank one: a PNG of some size.
+  EXPECT_EQ(read_file(png).substr(1, 3), "PNG");
+  EXPECT_GT(fs::file_size(png), 10000u);
+}
+
+TEST_F(OperatorRun, CtlStopsResumesAndSlowsTheArm) {
+  ASSERT_TRUE(in_state("RUN", 10.0)) << child_->output();
+  struct stat st {};
+  ASSERT_EQ(stat(socket_.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0660u);
+
+  test::CommandOutput r = ctl("stop");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, "ok stop\n");
+  ASSERT_TRUE(in_state("SAFE_STOP", 2.0));
+  EXPECT_EQ(status()["stop_reason"], "stop_commanded");
+  r = ctl("status");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(json::parse(r.output, nullptr, false)["state"], "SAFE_STOP") << r.output;
+
+  EXPECT_EQ(ctl("resume").exit_code, 0);
+  EXPECT_TRUE(in_state("RUN", 2.0));
+  EXPECT_EQ(ctl("reduced-speed on").exit_code, 0);
+  EXPECT_TRUE(wait_for([](const json& s) { return s["reduced_speed"] == true; }, 2.0));
+  EXPECT_DOUBLE_EQ(status()["speed_limit_mps"].get<double>(), 0.25);
+  EXPECT_EQ(ctl("reduced-speed off").exit_code, 0);
+  EXPECT_TRUE(wait_for([](const json& s) { return s["reduced_speed"] == false; }, 2.0));
+
+  // Bad usage: exit 2 with the usage, nothing sent.
+  r = ctl("launch");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown command 'launch'"), std::string::npos) << r.output;
+  r = test::run_with_output(test::aca_binary() + " ctl --socket /nonexistent/aca.sock status");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("is `aca run` running?"), std::string::npos) << r.output;
+}
+
+// SIGTERM ends the run; the socket file goes with it.
+TEST_F(OperatorRun, TheSocketIsRemovedWhenTheRunEnds) {
+  delete child_;
+  child_ = nullptr;
+  EXPECT_FALSE(fs::exists(socket_));
+}
+
+}  // namespace
+}  // namespace aca
