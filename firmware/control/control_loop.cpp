@@ -412,22 +412,24 @@ void ControlLoop::plan_avoidance_step() {
   }
 }
 
+// The speed the TCP is held to in reduced speed: a little below the limit, since the drives lag
+// the set-point and catch up (measured in the cell: up to 7 % above the commanded speed) and the
+// kinematics are not linear in the step.
 double ControlLoop::tcp_speed_limit_mps() const {
-  return reduced_speed_ ? config_->operator_ui.reduced_speed_mps
+  constexpr double kMargin = 0.9;
+  return reduced_speed_ ? kMargin * config_->operator_ui.reduced_speed_mps
                         : std::numeric_limits<double>::infinity();
 }
 
 // Reduced speed's hard cap on whatever the planner did (an avoidance detour does not follow the
-// path's capped time law): the joint step is scaled down until the flange moves at most
-// kMargin * v dt this cycle. A scaled step is shorter along the same joint direction, so the
-// separation guard's verdict on it still holds. The flange is the TCP: the path is the flange's.
+// path's capped time law): the joint step is scaled down until the flange moves at most v dt
+// this cycle. A scaled step is shorter along the same joint direction, so the separation guard's
+// verdict on it still holds. The flange is the TCP: the path is the flange's.
 void ControlLoop::limit_tcp_speed(const JointVector& q_from_rad) {
   const double limit = tcp_speed_limit_mps();
   if (!(limit < std::numeric_limits<double>::infinity())) return;
-  // The drives lag and the kinematics are not linear in the step: stay a little below.
-  constexpr double kMargin = 0.95;
   constexpr int kMaxPasses = 4;
-  const double max_step_m = kMargin * limit * to_seconds(config_->loop.period_ns);
+  const double max_step_m = limit * to_seconds(config_->loop.period_ns);
   const Eigen::Vector3d from = flange_pose(robot_, q_from_rad).translation();
   for (int pass = 0; pass < kMaxPasses; ++pass) {
     const double step_m = (flange_pose(robot_, state_.q_cmd_rad).translation() - from).norm();

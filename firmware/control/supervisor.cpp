@@ -36,6 +36,9 @@ constexpr Rule kTransitions[] = {
     {bit(S::kBoot) | bit(S::kReady), E::kDriveBootTimeout, S::kFault},
     {bit(S::kBoot) | kAnyButBoot, E::kBusOff, S::kFault},
     {bit(S::kFault), E::kFaultReset, S::kReady},
+    {kAnyButBoot, E::kEmergencyStop, S::kFault},
+    {bit(S::kRun), E::kEnablingReleased, S::kSafeStop},
+    {kAnyButBoot, E::kSafetyInputLost, S::kFault},
 };
 
 }  // namespace
@@ -107,6 +110,12 @@ const char* to_string(SupervisorEvent e) {
       return "drive_boot_timeout";
     case E::kFaultReset:
       return "fault_reset";
+    case E::kEmergencyStop:
+      return "emergency_stop";
+    case E::kEnablingReleased:
+      return "enabling_released";
+    case E::kSafetyInputLost:
+      return "safety_input_lost";
     case E::kCount:
       break;
   }

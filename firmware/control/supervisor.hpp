@@ -8,6 +8,8 @@
 //   SAFE_STOP --resume (explicit)--> RUN
 //   any --drive fault / heartbeat lost / bus-off / following error / boot timeout--> FAULT
 //   FAULT --fault_reset (explicit)--> READY
+//   any --e-stop pressed, or an enabling or e-stop input lost (a broken channel)--> FAULT
+//   RUN --enabling released--> SAFE_STOP
 #include <array>
 #include <cstdint>
 
@@ -32,6 +34,9 @@ enum class SupervisorEvent : std::uint8_t {
   kFollowingError,
   kDriveBootTimeout,
   kFaultReset,
+  kEmergencyStop,     // the e-stop input pressed
+  kEnablingReleased,  // the enabling input let go
+  kSafetyInputLost,   // an enabling or e-stop input not confirmed within its timeout
   kCount,
 };
 

@@ -128,7 +128,7 @@ TEST_F(OperatorRun, TheStatusPageRendersInHeadlessChromium) {
   EXPECT_NE(dom.output.find("class=\"state RUN\""), std::string::npos) << dom.output;
   EXPECT_NE(dom.output.find("operation enabled"), std::string::npos);
   EXPECT_NE(dom.output.find("<canvas"), std::string::npos);
-  EXPECT_EQ(dom.output.find("no answer from the controller"), std::string::npos);
+  EXPECT_NE(dom.output.find("<span id=\"err\"></span>"), std::string::npos);  // every poll answered
   const std::string png = test::binary_dir() + "/status_page.png";
   fs::remove(png);
   const test::CommandOutput shot = test::run_with_output(
