@@ -73,6 +73,7 @@ struct Config {
   SpeedFilterConfig speed_filter;
   PlanningConfig planning;
   OperatorConfig operator_ui;  // [operator]: aca ctl, the status page, the speed mode
+  SafetyInputsConfig inputs;   // [inputs]: the enabling and e-stop inputs
 };
 
 // The safety module's configuration assembled from the controller's.

@@ -4,6 +4,7 @@
 
 #include "core/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
+#include "firmware/control/safety_inputs.hpp"
 #include "firmware/robot/path_check.hpp"
 #include "firmware/safety/untracked_person.hpp"
 
@@ -68,6 +69,8 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   last_tcp_time_ = -1;
   compute_max_ns_ = 0;
   last_input_time_ = io_.clock->now();
+  booted_at_ = last_input_time_;
+  inputs_allow_motion_ = io_.enabling == nullptr && io_.estop == nullptr;
   supervisor_.handle(SupervisorEvent::kBootComplete, last_input_time_, 0);
 }
 
@@ -151,6 +154,8 @@ void ControlLoop::handle_command(SupervisorEvent event) {
     start_requested_ = true;
     return;
   }
+  // No resume while the enabling device is released or the e-stop pressed.
+  if (event == SupervisorEvent::kResume && !inputs_allow_motion_) return;
   if (event == SupervisorEvent::kFaultReset) drives_->fault_reset();
   if (event == SupervisorEvent::kStop) start_requested_ = false;
   supervisor_.handle(event, state_.now, cycle_);
@@ -187,7 +192,7 @@ void ControlLoop::take_operator_commands() {
 // While perception learns the background it cannot see anybody: the arm starts then only when
 // the operator declared the scene empty (camera.empty_at_start).
 bool ControlLoop::may_start() const {
-  return !state_.depth.learning || config_->camera.empty_at_start;
+  return inputs_allow_motion_ && (!state_.depth.learning || config_->camera.empty_at_start);
 }
 
 void ControlLoop::receive_drives() {
@@ -224,6 +229,21 @@ void ControlLoop::read_sensors() {
     state_.camera_status = hal::CameraStatus::kNoDevice;
   }
   supervise_camera();
+  supervise_inputs();
+}
+
+// The enabling device and the e-stop, read every cycle; a stop goes to the supervisor in the
+// cycle that reads it (firmware/control/safety_inputs.hpp).
+void ControlLoop::supervise_inputs() {
+  if (io_.enabling == nullptr && io_.estop == nullptr) return;
+  hal::DigitalReading enabling, estop;
+  if (io_.enabling != nullptr) enabling = io_.enabling->read();
+  if (io_.estop != nullptr) estop = io_.estop->read();
+  const SafetyInputVerdict v = judge_safety_inputs(
+      io_.enabling != nullptr ? &enabling : nullptr, io_.estop != nullptr ? &estop : nullptr,
+      booted_at_, state_.now, from_seconds(config_->inputs.timeout_s));
+  inputs_allow_motion_ = v.motion_allowed;
+  if (v.stop) supervisor_.handle(v.event, state_.now, cycle_);
 }
 
 // A camera that is gone or silent for longer than the stall timeout stops the arm: without it
@@ -508,6 +528,7 @@ void ControlLoop::publish_status(TimeNs compute_ns) {
   s.reduced_speed = reduced_speed_;
   s.speed_limit_mps = reduced_speed_ ? config_->operator_ui.reduced_speed_mps : 0.0;
   s.start_requested = start_requested_;
+  s.inputs_allow_motion = inputs_allow_motion_;
   operator_->publish_status();
 }
 

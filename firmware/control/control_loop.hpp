@@ -30,6 +30,7 @@
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "hal/depth_camera.hpp"
+#include "hal/digital_input.hpp"
 #include "hal/skeleton_sensor.hpp"
 
 namespace aca {
@@ -43,6 +44,9 @@ struct ControlIo {
   hal::CanPort* can = nullptr;
   hal::DepthCamera* camera = nullptr;
   hal::SkeletonSensor* skeleton = nullptr;
+  // The enabling device and the e-stop (config [inputs]); nullptr: not wired.
+  hal::DigitalInput* enabling = nullptr;
+  hal::DigitalInput* estop = nullptr;
 };
 
 // Big, long-lived state of the loop; the platform declares one static instance.
@@ -172,6 +176,7 @@ class ControlLoop {
   void limit_tcp_speed(const JointVector& q_from_rad);
   void publish_status(TimeNs compute_ns);
   void supervise_camera();
+  void supervise_inputs();
   void supervise_drives();
   void perceive_depth();
   void take_perception(const perception::PerceptionResult& r);
@@ -213,6 +218,8 @@ class ControlLoop {
   Eigen::Vector3d last_tcp_base_m_ = Eigen::Vector3d::Zero();  // flange at q_meas, last cycle
   TimeNs last_tcp_time_ = -1;
   TimeNs compute_max_ns_ = 0;
+  TimeNs booted_at_ = 0;
+  bool inputs_allow_motion_ = true;  // this cycle's enabling and e-stop verdict
 };
 
 }  // namespace aca

@@ -22,4 +22,22 @@ struct OperatorConfig {
   double reduced_speed_mps = kIsoReducedSpeedMps;  // the TCP's limit in reduced speed
 };
 
+// Where the enabling and e-stop inputs come from (hal/digital_input.hpp).
+enum class InputBackend : std::uint8_t {
+  kNone,       // no inputs: the arm runs without them (the lockstep sim, a bench)
+  kSim,        // the simulated cell's safety relay (scenario faults press and release it)
+  kSocketCan,  // a safety relay's status message on a SocketCAN interface
+};
+
+// The safety relay's CAN message: byte 0 carries one bit per input, 1 = the state that allows
+// motion (enabling held, e-stop released: a dead relay or a cut wire reads as a stop).
+struct SafetyInputsConfig {
+  InputBackend backend = InputBackend::kNone;
+  std::array<char, 16> interface { 'c', 'a', 'n', '0' };
+  std::uint32_t can_id = 0x1A0;  // 11-bit id of the relay's status message
+  int enabling_bit = 0;
+  int estop_bit = 1;
+  double timeout_s = 0.1;  // an input not confirmed for this long is lost (FAULT)
+};
+
 }  // namespace aca

@@ -2,28 +2,36 @@
 
 namespace aca {
 
-bool input_allows_motion(const hal::DigitalReading* reading, TimeNs now, TimeNs timeout) {
-  if (reading == nullptr) return true;
-  return reading->valid && reading->active && now - reading->time_ns <= timeout;
+InputState input_state(const hal::DigitalReading& r, TimeNs since, TimeNs now, TimeNs timeout) {
+  const TimeNs confirmed = r.valid ? r.time_ns : since;
+  if (now - confirmed > timeout) return InputState::kLost;
+  if (!r.valid) return InputState::kPending;
+  return r.active ? InputState::kActive : InputState::kInactive;
 }
 
-// The e-stop outranks the enabling device: both at once is an emergency stop.
+namespace {
+
+// One input's share of the verdict; false when it decided a stop.
+bool judge_one(const hal::DigitalReading* r, SupervisorEvent released, TimeNs since, TimeNs now,
+               TimeNs timeout, SafetyInputVerdict& v) {
+  if (r == nullptr) return true;
+  const InputState s = input_state(*r, since, now, timeout);
+  if (s == InputState::kActive) return true;
+  v.motion_allowed = false;
+  if (s == InputState::kPending) return true;
+  v.stop = true;
+  v.event = s == InputState::kLost ? SupervisorEvent::kSafetyInputLost : released;
+  return false;
+}
+
+}  // namespace
+
 SafetyInputVerdict judge_safety_inputs(const hal::DigitalReading* enabling,
-                                       const hal::DigitalReading* estop, TimeNs now,
+                                       const hal::DigitalReading* estop, TimeNs since, TimeNs now,
                                        TimeNs timeout) {
   SafetyInputVerdict v;
-  if (!input_allows_motion(estop, now, timeout)) {
-    v.motion_allowed = false;
-    v.stop = true;
-    const bool lost = !estop->valid || now - estop->time_ns > timeout;
-    v.event = lost ? SupervisorEvent::kSafetyInputLost : SupervisorEvent::kEmergencyStop;
-    return v;
-  }
-  if (!input_allows_motion(enabling, now, timeout)) {
-    v.motion_allowed = false;
-    v.stop = true;
-    const bool lost = !enabling->valid || now - enabling->time_ns > timeout;
-    v.event = lost ? SupervisorEvent::kSafetyInputLost : SupervisorEvent::kEnablingReleased;
+  if (judge_one(estop, SupervisorEvent::kEmergencyStop, since, now, timeout, v)) {
+    judge_one(enabling, SupervisorEvent::kEnablingReleased, since, now, timeout, v);
   }
   return v;
 }

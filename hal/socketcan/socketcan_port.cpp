@@ -56,18 +56,30 @@ void SocketCanPort::adopt(int fd) {
 
 bool SocketCanPort::open(const char* interface, const std::array<std::uint8_t, kArmJoints>& nodes,
                          char* error, std::size_t error_size) {
+  const auto filters = socketcan::master_filters(nodes);
+  return bind_filtered(interface, filters.data(), sizeof filters, CAN_ERR_MASK, error, error_size);
+}
+
+bool SocketCanPort::open_id(const char* interface, std::uint32_t id, char* error,
+                            std::size_t error_size) {
+  const can_filter filter{id, CAN_SFF_MASK | CAN_EFF_FLAG | CAN_RTR_FLAG};
+  return bind_filtered(interface, &filter, sizeof filter, 0, error, error_size);
+}
+
+bool SocketCanPort::bind_filtered(const char* interface, const void* filters,
+                                  std::size_t filter_bytes, std::uint32_t error_mask, char* error,
+                                  std::size_t error_size) {
   const int fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
   if (fd < 0) return fail(error, error_size, "socket(PF_CAN, SOCK_RAW, CAN_RAW)");
-  const auto filters = socketcan::master_filters(nodes);
-  const can_err_mask_t errors = CAN_ERR_MASK;
+  const can_err_mask_t errors = error_mask;
   ifreq ifr{};
   std::snprintf(ifr.ifr_name, IFNAMSIZ, "%s", interface);
   sockaddr_can addr{};
   addr.can_family = AF_CAN;
-  const bool ok =
-      setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters.data(), sizeof filters) == 0 &&
-      setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) == 0 &&
-      ioctl(fd, SIOCGIFINDEX, &ifr) == 0;
+  const bool ok = setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, filters,
+                             static_cast<socklen_t>(filter_bytes)) == 0 &&
+                  setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &errors, sizeof errors) == 0 &&
+                  ioctl(fd, SIOCGIFINDEX, &ifr) == 0;
   if (!ok) {
     fail(error, error_size, interface);
     ::close(fd);

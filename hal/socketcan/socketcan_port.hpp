@@ -27,6 +27,8 @@ class SocketCanPort final : public CanPort {
   // Opens and binds interface; on failure returns false with the reason in error.
   bool open(const char* interface, const std::array<std::uint8_t, kArmJoints>& nodes, char* error,
             std::size_t error_size);
+  // Opens interface for one standard id only (a safety relay's status message), no error frames.
+  bool open_id(const char* interface, std::uint32_t id, char* error, std::size_t error_size);
   // Takes ownership of a datagram fd (made non-blocking, timestamps requested).
   void adopt(int fd);
   void close();
@@ -40,6 +42,9 @@ class SocketCanPort final : public CanPort {
   std::uint32_t kernel_timestamps() const { return kernel_timestamps_; }  // rx with SO_TIMESTAMP
 
  private:
+  bool bind_filtered(const char* interface, const void* filters, std::size_t filter_bytes,
+                     std::uint32_t error_mask, char* error, std::size_t error_size);
+
   const Clock& clock_;
   int fd_ = -1;
   CanBusStatus status_{};

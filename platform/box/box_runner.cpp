@@ -32,6 +32,7 @@ struct BoxContext {
   ControlLoop loop;
   OperatorChannel operator_channel;  // the loop's status snapshot and command mailbox
   std::atomic<bool> loop_done{false};
+  std::atomic<bool> loop_booted{false};       // the loop's storage (its telemetry ring) is set up
   std::atomic<bool> perception_ready{false};  // the loop booted: the task is configured
   std::atomic<bool> perception_stop{false};
   TimeNs started = 0;
@@ -73,6 +74,7 @@ void control_thread(void* arg) {
   }
   c.loop.attach_operator(&c.operator_channel);
   c.loop.boot(*c.config, io, platform::control_storage());
+  c.loop_booted.store(true, std::memory_order_release);
   if (!c.options->dry_run && c.config->operator_ui.start_at_boot) {
     c.loop.command(SupervisorEvent::kStart);
   }
@@ -148,6 +150,12 @@ void logger_thread(BoxContext& c, report::TelemetryCsvWriter& csv) {
   TelemetryRecord r;
   while (true) {
     const bool done = c.loop_done.load();
+    // The ring exists once the loop booted (a failed boot has no records to drain).
+    if (!c.loop_booted.load(std::memory_order_acquire)) {
+      if (done) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
     while (c.loop.telemetry().pop(r)) csv.write(r);
     if (done) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -163,6 +171,7 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   context.options = &options;
   context.run = &run;
   context.loop_done = false;
+  context.loop_booted = false;
   context.perception_ready = false;
   context.perception_stop = false;
   context.camera = nullptr;

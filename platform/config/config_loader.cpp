@@ -143,6 +143,8 @@ void read_config(Section& root, Config& config) {
   tracking.finish();
   Section operator_ui = root.sub("operator");
   read_operator_config(operator_ui, config.operator_ui);
+  Section inputs = root.sub("inputs");
+  read_inputs_config(inputs, config.inputs);
   root.finish();
 }
 

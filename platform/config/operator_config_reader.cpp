@@ -39,4 +39,25 @@ void read_operator_config(Section& s, OperatorConfig& out) {
   s.finish();
 }
 
+void read_inputs_config(Section& s, SafetyInputsConfig& out) {
+  s.doc(
+       "the enabling and e-stop inputs: none, the simulated cell's relay (scenario faults "
+       "estop_pressed, enabling_released, relay_silent), or a safety relay's CAN message")
+      .choice("backend", out.backend,
+              {{"none", InputBackend::kNone},
+               {"sim", InputBackend::kSim},
+               {"socketcan", InputBackend::kSocketCan}});
+  s.doc("SocketCAN interface of the safety relay");
+  read_fixed_text(s, "interface", out.interface);
+  s.doc("11-bit CAN id of the relay's status message").integer_as("can_id", out.can_id, 1, 0x7FF);
+  s.doc("bit of data byte 0 that is 1 while the enabling device is held")
+      .integer_as("enabling_bit", out.enabling_bit, 0, 7);
+  s.doc("bit of data byte 0 that is 1 while the e-stop is released (healthy)")
+      .integer_as("estop_bit", out.estop_bit, 0, 7);
+  s.doc("an input not confirmed by a message for this long is lost (FAULT, safety_input_lost)")
+      .real("timeout_s", out.timeout_s, 0.01, 1.0);
+  if (out.enabling_bit == out.estop_bit) s.error_at("estop_bit", "must differ from enabling_bit");
+  s.finish();
+}
+
 }  // namespace aca::config

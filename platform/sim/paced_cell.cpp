@@ -13,7 +13,8 @@ void PacedCell::boot(const hal::Clock& clock) {
 }
 
 wiring::CellDevices PacedCell::devices() {
-  return {&world_.can_port(), world_.depth_camera(), &world_.skeleton_sensor()};
+  return {&world_.can_port(), world_.depth_camera(), &world_.skeleton_sensor(),
+          &world_.enabling_input(), &world_.estop_input()};
 }
 
 wiring::PacedCell* paced_cell_for(const Config& config, const Scenario* scenario) {

@@ -24,7 +24,10 @@ void read_fault(config::Section& s, Scenario& scenario) {
             {"heartbeat_loss", FaultKind::kHeartbeatLoss},
             {"bus_off", FaultKind::kBusOff},
             {"drive_refuses_enable", FaultKind::kDriveRefusesEnable},
-            {"blank_frames", FaultKind::kBlankFrames}});
+            {"blank_frames", FaultKind::kBlankFrames},
+            {"estop_pressed", FaultKind::kEstopPressed},
+            {"enabling_released", FaultKind::kEnablingReleased},
+            {"relay_silent", FaultKind::kRelaySilent}});
   if (!s.has("kind")) s.error_here("kind is required");
   s.real("start_s", f.start_s, 0.0, 1e6, true);
   s.real("duration_s", f.duration_s, 0.0, 1e6);
@@ -175,6 +178,12 @@ const char* to_string(FaultKind kind) {
       return "drive_refuses_enable";
     case FaultKind::kBlankFrames:
       return "blank_frames";
+    case FaultKind::kEstopPressed:
+      return "estop_pressed";
+    case FaultKind::kEnablingReleased:
+      return "enabling_released";
+    case FaultKind::kRelaySilent:
+      return "relay_silent";
   }
   return "?";
 }

@@ -6,9 +6,9 @@
 #include <string_view>
 #include <vector>
 
+#include "core/kinect_intrinsics.hpp"
 #include "platform/sim/human/recorded_human.hpp"
 #include "platform/sim/human/scripted_human.hpp"
-#include "core/kinect_intrinsics.hpp"
 #include "platform/sim/sensor_latency.hpp"
 
 namespace aca::sim {
@@ -22,6 +22,9 @@ enum class FaultKind : std::uint8_t {
   kBusOff,
   kDriveRefusesEnable,  // a drive that never leaves "switch on disabled"
   kBlankFrames,         // depth camera: frames arrive with every reading missing (covered lens)
+  kEstopPressed,        // the safety relay reports the e-stop pressed (inputs.backend = "sim")
+  kEnablingReleased,    // the relay reports the enabling device released
+  kRelaySilent,         // the relay sends nothing (a dead relay, a cut cable)
 };
 
 const char* to_string(FaultKind kind);

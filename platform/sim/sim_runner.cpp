@@ -155,7 +155,7 @@ void control_thread(void* arg) {
   if (depth != nullptr) depth->set_recorder(c.recorder);
   const wiring::CellDevices cell{
       c.canlog != nullptr ? static_cast<hal::CanPort*>(&logged) : &c.world.can_port(), depth,
-      &c.world.skeleton_sensor()};
+      &c.world.skeleton_sensor(), &c.world.enabling_input(), &c.world.estop_input()};
   std::string error;
   // Every device is the cell's: nothing here can fail.
   wiring::wire_devices(*c.config, &cell, wiring::Backends::kAllSimulated, c.clock, io, error);

@@ -22,6 +22,7 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   config_ = &config;
   scenario_ = &scenario;
   epoch_ = epoch;
+  relay_.reset();
   skeleton_.reset(scenario.seed, epoch, scenario.sensor,
                   base_from_kinect(config.camera.mount).inverse());
   drives_.reset();
@@ -60,6 +61,7 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
 
 void SimWorld::step_to(TimeNs t) {
   apply_faults(t - epoch_);
+  apply_relay_faults(t);
   drives_->advance(t);
   update_humans(to_seconds(t - epoch_));
   const auto person = [this](int i) {
@@ -157,6 +159,20 @@ double SimWorld::true_separation(const JointVector& q_rad) const {
   return nearest;
 }
 
+// The relay's faults, active as the others; the relay confirms its inputs at t.
+void SimWorld::apply_relay_faults(TimeNs t) {
+  bool estop = false, enabling = false, silent = false;
+  for (const FaultSpec& f : scenario_->faults) {
+    const TimeNs start = from_seconds(f.start_s);
+    const TimeNs ts = t - epoch_;
+    if (ts < start || (f.duration_s != 0.0 && ts >= start + from_seconds(f.duration_s))) continue;
+    estop = estop || f.kind == FaultKind::kEstopPressed;
+    enabling = enabling || f.kind == FaultKind::kEnablingReleased;
+    silent = silent || f.kind == FaultKind::kRelaySilent;
+  }
+  relay_.step_to(t, estop, enabling, silent);
+}
+
 // Faults are active on [start, start + duration) of scenario time, duration 0 meaning until the
 // end.
 void SimWorld::apply_faults(TimeNs t) {
@@ -196,6 +212,10 @@ void SimWorld::apply_faults(TimeNs t) {
       case FaultKind::kDriveRefusesEnable:
         refuses_enable[drive] = true;
         break;
+      case FaultKind::kEstopPressed:
+      case FaultKind::kEnablingReleased:
+      case FaultKind::kRelaySilent:
+        break;                      // the relay's (apply_relay_faults)
       case FaultKind::kDriveFault:  // one-shot: the drive latches it until a fault reset
         if (i < fault_applied_.size() && !fault_applied_[i]) {
           drives_->drive(static_cast<int>(drive)).inject_fault();

@@ -13,6 +13,7 @@
 #include "platform/sim/scenario.hpp"
 #include "platform/sim/sim_depth_camera.hpp"
 #include "platform/sim/sim_drive_set.hpp"
+#include "platform/sim/sim_safety_relay.hpp"
 #include "platform/sim/sim_skeleton_sensor.hpp"
 
 namespace aca::sim {
@@ -42,6 +43,9 @@ class SimWorld {
   // capsules at the true joint angles, the humans' body cylinders and the default background.
   SimDepthCamera* depth_camera() { return depth_ ? &*depth_ : nullptr; }
   hal::CanPort& can_port() { return drives_->port(); }
+  // The safety relay's inputs (wired when inputs.backend = "sim").
+  hal::DigitalInput& enabling_input() { return relay_.enabling(); }
+  hal::DigitalInput& estop_input() { return relay_.estop(); }
   JointVector true_arm_q() const { return drives_->true_q_rad(); }
 
   // Ground truth of the last step: every human in the cell, and which one the sensor reports.
@@ -58,6 +62,7 @@ class SimWorld {
 
  private:
   void apply_faults(TimeNs t);
+  void apply_relay_faults(TimeNs t);
   void update_humans(double t_s);
   void render_depth(TimeNs t);
 
@@ -65,6 +70,7 @@ class SimWorld {
   const Scenario* scenario_ = nullptr;
   TimeNs epoch_ = 0;
   SimSkeletonSensor skeleton_;
+  SimSafetyRelay relay_;
   std::optional<SimDriveSet> drives_;  // in place: no heap
   std::array<bool, kMaxFaultsApplied> fault_applied_{};
   std::array<HumanTruth, kMaxHumans> humans_{};

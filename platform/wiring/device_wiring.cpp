@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "hal/socketcan/can_relay_inputs.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
 #if ACA_WITH_FREENECT
 #include "hal/freenect/freenect_camera.hpp"
@@ -15,6 +16,34 @@ std::optional<hal::SocketCanPort> g_socketcan;
 #if ACA_WITH_FREENECT
 std::optional<hal::FreenectCamera> g_freenect;
 #endif
+std::optional<hal::SocketCanPort> g_relay_port;  // the safety relay's message, its own socket
+std::optional<hal::CanRelayInputs> g_relay;
+
+// The enabling and e-stop inputs: none, the cell's relay, or a relay's CAN message.
+bool wire_inputs(const Config& config, const CellDevices* cell, Backends backends,
+                 hal::Clock& clock, ControlIo& io, std::string& error) {
+  const SafetyInputsConfig& c = config.inputs;
+  if (c.backend == InputBackend::kNone) return true;
+  if (backends == Backends::kFromConfig && c.backend == InputBackend::kSocketCan) {
+    g_relay_port.emplace(clock);
+    char reason[160] = {};
+    if (!g_relay_port->open_id(c.interface.data(), c.can_id, reason, sizeof reason)) {
+      error = std::string("inputs: CAN interface ") + c.interface.data() + ": " + reason;
+      return false;
+    }
+    g_relay.emplace(*g_relay_port, c.can_id, c.enabling_bit, c.estop_bit);
+    io.enabling = &g_relay->enabling();
+    io.estop = &g_relay->estop();
+    return true;
+  }
+  if (cell == nullptr || cell->enabling == nullptr || cell->estop == nullptr) {
+    error = "inputs.backend = \"sim\" needs the simulated cell";
+    return false;
+  }
+  io.enabling = cell->enabling;
+  io.estop = cell->estop;
+  return true;
+}
 
 bool wire_can(const Config& config, const CellDevices* cell, Backends backends, hal::Clock& clock,
               ControlIo& io, std::string& error) {
@@ -82,13 +111,17 @@ bool wire_devices(const Config& config, const CellDevices* cell, Backends backen
   io.can = nullptr;
   io.camera = nullptr;
   io.skeleton = nullptr;
+  io.enabling = nullptr;
+  io.estop = nullptr;
   return wire_can(config, cell, backends, clock, io, error) &&
-         wire_camera(config, cell, backends, clock, io, error);
+         wire_camera(config, cell, backends, clock, io, error) &&
+         wire_inputs(config, cell, backends, clock, io, error);
 }
 
 bool names_simulated_device(const Config& config) {
   return config.drives.bus.backend == CanBackend::kSim ||
-         config.camera.backend != CameraBackend::kFreenect;
+         config.camera.backend != CameraBackend::kFreenect ||
+         config.inputs.backend == InputBackend::kSim;
 }
 
 void release_devices() {
@@ -97,6 +130,8 @@ void release_devices() {
   g_freenect.reset();
 #endif
   g_socketcan.reset();
+  g_relay.reset();
+  g_relay_port.reset();
 }
 
 }  // namespace aca::wiring

@@ -12,6 +12,7 @@
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "hal/depth_camera.hpp"
+#include "hal/digital_input.hpp"
 #include "hal/skeleton_sensor.hpp"
 
 namespace aca::wiring {
@@ -21,6 +22,8 @@ struct CellDevices {
   hal::CanPort* can = nullptr;
   hal::DepthCamera* depth = nullptr;        // the simulated Kinect, when the cell renders depth
   hal::SkeletonSensor* skeleton = nullptr;  // the simulated skeleton sensor
+  hal::DigitalInput* enabling = nullptr;    // the cell's safety relay: enabling device
+  hal::DigitalInput* estop = nullptr;       // and e-stop
 };
 
 // A simulated cell that a real-time runner paces: the box runner steps it before every cycle.
