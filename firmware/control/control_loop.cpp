@@ -67,6 +67,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   start_requested_ = false;
   reduced_speed_ = config.operator_ui.reduced_speed_at_start;
   last_tcp_time_ = -1;
+  tcp_speed_mps_ = 0.0;
   compute_max_ns_ = 0;
   last_input_time_ = io_.clock->now();
   booted_at_ = last_input_time_;
@@ -519,12 +520,18 @@ void ControlLoop::publish_status(TimeNs compute_ns) {
   s.cycle_compute_us = static_cast<double>(compute_ns) * 1e-3;
   s.cycle_compute_max_us = static_cast<double>(compute_max_ns_) * 1e-3;
   s.overruns = storage_->timing.overruns;
-  const Eigen::Vector3d tcp = flange_pose(robot_, state_.q_meas_rad).translation();
-  s.tcp_speed_mps = last_tcp_time_ >= 0 && state_.now > last_tcp_time_
-                        ? (tcp - last_tcp_base_m_).norm() / to_seconds(state_.now - last_tcp_time_)
-                        : 0.0;
-  last_tcp_base_m_ = tcp;
-  last_tcp_time_ = state_.now;
+  // Over the drives' own sampling instants (the SYNCs their feedback answered), not the cycles'
+  // wake-ups: a late cycle followed by a punctual one would otherwise show a speed spike.
+  const TimeNs sampled = drives_->feedback().joints[0].sample_time;
+  if (sampled > last_tcp_time_) {
+    const Eigen::Vector3d tcp = flange_pose(robot_, state_.q_meas_rad).translation();
+    tcp_speed_mps_ = last_tcp_time_ >= 0
+                         ? (tcp - last_tcp_base_m_).norm() / to_seconds(sampled - last_tcp_time_)
+                         : 0.0;
+    last_tcp_base_m_ = tcp;
+    last_tcp_time_ = sampled;
+  }
+  s.tcp_speed_mps = tcp_speed_mps_;
   s.reduced_speed = reduced_speed_;
   s.speed_limit_mps = reduced_speed_ ? config_->operator_ui.reduced_speed_mps : 0.0;
   s.start_requested = start_requested_;

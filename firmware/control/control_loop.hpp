@@ -215,8 +215,9 @@ class ControlLoop {
   SupervisorEvent pending_command_ = SupervisorEvent::kStart;
   OperatorChannel* operator_ = nullptr;
   bool reduced_speed_ = false;
-  Eigen::Vector3d last_tcp_base_m_ = Eigen::Vector3d::Zero();  // flange at q_meas, last cycle
-  TimeNs last_tcp_time_ = -1;
+  Eigen::Vector3d last_tcp_base_m_ = Eigen::Vector3d::Zero();  // flange at q_meas
+  TimeNs last_tcp_time_ = -1;   // the drives' sample of last_tcp_base_m_
+  double tcp_speed_mps_ = 0.0;  // measured, between the last two samples
   TimeNs compute_max_ns_ = 0;
   TimeNs booted_at_ = 0;
   bool inputs_allow_motion_ = true;  // this cycle's enabling and e-stop verdict

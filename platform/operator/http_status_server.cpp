@@ -74,7 +74,8 @@ std::string HttpStatusHandler::respond(std::string_view request) {
   target = target.substr(0, target.find('?'));
   if (target == "/") return http_response(200, "text/html; charset=utf-8", status_page_html());
   if (target == "/status.json") return http_response(200, "application/json", status_json_);
-  return http_response(404, "text/plain", "not found: GET / or /status.json\n");
+  if (target == "/history.json") return http_response(200, "application/json", history_json_);
+  return http_response(404, "text/plain", "not found: GET /, /status.json or /history.json\n");
 }
 
 std::string HttpStatusHandler::refuse(Refusal why) const {

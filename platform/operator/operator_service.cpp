@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <vector>
 
 #include "platform/operator/ctl_protocol.hpp"
 #include "platform/operator/status_text.hpp"
@@ -26,6 +27,8 @@ bool OperatorService::open(const OperatorConfig& config, std::string& error) {
   printed_ = false;
   has_latest_ = false;
   next_line_ = std::chrono::steady_clock::now();
+  next_history_ = next_line_;
+  history_.clear();
   if (config.status_port != 0) {
     const int fd = listen_tcp_localhost(config.status_port, error);
     if (fd < 0) return false;
@@ -56,9 +59,20 @@ void OperatorService::service() {
     http_handler_.set_status(json);
     ctl_handler_.set_status(json);
   }
+  if (has_latest_ && http_.is_open()) record_history();
   http_.service();
   ctl_.service();
   print_terminal_line();
+}
+
+void OperatorService::record_history() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_history_) return;
+  next_history_ = now + kHistoryPeriod;
+  history_.push_back(plot_point(latest_));
+  if (history_.size() > kHistoryPoints) history_.pop_front();
+  const std::vector<PlotPoint> points(history_.begin(), history_.end());
+  http_handler_.set_history(history_json(points.data(), points.size()));
 }
 
 // Rewrites the same terminal line (carriage return, erase to its end) once a second.

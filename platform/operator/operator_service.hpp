@@ -4,6 +4,7 @@
 // localhost), and prints a one-line status every second when stdout is a terminal. It reads
 // only the snapshot and writes only the command mailbox (firmware/control/operator_channel.hpp).
 #include <chrono>
+#include <deque>
 #include <string>
 
 #include "firmware/control/config.hpp"
@@ -11,6 +12,7 @@
 #include "platform/operator/ctl_server.hpp"
 #include "platform/operator/http_status_server.hpp"
 #include "platform/operator/socket_server.hpp"
+#include "platform/operator/status_text.hpp"
 
 namespace aca::op {
 
@@ -30,6 +32,7 @@ class OperatorService {
 
  private:
   void print_terminal_line();
+  void record_history();
 
   OperatorChannel& channel_;
   HttpStatusHandler http_handler_;
@@ -42,6 +45,11 @@ class OperatorService {
   StatusSnapshot latest_{};
   bool has_latest_ = false;
   std::chrono::steady_clock::time_point next_line_{};
+  // The plot's last minute at the page's poll rate, oldest first.
+  static constexpr std::size_t kHistoryPoints = 300;
+  static constexpr std::chrono::milliseconds kHistoryPeriod{200};
+  std::deque<PlotPoint> history_;
+  std::chrono::steady_clock::time_point next_history_{};
 };
 
 }  // namespace aca::op

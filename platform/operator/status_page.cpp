@@ -2,8 +2,9 @@
 
 namespace aca::op {
 
-// The plot keeps the last kKeep samples (poll every 200 ms: one minute). Separation (m, left
-// axis, blue) and TCP speed (m/s, right axis, orange), the reduced-speed limit dashed.
+// The plot keeps the last kKeep samples (poll every 200 ms: one minute) against the controller's
+// time. Separation (m, left axis, blue) and TCP speed (m/s, right axis, orange), the
+// reduced-speed limit dashed.
 std::string_view status_page_html() {
   static constexpr std::string_view kPage = R"html(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>ACA controller status</title>
@@ -64,15 +65,28 @@ function line(ctx, w, h, pad, max, key, color, dash) {
   ctx.strokeStyle = color; ctx.lineWidth = 2; ctx.setLineDash(dash || []);
   ctx.beginPath();
   let drawn = false;
-  samples.forEach((s, i) => {
+  const tEnd = samples.length ? samples[samples.length - 1].time_s : 0;
+  samples.forEach((s) => {
     const v = typeof key === "function" ? key(s) : s[key];
     if (v === null || v === undefined) { drawn = false; return; }
-    const x = pad + (w - 2 * pad) * i / (kKeep - 1);
+    const x = pad + (w - 2 * pad) * (1 - (tEnd - s.time_s) / span());
     const y = h - pad - (h - 2 * pad) * Math.min(v, max) / max;
     if (drawn) ctx.lineTo(x, y); else ctx.moveTo(x, y);
     drawn = true;
   });
   ctx.stroke(); ctx.setLineDash([]);
+}
+// The time axis: the samples' span, at least 10 s, at most the minute kept.
+function span() {
+  if (samples.length < 2) return 10;
+  return Math.max(10, samples[samples.length - 1].time_s - samples[0].time_s);
+}
+function timeAxis(ctx, w, h, pad) {
+  ctx.fillStyle = "#555"; ctx.textAlign = "center";
+  const s = span();
+  for (let k = 0; k <= 5; ++k) {
+    ctx.fillText("-" + (s * (5 - k) / 5).toFixed(0) + " s", pad + (w - 2 * pad) * k / 5, h - pad + 16);
+  }
 }
 function draw() {
   const c = document.getElementById("plot"), ctx = c.getContext("2d");
@@ -89,6 +103,7 @@ function draw() {
     speedMax = Math.max(speedMax, s.tcp_speed_mps);
   }
   ctx.font = "11px sans-serif";
+  timeAxis(ctx, w, h, pad);
   axis(ctx, h, pad, sepMax, pad - 4, "#1565c0", "right");
   axis(ctx, h, pad, speedMax, w - pad + 4, "#ef6c00", "left");
   line(ctx, w, h, pad, sepMax, "separation_m", "#1565c0");
@@ -109,7 +124,17 @@ async function poll() {
   }
   setTimeout(poll, kPollMs);
 }
-poll();
+// The last minute first (a page opened late starts with it), then the live polls.
+async function start() {
+  try {
+    const r = await fetch("/history.json", {cache: "no-store"});
+    for (const s of await r.json()) samples.push(s);
+  } catch (e) {
+    setText("err", "no history from the controller");
+  }
+  poll();
+}
+start();
 </script></body></html>
 )html";
   return kPage;

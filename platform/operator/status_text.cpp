@@ -50,6 +50,31 @@ std::string status_json(const StatusSnapshot& s) {
   return json.str();
 }
 
+PlotPoint plot_point(const StatusSnapshot& s) {
+  return {to_seconds(s.time_ns), s.separation_m, s.tcp_speed_mps,
+          s.reduced_speed ? s.speed_limit_mps : 0.0};
+}
+
+std::string history_json(const PlotPoint* points, std::size_t count) {
+  report::JsonWriter json;
+  json.begin_array();
+  for (std::size_t i = 0; i < count; ++i) {
+    const PlotPoint& p = points[i];
+    json.begin_object().number("time_s", p.time_s);
+    if (p.separation_m >= 0.0) {
+      json.number("separation_m", p.separation_m);
+    } else {
+      json.null("separation_m");
+    }
+    json.number("tcp_speed_mps", p.tcp_speed_mps)
+        .boolean("reduced_speed", p.speed_limit_mps > 0.0)
+        .number("speed_limit_mps", p.speed_limit_mps)
+        .end_object();
+  }
+  json.end_array();
+  return json.str();
+}
+
 std::string status_line(const StatusSnapshot& s) {
   char separation[32] = "-";
   if (s.separation_m >= 0.0) std::snprintf(separation, sizeof separation, "%.2f m", s.separation_m);
@@ -58,9 +83,9 @@ std::string status_line(const StatusSnapshot& s) {
                 s.tcp_speed_mps, s.speed_limit_mps);
   char line[256];
   std::snprintf(line, sizeof line,
-                "%-9s stop %-15s sep %-7s people %d  tcp %s  cycle %.0f us  drives %d/6 enabled",
+                "%-9s stop %-15s sep %-7s people %d  tcp %s  cycle %.0f us  drives %d/%d enabled",
                 to_string(s.state), s.has_stop_reason ? to_string(s.stop_reason) : "-", separation,
-                s.people, speed, s.cycle_compute_us, enabled_drives(s));
+                s.people, speed, s.cycle_compute_us, enabled_drives(s), kArmJoints);
   return line;
 }
 

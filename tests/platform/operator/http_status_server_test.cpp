@@ -27,6 +27,7 @@ class HttpServer : public ::testing::Test {
     ASSERT_GE(fd, 0) << error;
     server_.adopt(fd);
     handler_.set_status(R"({"state":"RUN"})");
+    handler_.set_history(R"([{"time_s":1}])");
     serving_ = std::make_unique<test::ServingThread>([this] { server_.service(); });
   }
   void TearDown() override { serving_.reset(); }
@@ -44,6 +45,7 @@ TEST_F(HttpServer, ServesTheStatusJsonAndThePage) {
   EXPECT_EQ(json.text.rfind("HTTP/1.1 200 OK\r\n", 0), 0u) << json.text;
   EXPECT_NE(json.text.find("Content-Type: application/json"), std::string::npos);
   EXPECT_EQ(test::http_body(json.text), R"({"state":"RUN"})");
+  EXPECT_EQ(test::http_body(test::http_get(port_, "/history.json").text), R"([{"time_s":1}])");
   const test::RawReply page = test::http_get(port_, "/?t=1");
   EXPECT_EQ(page.text.rfind("HTTP/1.1 200 OK\r\n", 0), 0u);
   const std::string body = test::http_body(page.text);

@@ -116,6 +116,13 @@ bool has_chromium() {
 TEST_F(OperatorRun, TheStatusPageRendersInHeadlessChromium) {
   if (!has_chromium()) GTEST_SKIP() << "chromium is not installed (tools/install_deps.sh)";
   ASSERT_TRUE(in_state("RUN", 10.0)) << child_->output();
+  // Five seconds of the paper's approach in the page's history, for the plot.
+  ASSERT_TRUE(wait_for([](const json& s) { return s["time_s"] >= 0 && s["cycle"] >= 1250; }, 8.0));
+  const json history =
+      json::parse(test::http_body(test::http_get(port_, "/history.json").text), nullptr, false);
+  ASSERT_TRUE(history.is_array());
+  EXPECT_GE(history.size(), 20u);  // 5 Hz
+  EXPECT_TRUE(history.back().contains("separation_m"));
   const std::string url = "http://127.0.0.1:" + std::to_string(port_) + "/";
   const std::string flags =
       "timeout 20 chromium --headless --no-sandbox --disable-gpu --disable-dev-shm-usage "
