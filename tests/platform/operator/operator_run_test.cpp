@@ -42,9 +42,14 @@ class OperatorRun : public ::testing::Test {
     port_ = test::free_tcp_port();
     socket_ =
         (fs::temp_directory_path() / ("aca_op_" + std::to_string(getpid()) + ".sock")).string();
-    const std::string config = read_file(test::source_dir() + "/config/sim.toml") +
-                               "\n[operator]\nsocket_path = \"" + socket_ +
-                               "\"\nstatus_port = " + std::to_string(port_) + "\n";
+    // A loaded host (ctest -j2 beside other builds) once kept the paced cell's skeleton stream
+    // silent for 0.5 s (camera_stalled); these tests are about the interface, not that timing.
+    std::string config = read_file(test::source_dir() + "/config/sim.toml");
+    const std::string stall = "stall_timeout_s = 0.5";
+    ASSERT_NE(config.find(stall), std::string::npos);
+    config.replace(config.find(stall), stall.size(), "stall_timeout_s = 5.0");
+    config += "\n[operator]\nsocket_path = \"" + socket_ +
+              "\"\nstatus_port = " + std::to_string(port_) + "\n";
     const std::string config_path = test::write_temp_file("operator_run.toml", config);
     child_ = new test::ChildProcess(
         test::aca_binary() + " run --no-rt --config " + config_path + " --scenario " +

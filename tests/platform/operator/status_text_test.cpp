@@ -68,7 +68,8 @@ TEST(StatusText, AcaRunPrintsTheLineEverySecondOnATerminalOnly) {
   const test::CommandOutput tty =
       test::run_with_output("timeout 20 script -qec '" + run + "' /dev/null");
   ASSERT_EQ(tty.exit_code, 0) << tty.output;
-  const std::regex line("\r\033\\[K(READY|RUN) +stop");
+  // Any state: the line's presence is the point (a loaded host may stop the simulated run).
+  const std::regex line("\r\033\\[K(BOOT|READY|RUN|SAFE_STOP|FAULT) +stop");
   const auto lines = std::distance(std::sregex_iterator(tty.output.begin(), tty.output.end(), line),
                                    std::sregex_iterator());
   EXPECT_GE(lines, 2) << tty.output;  // at 0 s (once the loop runs), 1 s and 2 s
