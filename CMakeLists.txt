@@ -148,12 +148,13 @@ aca_module(platform/calibration DEPS firmware_safety)
 aca_module(platform/recordings DEPS firmware_tracking platform_config)
 set(ACA_OPTIONAL_FREENECT hal_freenect)  # an empty INTERFACE library without libfreenect
 aca_module(platform/wiring DEPS firmware_control hal_socketcan ${ACA_OPTIONAL_FREENECT})
+aca_module(platform/operator DEPS firmware_control platform_report)
 set(ACA_OPTIONAL_SYSTEMD "")
 if(SYSTEMD_FOUND)
   set(ACA_OPTIONAL_SYSTEMD LINK PkgConfig::SYSTEMD)
 endif()
 aca_module(platform/box DEPS platform_wiring platform_memory platform_report platform_storage platform_canlog
-           hal_posix ${ACA_OPTIONAL_SYSTEMD})
+           hal_posix platform_operator ${ACA_OPTIONAL_SYSTEMD})
 target_compile_definitions(platform_box PRIVATE ACA_WITH_SYSTEMD=$<BOOL:${SYSTEMD_FOUND}>)
 aca_module(platform/sim/kinect DEPS firmware_robot hal)
 aca_module(platform/sim/human DEPS firmware_robot platform_recordings)
@@ -196,7 +197,7 @@ add_executable(aca ${APP_SOURCES} $<TARGET_OBJECTS:aca_alloc_counter>)
 target_compile_options(aca PRIVATE ${ACA_WARNINGS})
 target_link_libraries(aca PRIVATE aca_platform)
 aca_declare_layer(platform_app platform/app platform_suite platform_sim platform_box platform_calibration
-                  platform_config ${ACA_OPTIONAL_FREENECT})
+                  platform_config platform_operator ${ACA_OPTIONAL_FREENECT})
 add_dependencies(aca layering)
 target_compile_definitions(aca PRIVATE $<$<BOOL:${ACA_WITH_FREENECT}>:ACA_WITH_FREENECT=1
                            ACA_FAKENECT_DIR="${ACA_FAKENECT_DIR}">)

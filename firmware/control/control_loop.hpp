@@ -17,6 +17,7 @@
 #include "firmware/control/avoidance_count.hpp"
 #include "firmware/control/config.hpp"
 #include "firmware/control/cycle_timing.hpp"
+#include "firmware/control/operator_channel.hpp"
 #include "firmware/control/perception_task.hpp"
 #include "firmware/control/stop_ramp.hpp"
 #include "firmware/control/supervisor.hpp"
@@ -30,6 +31,7 @@
 #include "hal/can_port.hpp"
 #include "hal/clock.hpp"
 #include "hal/depth_camera.hpp"
+#include "hal/digital_input.hpp"
 #include "hal/skeleton_sensor.hpp"
 
 namespace aca {
@@ -43,6 +45,9 @@ struct ControlIo {
   hal::CanPort* can = nullptr;
   hal::DepthCamera* camera = nullptr;
   hal::SkeletonSensor* skeleton = nullptr;
+  // The enabling device and the e-stop (config [inputs]); nullptr: not wired.
+  hal::DigitalInput* enabling = nullptr;
+  hal::DigitalInput* estop = nullptr;
 };
 
 // Big, long-lived state of the loop; the platform declares one static instance.
@@ -143,6 +148,12 @@ class ControlLoop {
   // pre-operational (DriveMaster::shut_down()). shutdown_complete() once that went out.
   void request_shutdown() { shutdown_requested_ = true; }
   bool shutdown_complete() const { return shutdown_ == ShutdownPhase::kDone; }
+  // The operator interface's channel (platform/operator): its commands are drained at the start
+  // of every cycle, and every cycle publishes a status snapshot into it. nullptr: none. Set
+  // before boot(); the channel must outlive the loop's cycles.
+  void attach_operator(OperatorChannel* channel) { operator_ = channel; }
+  // Reduced speed (ISO 10218-1): the TCP moves at most operator.reduced_speed_mps.
+  bool reduced_speed() const { return reduced_speed_; }
   // The drive master (for tools and tests); empty before boot().
   const DriveMaster* drives() const { return drives_ ? &*drives_ : nullptr; }
   // One cycle; intended_wakeup is when the platform meant to start it (for wake-up latency).
@@ -166,7 +177,13 @@ class ControlLoop {
   void receive_drives();
   void read_sensors();
   void apply_command();
+  void handle_command(SupervisorEvent event);
+  void take_operator_commands();
+  double tcp_speed_limit_mps() const;
+  void limit_tcp_speed(const JointVector& q_from_rad);
+  void publish_status(TimeNs compute_ns);
   void supervise_camera();
+  void supervise_inputs();
   void supervise_drives();
   void perceive_depth();
   void take_perception(const perception::PerceptionResult& r);
@@ -215,6 +232,14 @@ class ControlLoop {
   int consecutive_overruns_ = 0;
   bool has_pending_command_ = false;
   SupervisorEvent pending_command_ = SupervisorEvent::kStart;
+  OperatorChannel* operator_ = nullptr;
+  bool reduced_speed_ = false;
+  Eigen::Vector3d last_tcp_base_m_ = Eigen::Vector3d::Zero();  // flange at q_meas
+  TimeNs last_tcp_time_ = -1;   // the drives' sample of last_tcp_base_m_
+  double tcp_speed_mps_ = 0.0;  // measured, between the last two samples
+  TimeNs compute_max_ns_ = 0;
+  TimeNs booted_at_ = 0;
+  bool inputs_allow_motion_ = true;  // this cycle's enabling and e-stop verdict
 };
 
 }  // namespace aca

@@ -32,6 +32,8 @@ constexpr Command kCommands[] = {
      "SHARD.json... [--report FILE]  merge the shards of a suite", &aca::app::kSuiteMergeUsage},
     {"run", aca::app::cmd_run, "--config FILE [--dry-run] ...  run the controller in real time",
      &aca::app::kRunUsage},
+    {"ctl", aca::app::cmd_ctl, "COMMAND --config FILE  operator commands to a running aca run",
+     &aca::app::kCtlUsage},
     {"cycletime", aca::app::cmd_cycletime, "[--cycles N] [--rt] ...  measure the cycle time",
      &aca::app::kCycletimeUsage},
 #if ACA_WITH_FREENECT

@@ -14,6 +14,7 @@
 #include "platform/canlog/logging_can_port.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/memory/painted_stack.hpp"
+#include "platform/operator/operator_service.hpp"
 #include "platform/report/telemetry_csv.hpp"
 #include "platform/storage/control_storage.hpp"
 
@@ -45,7 +46,9 @@ struct BoxContext {
   hal::DepthCamera* cell_depth = nullptr;  // the cell's simulated Kinect, relayed
   hal::DepthCamera* camera = nullptr;      // what the perception thread polls (depth cameras)
   ControlLoop loop;
+  OperatorChannel operator_channel;  // the loop's status snapshot and command mailbox
   std::atomic<bool> loop_done{false};
+  std::atomic<bool> loop_booted{false};       // the loop's storage (its telemetry ring) is set up
   std::atomic<bool> perception_ready{false};  // the loop booted: the task is configured
   std::atomic<bool> perception_stop{false};
   std::atomic<std::uint64_t> cycles_run{0};  // the loop's health, as the service thread sees it
@@ -92,8 +95,12 @@ void control_thread(void* arg) {
     c.loop_done = true;
     return;
   }
+  c.loop.attach_operator(&c.operator_channel);
   c.loop.boot(*c.config, io, platform::control_storage());
-  if (!c.options->dry_run) c.loop.command(SupervisorEvent::kStart);
+  c.loop_booted.store(true, std::memory_order_release);
+  if (!c.options->dry_run && c.config->operator_ui.start_at_boot) {
+    c.loop.command(SupervisorEvent::kStart);
+  }
   if (c.camera != nullptr) c.perception_ready.store(true, std::memory_order_release);
 
   const TimeNs period = c.config->loop.period_ns;
@@ -167,11 +174,28 @@ void service_thread(BoxContext& c, ServiceNotifier& notifier) {
   notifier.stopping();
 }
 
+// The operator interface (aca ctl, the status page, the terminal line) at normal priority,
+// until the loop is done; it touches only the loop's operator channel.
+void operator_thread(BoxContext& c, op::OperatorService& service) {
+  while (!c.loop_done.load()) {
+    service.service();
+    std::this_thread::sleep_for(op::OperatorService::kPeriod);
+  }
+  service.service();  // the final state, for a last look
+  service.close();
+}
+
 // Drains the telemetry and CAN log rings while the loop runs, so a long run never fills them.
 void logger_thread(BoxContext& c, report::TelemetryCsvWriter& csv) {
   TelemetryRecord r;
   while (true) {
     const bool done = c.loop_done.load();
+    // The ring exists once the loop booted (a failed boot has no records to drain).
+    if (!c.loop_booted.load(std::memory_order_acquire)) {
+      if (done) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
     while (csv.is_open() && c.loop.telemetry().pop(r)) csv.write(r);
     if (c.canlog != nullptr) canlog::drain_candump(g_can_log, c.canlog, 0, "can0");
     if (done) break;
@@ -188,6 +212,7 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   context.options = &options;
   context.run = &run;
   context.loop_done = false;
+  context.loop_booted = false;
   context.perception_ready = false;
   context.perception_stop = false;
   context.camera = nullptr;
@@ -212,6 +237,9 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
       return run;
     }
   }
+  context.operator_channel.reset();
+  static op::OperatorService operator_service(context.operator_channel);
+  if (!operator_service.open(config.operator_ui, run.error)) return run;
   memory::PaintedStack stack(config.rt.stack_bytes);
   std::thread logger;
   if (csv.is_open() || context.canlog != nullptr) {
@@ -225,11 +253,13 @@ BoxRun run_realtime(const Config& config, const BoxOptions& options) {
   std::thread service;
   if (notifier.under_service_manager())
     service = std::thread([&] { service_thread(context, notifier); });
+  std::thread operator_ui([&] { operator_thread(context, operator_service); });
   const bool started = stack.run(control_thread, &context, run.error);
   context.loop_done = true;
   context.perception_stop = true;
   perception.join();
   if (service.joinable()) service.join();
+  operator_ui.join();
   wiring::release_devices();
   if (logger.joinable()) logger.join();
   if (context.canlog != nullptr) std::fclose(context.canlog);
