@@ -117,9 +117,10 @@ TEST(BoxRun, SimDepthCameraThroughThePerceptionThread) {
   ASSERT_TRUE(run.ok) << run.error;
   ASSERT_NE(run.perception, nullptr);
   const auto frames = static_cast<double>(run.perception->frames());
-  // 30 Hz over the run's periods: its 750 cycles and the boundaries a late cycle skipped (a
-  // loaded host), less the frames still in flight at the end (the camera's latency).
-  const double run_s = 0.004 * static_cast<double>(750 + run.missed_wakeups);
+  // 30 Hz over the run's periods: its cycles (750, then the orderly shutdown's) and the
+  // boundaries a late cycle skipped (a loaded host), less the frames still in flight at the end
+  // (the camera's latency).
+  const double run_s = 0.004 * static_cast<double>(run.report.cycles + run.missed_wakeups);
   EXPECT_GE(frames, 0.8 * 3 * 30);
   EXPECT_LE(frames, run_s * 30 + 1);
   EXPECT_EQ(run.perception->frame_time().count(), run.perception->frames());

@@ -82,19 +82,23 @@ TEST(ServiceNotify, ReadyThenAWatchdogPingEveryHalfPeriodThenStopping) {
   NotifySocket systemd(path);
   ASSERT_TRUE(systemd.bound()) << path;
   systemd.start_reading();
+  const auto started = std::chrono::steady_clock::now();
   const test::CommandOutput r = test::run_with_output(
       "env NOTIFY_SOCKET=" + path.string() + " WATCHDOG_USEC=200000 timeout 30 " +
       test::aca_binary() + " run --config " + test::source_dir() +
       "/config/sim.toml --no-rt --duration 1.5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double process_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const std::vector<std::string> messages = systemd.stop_reading();
   ASSERT_FALSE(messages.empty());
   EXPECT_EQ(messages.front().rfind("READY=1", 0), 0u) << messages.front();
   EXPECT_EQ(messages.back().rfind("STOPPING=1", 0), 0u) << messages.back();
-  // 1.5 s of cycling at one ping per 100 ms; a loaded host may lose a few naps to scheduling.
+  // One ping per 100 ms while the loop cycles: at least 1.5 s of it (a loaded host may lose a few
+  // naps), never more than the process lived (boot and the orderly shutdown come on top).
   const int pings = count_starting(messages, "WATCHDOG=1");
   EXPECT_GE(pings, 8);
-  EXPECT_LE(pings, 16);
+  EXPECT_LE(pings, static_cast<int>(process_s / 0.1) + 1) << process_s << " s";
 }
 
 // Outside systemd nothing is sent and nothing fails.
