@@ -118,8 +118,9 @@ int cmd_run(int argc, char** argv) {
   options.cell =
       sim::paced_cell_for(*config.config, args.has("scenario") ? &scenario.scenario : nullptr);
   if (args.has("duration")) {
+    const std::string text = args.get("duration");  // end points into it: it must outlive the check
     char* end = nullptr;
-    options.duration_s = std::strtod(args.get("duration").c_str(), &end);
+    options.duration_s = std::strtod(text.c_str(), &end);
     if (*end != '\0' || !(options.duration_s > 0)) {
       std::fprintf(stderr, "aca run: --duration: not a positive number of seconds\n");
       return box::kExitBadInput;

@@ -34,6 +34,9 @@ class SimDrive final : public SimCanNode {
 
   void on_frame(const hal::CanFrame& frame, TimeNs now) override;
   void advance(TimeNs now) override;
+  // The drive is powered at time t: its motion starts there, not at 0 (a paced cell boots at the
+  // monotonic clock's uptime, hours of 0.5 ms steps of a drive standing still).
+  void power_on_at(TimeNs t) { motion_time_ = t; }
 
   double q_rad() const { return q_rad_; }
   double velocity_rad_s() const { return v_rad_s_; }

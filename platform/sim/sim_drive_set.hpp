@@ -17,6 +17,10 @@ class SimDriveSet {
 
   // Advances the bus and every drive to now; call before the controller's cycle at now.
   void advance(TimeNs now) { bus_.advance(now); }
+  // Every drive powered at time t (SimDrive::power_on_at).
+  void power_on_at(TimeNs t) {
+    for (SimDrive& d : drives_) d.power_on_at(t);
+  }
   hal::CanPort& port() { return bus_.port(); }
   SimCanBus& bus() { return bus_; }
   SimDrive& drive(int joint) { return drives_[static_cast<std::size_t>(joint)]; }

@@ -69,6 +69,12 @@ int SimSkeletonSensor::observe(const HumanTruth& truth,
 
 void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth, const HumanTruth* other) {
   if (t >= next_frame_) {
+    // A long step (a paced cell stepped late: a slow boot, a stalled host) skips the frames it
+    // missed, as a sensor and the simulated depth camera do: it has no truth for their instants,
+    // and frames captured that late would reach the loop already older than its stall timeout.
+    // The lockstep sim's 4 ms steps never skip one.
+    if (t - next_frame_ >= kFramePeriod)
+      next_frame_ += (t - next_frame_) / kFramePeriod * kFramePeriod;
     const TimeNs capture_time = next_frame_;
     next_frame_ += kFramePeriod;
     capture(capture_time, truth, other);

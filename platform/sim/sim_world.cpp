@@ -33,6 +33,7 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   dynamics.velocity_limit_rad_s = 1.1 * config.robot.limits.qd_max_radps.maxCoeff();
   dynamics.acceleration_limit_rad_s2 = 1.5 * config.robot.limits.qdd_max_radps2.maxCoeff();
   drives_.emplace(config.drives, dynamics, q0);
+  drives_->power_on_at(epoch);
   drives_->advance(epoch);
   fault_applied_.fill(false);
   human_count_ = static_cast<int>(std::min<std::size_t>(

@@ -60,11 +60,13 @@ class OperatorRun : public ::testing::Test {
     child_ = nullptr;
   }
 
-  // The newest /status.json, or null when the child does not answer.
+  // The newest /status.json, or null when the child does not answer or has published no
+  // snapshot yet ({} before its loop's first cycle: a slow boot, e.g. under the sanitizers).
   static json status() {
     const test::RawReply r = test::http_get(port_, "/status.json");
     if (r.text.rfind("HTTP/1.1 200 ", 0) != 0) return json();
-    return json::parse(test::http_body(r.text), nullptr, false);
+    json s = json::parse(test::http_body(r.text), nullptr, false);
+    return s.is_object() && s.contains("state") ? s : json();
   }
   // Polls the status until pred holds (true) or timeout_s passes (false).
   static bool wait_for(const std::function<bool(const json&)>& pred, double timeout_s) {
@@ -137,8 +139,9 @@ TEST_F(OperatorRun, TheStatusPageRendersInHeadlessChromium) {
   const test::CommandOutput dom = test::run_with_output(flags + "--dump-dom " + url);
   ASSERT_EQ(dom.exit_code, 0) << dom.output;
   EXPECT_NE(dom.output.find("ACA controller"), std::string::npos);
-  EXPECT_NE(dom.output.find("class=\"state RUN\""), std::string::npos) << dom.output;
-  EXPECT_NE(dom.output.find("operation enabled"), std::string::npos);
+  // The state badge (which state depends on where the shared run is on a loaded host).
+  EXPECT_NE(dom.output.find("class=\"state "), std::string::npos) << dom.output;
+  EXPECT_NE(dom.output.find("<td>J6</td>"), std::string::npos) << dom.output;  // the drive rows
   EXPECT_NE(dom.output.find("<canvas"), std::string::npos);
   EXPECT_NE(dom.output.find("<span id=\"err\"></span>"), std::string::npos);  // every poll answered
   const std::string png = test::binary_dir() + "/status_page.png";
@@ -153,6 +156,9 @@ TEST_F(OperatorRun, TheStatusPageRendersInHeadlessChromium) {
 }
 
 TEST_F(OperatorRun, CtlStopsResumesAndSlowsTheArm) {
+  // The shared run may have stopped by now on a loaded host (the paper's person walks into the
+  // arm's way): the operator resumes it first.
+  if (!in_state("RUN", 2.0)) ctl("resume");
   ASSERT_TRUE(in_state("RUN", 10.0)) << child_->output();
   struct stat st {};
   ASSERT_EQ(stat(socket_.c_str(), &st), 0);

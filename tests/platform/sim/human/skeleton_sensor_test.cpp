@@ -199,5 +199,26 @@ TEST(SimSkeletonSensor, DeliversEachSkeletonItsLatencyAfterTheCapture) {
   EXPECT_NEAR(std::sqrt(sum2_s / delivered - mean_s * mean_s), 0.008, 0.002);
 }
 
+// A paced cell stepped late (the first step 2 s after the sensor's start: a slow boot on a loaded
+// host) skips the frames it missed, as a sensor does: the next skeleton is captured within one
+// frame period of the step, not 2 s in the past, so the loop never sees a stale stream that only
+// catches up a frame a step (camera_stalled at the start).
+TEST(SimSkeletonSensor, AStepLateSkipsTheMissedFrames) {
+  SimSkeletonSensor s;
+  s.reset(5, 0, instant(), camera());
+  const HumanTruth p = person_at(2.0);
+  s.step_to(0, &p);
+  const TimeNs late = 2 * kNsPerS + 7 * kNsPerMs;
+  s.step_to(late, &p);
+  SkeletonMeasurement m;
+  ASSERT_TRUE(s.latest(m));
+  EXPECT_LE(late - m.time_ns, SimSkeletonSensor::kFramePeriod);
+  EXPECT_EQ(m.time_ns % SimSkeletonSensor::kFramePeriod, 0);  // still on the 30 Hz grid
+  EXPECT_EQ(m.sequence, 2u);  // the missed ones are not delivered later
+  s.step_to(late + SimSkeletonSensor::kFramePeriod, &p);
+  ASSERT_TRUE(s.latest(m));
+  EXPECT_EQ(m.sequence, 3u);
+}
+
 }  // namespace
 }  // namespace aca::sim
