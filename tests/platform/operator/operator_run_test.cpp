@@ -36,9 +36,22 @@ std::string read_file(const std::string& path) {
   return text.str();
 }
 
+// The sanitizer build's loop takes ~25 ms a cycle (measured), six periods: a real-time run's
+// figures (cycle counts, compute times, RUN reached in time) are release-only. The servers'
+// own tests above and below run under the sanitizers.
+#if ACA_SANITIZE
+constexpr bool kRealTimeRun = false;
+#else
+constexpr bool kRealTimeRun = true;
+#endif
+
 class OperatorRun : public ::testing::Test {
  protected:
+  void SetUp() override {
+    if (!kRealTimeRun) GTEST_SKIP() << "a real-time aca run: release build only";
+  }
   static void SetUpTestSuite() {
+    if (!kRealTimeRun) return;
     port_ = test::free_tcp_port();
     socket_ =
         (fs::temp_directory_path() / ("aca_op_" + std::to_string(getpid()) + ".sock")).string();
