@@ -13,33 +13,24 @@
 
 #include "hal/posix/monotonic_clock.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
+#include "tests/hal/socketcan/socket_pair_port.hpp"
 
 namespace aca {
 namespace {
 
 constexpr std::uint32_t kRelayId = 0x1A0;
 
-class RelayOverSocketPair : public ::testing::Test {
+class RelayOverSocketPair : public test::SocketPairPortTest {
  protected:
-  void SetUp() override {
-    int fds[2];
-    ASSERT_EQ(socketpair(AF_UNIX, SOCK_DGRAM, 0, fds), 0) << std::strerror(errno);
-    port.adopt(fds[0]);
-    peer = fds[1];
-  }
-  void TearDown() override { ::close(peer); }
   void send(std::uint32_t id, std::uint8_t len, std::uint8_t byte0) {
     can_frame f{};
     f.can_id = id;
     f.len = len;
     f.data[0] = byte0;
-    ASSERT_EQ(::send(peer, &f, sizeof f, 0), static_cast<ssize_t>(sizeof f));
+    peer_send(f);
   }
 
-  hal::MonotonicClock clock;
-  hal::SocketCanPort port{clock};
   hal::CanRelayInputs relay{port, kRelayId, 0, 1};
-  int peer = -1;
 };
 
 TEST_F(RelayOverSocketPair, NothingReceivedIsNotValid) {

@@ -13,6 +13,7 @@
 #include "hal/posix/monotonic_clock.hpp"
 #include "hal/socketcan/can_frame_codec.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
+#include "tests/hal/socketcan/socket_pair_port.hpp"
 
 namespace aca::test {
 namespace {
@@ -29,23 +30,7 @@ can_frame linux_frame(canid_t id, std::initializer_list<std::uint8_t> bytes) {
   return f;
 }
 
-class SocketPairPort : public ::testing::Test {
- protected:
-  void SetUp() override {
-    int fds[2];
-    ASSERT_EQ(socketpair(AF_UNIX, SOCK_DGRAM, 0, fds), 0) << std::strerror(errno);
-    port.adopt(fds[0]);
-    peer = fds[1];
-  }
-  void TearDown() override { ::close(peer); }
-  void peer_send(const can_frame& f) {
-    ASSERT_EQ(::send(peer, &f, sizeof f, 0), static_cast<ssize_t>(sizeof f));
-  }
-
-  hal::MonotonicClock clock;
-  hal::SocketCanPort port{clock};
-  int peer = -1;
-};
+using SocketPairPort = test::SocketPairPortTest;
 
 TEST(SocketCanCodec, DataFramesBothWays) {
   hal::CanFrame f;
