@@ -62,7 +62,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
                                       io_.stopwatch);
   new_result_ = nullptr;
   state_.depth.learning = io_.camera != nullptr;
-  drives_.emplace(config.drives, *io_.can);
+  drives_.emplace(config.drives, *io_.can, io_.clock);
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
   energized_ = false;

@@ -1,5 +1,6 @@
 #include "firmware/drives/drive_master.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "firmware/drives/canopen.hpp"
@@ -25,9 +26,11 @@ bool is_warning(std::uint16_t code) {
 
 }  // namespace
 
-DriveMaster::DriveMaster(const DriveConfig& config, hal::CanPort& port)
+DriveMaster::DriveMaster(const DriveConfig& config, hal::CanPort& port,
+                         const hal::Clock* sync_clock)
     : config_(config),
       port_(port),
+      sync_clock_(sync_clock),
       sdo_timeout_(from_seconds(config.sdo_timeout_s)),
       transition_timeout_(from_seconds(config.transition_timeout_s)),
       heartbeat_timeout_(from_seconds(config.heartbeat_timeout_s)),
@@ -141,6 +144,8 @@ void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
   // A statusword sampled before a fault reset took effect is no new evidence.
   if (t <= fault_reset_sync_) return;
   check_plausible(joint, previous_velocity, dt, previous_state, now);
+  c.previous_sample_spread = c.sample_spread;
+  c.sample_spread = last_sync_spread_;
   if (second_answer_moved) latch(joint, DriveFaultKind::kImplausibleFeedback, now, f.statusword);
   if (dt > 0) c.have_velocity = true;
   const bool following_error = (pdo.statusword & cia402::kSwCspFollowingError) != 0;
@@ -161,14 +166,20 @@ void DriveMaster::check_plausible(int joint, double previous_velocity, TimeNs dt
                              previous != State::kOperationEnabled && !c.enable_commanded;
   const bool outside =
       !(f.q_rad >= limits.feedback_q_min_rad && f.q_rad <= limits.feedback_q_max_rad);
-  const bool too_fast = dt > 0 && !(std::abs(f.velocity_rad_s) <= limits.feedback_speed_max_rad_s);
+  // A difference over stamps whose error is not small against their spacing measures the
+  // sender's preemption, not the drive (send_sync()).
+  const auto exact = [dt](TimeNs spread) { return 10 * spread <= dt; };
+  const bool speed_known = dt > 0 && exact(last_sync_spread_) && exact(c.sample_spread);
+  const bool too_fast =
+      speed_known && !(std::abs(f.velocity_rad_s) <= limits.feedback_speed_max_rad_s);
   // The acceleration is a second difference of positions over the master's SYNC times, so it is
   // only evidence while the SYNCs are evenly spaced: after a late cycle the drives' sampling
   // instants and the master's SYNC stamps differ by the lateness, and the difference of two
   // velocities then measures the lateness, not the drive (a loaded host; the box's jitter is
-  // microseconds). The speed and range checks hold at every sample.
+  // microseconds). The range check holds at every sample.
   const bool even_syncs = c.last_dt > 0 && 10 * std::abs(dt - c.last_dt) <= c.last_dt;
-  const bool jerked = dt > 0 && c.have_velocity && even_syncs &&
+  const bool jerked = speed_known && exact(c.previous_sample_spread) && c.have_velocity &&
+                      even_syncs &&
                       !(std::abs(f.velocity_rad_s - previous_velocity) <=
                         limits.feedback_accel_max_rad_s2 * to_seconds(dt));
   if (dt > 0) c.last_dt = dt;
@@ -347,6 +358,8 @@ void DriveMaster::start_boot(TimeNs now) {
     c.have_position = false;
     c.have_velocity = false;
     c.last_dt = 0;
+    c.sample_spread = 0;
+    c.previous_sample_spread = 0;
     c.enable_commanded = false;
     c.sdo.reset();
     JointFeedback& f = feedback_.joints[static_cast<std::size_t>(j)];
@@ -378,7 +391,7 @@ void DriveMaster::transmit(TimeNs now, const JointVector& q_target_rad, bool ena
     }
   }
   // RPDOs first: a synchronous RPDO takes effect at the next SYNC, i.e. this one.
-  if (send(canopen::sync_frame())) last_sync_ = now;
+  send_sync(now);
 }
 
 void DriveMaster::transmit_boot(int joint, TimeNs now) {
@@ -470,7 +483,15 @@ void DriveMaster::transmit_shutdown(TimeNs now) {
     pdo.target_counts = c.actual_counts;  // hold where it stands until the power is off
     send(canopen::encode_rpdo1(c.node, pdo));
   }
-  if (send(canopen::sync_frame())) last_sync_ = now;
+  send_sync(now);
+}
+
+// The drives sample on the SYNC's arrival; its stamp is the `now` read before this cycle's
+// frames went out. Reading the clock again bounds how much later it really left.
+void DriveMaster::send_sync(TimeNs now) {
+  if (!send(canopen::sync_frame())) return;
+  last_sync_ = now;
+  last_sync_spread_ = sync_clock_ != nullptr ? std::max<TimeNs>(0, sync_clock_->now() - now) : 0;
 }
 
 bool DriveMaster::send(const hal::CanFrame& frame) {

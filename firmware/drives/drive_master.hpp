@@ -23,6 +23,7 @@
 #include "firmware/drives/pdo.hpp"
 #include "firmware/drives/sdo.hpp"
 #include "hal/can_port.hpp"
+#include "hal/clock.hpp"
 
 namespace aca {
 
@@ -78,7 +79,12 @@ struct DriveFeedback {
 
 class DriveMaster {
  public:
-  DriveMaster(const DriveConfig& config, hal::CanPort& port);
+  // sync_clock (optional) is read again after each SYNC has gone out: the stamp transmit() was
+  // given is then known to within that spread, and feedback whose stamps are not known to a
+  // tenth of their spacing is no evidence for the speed and acceleration checks (a sender
+  // preempted between its clock read and the SYNC). nullptr: the stamps are exact (lockstep).
+  DriveMaster(const DriveConfig& config, hal::CanPort& port,
+              const hal::Clock* sync_clock = nullptr);
 
   // Drains the port (bounded), updates feedback and latches faults. Call first in a cycle.
   void receive(TimeNs now);
@@ -128,9 +134,11 @@ class DriveMaster {
     TimeNs last_tpdo = 0;  // receive() time of the last TPDO (or of NMT start)
     std::int32_t actual_counts = 0;
     bool have_position = false;
-    bool have_velocity = false;     // two TPDOs since the boot: an acceleration can be checked
-    TimeNs last_dt = 0;             // SYNC spacing of the last velocity (for the acceleration)
-    bool enable_commanded = false;  // enable sent, and not since withdrawn and acknowledged
+    bool have_velocity = false;         // two TPDOs since the boot: an acceleration can be checked
+    TimeNs last_dt = 0;                 // SYNC spacing of the last velocity (for the acceleration)
+    TimeNs sample_spread = 0;           // stamp error bound of the last sample (send_sync())
+    TimeNs previous_sample_spread = 0;  // ... and of the one before it
+    bool enable_commanded = false;      // enable sent, and not since withdrawn and acknowledged
     cia402::Goal goal = cia402::Goal::kDisabled;  // of the last transmit()
     cia402::State waiting_state = cia402::State::kUnknown;
     TimeNs waiting_since = -1;  // -1: not waiting for a transition
@@ -156,13 +164,16 @@ class DriveMaster {
   void transmit_heartbeat(TimeNs now);
   void latch(int joint, DriveFaultKind kind, TimeNs now, std::uint32_t code);
   bool send(const hal::CanFrame& frame);
+  void send_sync(TimeNs now);
 
   DriveConfig config_;
   hal::CanPort& port_;
+  const hal::Clock* sync_clock_;
   std::array<Channel, kArmJoints> channels_{};
   std::array<std::int8_t, 128> joint_of_node_{};
   TimeNs boot_started_at_ = -1;
   TimeNs last_sync_ = -1;
+  TimeNs last_sync_spread_ = 0;  // the clock's advance while the last SYNC went out
   TimeNs last_now_ = 0;
   TimeNs fault_reset_sync_ = -1;  // the last SYNC before fault_reset()
   TimeNs sdo_timeout_ = 0;

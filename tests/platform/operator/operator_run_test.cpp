@@ -1,7 +1,8 @@
-// The operator interface of a real `aca run` child on simulated backends, with the paper's
-// person in the cell: /status.json's fields, the status page in headless Chromium (a screenshot
-// and the rendered text), and `aca ctl` stopping, resuming and slowing the arm. One child serves
-// the whole suite (booting one costs ~1 s); the tests run in order: page first, then commands.
+// The operator interface of a real `aca run` child on simulated backends, with a person in the
+// cell who walks to and fro: /status.json's fields, the status page in headless Chromium (a
+// screenshot and the rendered text), and `aca ctl` stopping, resuming and slowing the arm. One
+// child serves the whole suite (booting one costs ~1 s); the tests run in order: page first, then
+// commands.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -27,7 +28,23 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-constexpr double kRunSeconds = 30.0;  // longer than the suite; ended by SIGTERM
+constexpr double kRunSeconds = 120.0;  // far longer than the suite; ended by SIGTERM
+
+// A person who walks to and fro in the Kinect's view 0.9 m and more from the arm for the whole
+// run: tracked, never in the arm's way, so the run stays in RUN however long a loaded host takes
+// to get through the suite (the paper's scenario ends at 24 s with a stop, and its person walks
+// into the arm's way; which of them the commands met depended on the host's load).
+std::string far_walker_scenario() {
+  std::string text = "name = \"operator-far-walker\"\nduration_s = " + std::to_string(kRunSeconds) +
+                     "\nseed = 1\n[[human]]\nkind = \"scripted\"\n"
+                     "start_base_m = [0.4, -1.5]\nenter_s = 0.5\n";
+  for (int leg = 0; leg < 40; ++leg) {
+    text += std::string("  [[human.waypoint]]\n  to_base_m = ") +
+            (leg % 2 == 0 ? "[-0.2, -1.7]" : "[0.4, -1.5]") +
+            "\n  speed_mps = 0.3\n  pause_s = 1.0\n";
+  }
+  return text;
+}
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
@@ -66,7 +83,8 @@ class OperatorRun : public ::testing::Test {
     const std::string config_path = test::write_temp_file("operator_run.toml", config);
     child_ = new test::ChildProcess(
         test::aca_binary() + " run --no-rt --config " + config_path + " --scenario " +
-        test::source_dir() + "/scenarios/paper.toml --duration " + std::to_string(kRunSeconds));
+        test::write_temp_file("operator_far_walker.toml", far_walker_scenario()) + " --duration " +
+        std::to_string(kRunSeconds));
   }
   static void TearDownTestSuite() {
     delete child_;
@@ -105,7 +123,7 @@ class OperatorRun : public ::testing::Test {
 };
 
 TEST_F(OperatorRun, StatusJsonHasTheFieldsAndLiveFigures) {
-  ASSERT_TRUE(in_state("RUN", 10.0)) << child_->output();
+  ASSERT_TRUE(in_state("RUN", 10.0)) << status().dump();
   const json s = status();
   for (const char* key : {"state", "stop_reason", "separation_m", "people", "drives",
                           "cycle_compute_us", "tcp_speed_mps", "reduced_speed"}) {
@@ -120,7 +138,7 @@ TEST_F(OperatorRun, StatusJsonHasTheFieldsAndLiveFigures) {
   const auto cycle = s["cycle"].get<std::uint64_t>();
   EXPECT_TRUE(
       wait_for([&](const json& t) { return t["cycle"].get<std::uint64_t>() > cycle; }, 1.0));
-  // The paper's person walks in: the controller sees and tracks him.
+  // The person walks in: the controller sees and tracks him.
   EXPECT_TRUE(wait_for(
       [](const json& t) { return t["people"].get<int>() >= 1 && t["separation_m"].is_number(); },
       6.0))
@@ -135,8 +153,8 @@ bool has_chromium() {
 // live figures, and the screenshot is kept in the build folder for a look.
 TEST_F(OperatorRun, TheStatusPageRendersInHeadlessChromium) {
   if (!has_chromium()) GTEST_SKIP() << "chromium is not installed (tools/install_deps.sh)";
-  ASSERT_TRUE(in_state("RUN", 10.0)) << child_->output();
-  // Five seconds of the paper's approach in the page's history, for the plot.
+  ASSERT_TRUE(in_state("RUN", 10.0)) << status().dump();
+  // Five seconds of the walk in the page's history, for the plot.
   ASSERT_TRUE(wait_for([](const json& s) { return s["time_s"] >= 0 && s["cycle"] >= 1250; }, 8.0));
   const json history =
       json::parse(test::http_body(test::http_get(port_, "/history.json").text), nullptr, false);
@@ -169,10 +187,7 @@ TEST_F(OperatorRun, TheStatusPageRendersInHeadlessChromium) {
 }
 
 TEST_F(OperatorRun, CtlStopsResumesAndSlowsTheArm) {
-  // The shared run may have stopped by now on a loaded host (the paper's person walks into the
-  // arm's way): the operator resumes it first.
-  if (!in_state("RUN", 2.0)) ctl("resume");
-  ASSERT_TRUE(in_state("RUN", 10.0)) << child_->output();
+  ASSERT_TRUE(in_state("RUN", 10.0)) << status().dump();
   struct stat st {};
   ASSERT_EQ(stat(socket_.c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0660u);

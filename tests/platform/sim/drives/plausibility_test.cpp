@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "platform/config/drive_config_reader.hpp"
+#include "platform/sim/virtual_clock.hpp"
 #include "tests/platform/sim/drives/sim_rig.hpp"
 
 namespace aca::test {
@@ -85,6 +86,48 @@ TEST(SimDrivesPlausibility, EnabledWithoutTheEnableCommandLatches) {
   EXPECT_FALSE(rig.master.feedback().all_enabled);
   EXPECT_EQ(rig.master.feedback().fault.kind, DriveFaultKind::kImplausibleFeedback);
   EXPECT_EQ(rig.master.feedback().fault.joint, 2);
+}
+
+// In real time the drives sample when the SYNC arrives, the master stamps it with the cycle's
+// clock read: a sender preempted in between (3 ms, as a loaded host does) makes one velocity
+// 1.75 times and the next 0.25 times the true one. The master that reads the clock again after
+// the SYNC knows its stamp was late and takes no speed or acceleration evidence from it; one
+// that does not (the lockstep's nullptr) latches on the honest drive, which shows the case bites.
+int faults_after_a_preempted_sync(bool bracket_syncs) {
+  const DriveConfig config = plausible_config();
+  sim::SimDriveSet drives{config, sim::SimDriveDynamics{}, SimRig::q0()};
+  sim::VirtualClock clock;
+  drives.bus().follow_clock(&clock);
+  DriveMaster master{config, drives.port(), bracket_syncs ? &clock : nullptr};
+  const JointLimits limits;
+  JointVector q = SimRig::q0();
+  JointVector qd = JointVector::Zero();
+  TimeNs now = 0;
+  int faults = 0;
+  for (int cycle = 0; cycle < 500; ++cycle) {
+    now += kCycle;
+    const bool moving = master.feedback().all_enabled;
+    if (moving) {
+      // Up to 1.5 rad/s at half the acceleration limits, inside every joint's limits.
+      qd = (qd + 0.5 * limits.qdd_max_radps2 * to_seconds(kCycle)).cwiseMin(1.5);
+      q += qd * to_seconds(kCycle);
+    }
+    clock.reset(now);
+    drives.advance(now);
+    master.receive(now);
+    if (moving && cycle % 50 == 0) clock.reset(now + 3 * kNsPerMs);  // preempted before sending
+    master.transmit(now, moving ? q : master.feedback().q_actual_rad, true);
+    if (master.feedback().fault.kind != DriveFaultKind::kNone) {
+      ++faults;
+      break;
+    }
+  }
+  return faults;
+}
+
+TEST(SimDrivesPlausibility, APreemptedSyncIsNoEvidenceOfAJerk) {
+  EXPECT_EQ(faults_after_a_preempted_sync(true), 0);
+  EXPECT_EQ(faults_after_a_preempted_sync(false), 1);
 }
 
 }  // namespace
