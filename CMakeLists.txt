@@ -55,6 +55,9 @@ if(ACA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
   add_compile_definitions(ACA_SANITIZE=1)
+  # Line tables are what the sanitizers' reports need; full debug info cost 13 % more compile
+  # time and twice the object size (measured on platform/sim/sim_world.cpp).
+  add_compile_options(-g1)
 endif()
 
 # Eigen: big fixed-size objects (a 90x181 sigma-point matrix is 130 KB) are legal types here
@@ -67,6 +70,10 @@ endif()
 
 set(ACA_WARNINGS -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
 set(ACA_FIRMWARE_FLAGS -fno-exceptions -fno-rtti)
+include(${PROJECT_SOURCE_DIR}/cmake/precompiled_headers.cmake)
+aca_pch_host(aca_pch_firmware FLAGS ${ACA_WARNINGS} ${ACA_FIRMWARE_FLAGS}
+             DEFINITIONS $<$<CONFIG:Debug>:EIGEN_NO_MALLOC>)
+aca_pch_host(aca_pch_platform FLAGS ${ACA_WARNINGS})
 
 # --- modules: one static library per folder, with declared dependencies ------------------------
 # aca_module(DIR [DEPS module...] [LINK external...] [FIRMWARE] [EXCLUDE regex]):
@@ -105,6 +112,9 @@ function(aca_module dir)
       target_compile_options(${name} PRIVATE ${ACA_FIRMWARE_FLAGS})
       # EIGEN_NO_MALLOC only where no dynamic-size Eigen can exist: the firmware itself.
       target_compile_definitions(${name} PRIVATE $<$<CONFIG:Debug>:EIGEN_NO_MALLOC>)
+      aca_use_pch(${name} aca_pch_firmware)
+    else()
+      aca_use_pch(${name} aca_pch_platform)
     endif()
     target_link_libraries(${name} PUBLIC Eigen3::Eigen ${ARG_DEPS} ${ARG_LINK})
     target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
@@ -174,6 +184,7 @@ target_link_libraries(aca_platform INTERFACE platform_suite platform_sim platfor
 # linked into every executable, never dropped by the archiver.
 add_library(aca_alloc_counter OBJECT ${PROJECT_SOURCE_DIR}/platform/memory/alloc_counter.cpp)
 target_compile_options(aca_alloc_counter PRIVATE ${ACA_WARNINGS})
+aca_use_pch(aca_alloc_counter aca_pch_platform)
 target_include_directories(aca_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
 
 # --- linker script: real-time state section and its RAM budget -------------------------------
@@ -195,6 +206,7 @@ if(NOT ACA_WITH_FREENECT)
 endif()
 add_executable(aca ${APP_SOURCES} $<TARGET_OBJECTS:aca_alloc_counter>)
 target_compile_options(aca PRIVATE ${ACA_WARNINGS})
+aca_use_pch(aca aca_pch_platform)
 target_link_libraries(aca PRIVATE aca_platform)
 aca_declare_layer(platform_app platform/app platform_suite platform_sim platform_box platform_calibration
                   platform_config platform_operator ${ACA_OPTIONAL_FREENECT})
@@ -231,7 +243,9 @@ if(NOT ACA_WITH_FREENECT OR NOT ACA_BUILD_TESTS)
 endif()
 enable_testing()
 file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/support/*.cpp)
+aca_pch_host(aca_pch_tests FLAGS ${ACA_WARNINGS} LINK GTest::gtest HEADERS <gtest/gtest.h>)
 add_library(aca_test_support STATIC ${SUPPORT_SOURCES})
+aca_use_pch(aca_test_support aca_pch_tests)
 target_include_directories(aca_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aca_test_support PUBLIC firmware_common GTest::gtest)
 target_compile_definitions(aca_test_support PUBLIC
@@ -245,6 +259,7 @@ function(aca_test_suite name)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(test_${name} ${sources} $<TARGET_OBJECTS:aca_alloc_counter>)
   target_compile_options(test_${name} PRIVATE ${ACA_WARNINGS})
+  aca_use_pch(test_${name} aca_pch_tests)
   target_link_libraries(test_${name} PRIVATE aca_test_support GTest::gtest_main ${ARG_LIBS})
   aca_rt_link(test_${name})
   add_test(NAME ${name} COMMAND test_${name} --gtest_brief=1)
@@ -302,6 +317,7 @@ file(GLOB REFERENCE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/refere
 if(REFERENCE_SOURCES)
   add_library(aca_reference STATIC ${REFERENCE_SOURCES})
   target_compile_options(aca_reference PRIVATE ${ACA_WARNINGS})
+  aca_use_pch(aca_reference aca_pch_platform)
   target_link_libraries(aca_reference PUBLIC firmware_common)
 else()
   add_library(aca_reference INTERFACE)
@@ -310,6 +326,7 @@ file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/bench/*.cp
 if(BENCH_SOURCES)
   add_executable(aca_bench ${BENCH_SOURCES} $<TARGET_OBJECTS:aca_alloc_counter>)
   target_compile_options(aca_bench PRIVATE ${ACA_WARNINGS})
+  aca_use_pch(aca_bench aca_pch_tests)
   target_link_libraries(aca_bench PRIVATE aca_test_support aca_reference aca_platform benchmark::benchmark
                         benchmark::benchmark_main)
   aca_rt_link(aca_bench)

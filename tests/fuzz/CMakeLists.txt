@@ -5,6 +5,7 @@
 file(GLOB FUZZ_ENTRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/entries/*.cpp)
 add_library(aca_fuzz_entries STATIC ${FUZZ_ENTRY_SOURCES})
 target_compile_options(aca_fuzz_entries PRIVATE ${ACA_WARNINGS})
+aca_use_pch(aca_fuzz_entries aca_pch_platform)
 target_include_directories(aca_fuzz_entries PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(aca_fuzz_entries PUBLIC aca_platform)
 
