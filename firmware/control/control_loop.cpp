@@ -4,6 +4,7 @@
 
 #include "core/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
+#include "firmware/control/reduced_speed.hpp"
 #include "firmware/control/safety_inputs.hpp"
 #include "firmware/robot/path_check.hpp"
 #include "firmware/safety/untracked_person.hpp"
@@ -70,7 +71,8 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   q_cmd_velocity_rad_s_ = JointVector::Zero();
   shutdown_ = ShutdownPhase::kNone;
   shutdown_requested_ = false;
-  reduced_speed_ = config.operator_ui.reduced_speed_at_start;
+  reduced_speed_ =
+      config.operator_ui.reduced_speed_at_start || config.operator_ui.full_speed_locked;
   last_tcp_time_ = -1;
   tcp_speed_mps_ = 0.0;
   compute_max_ns_ = 0;
@@ -231,7 +233,8 @@ void ControlLoop::take_operator_commands() {
         reduced_speed_ = true;
         break;
       case OperatorCommand::kReducedSpeedOff:
-        reduced_speed_ = false;
+        // Without a valid commissioning record the arm never runs at full speed.
+        if (!config_->operator_ui.full_speed_locked) reduced_speed_ = false;
         break;
     }
   }
@@ -480,30 +483,20 @@ void ControlLoop::plan_avoidance_step() {
   }
 }
 
-// The speed the TCP is held to in reduced speed: a little below the limit, since the drives lag
-// the set-point and catch up (measured in the cell: up to 7 % above the commanded speed) and the
-// kinematics are not linear in the step.
 double ControlLoop::tcp_speed_limit_mps() const {
-  constexpr double kMargin = 0.9;
-  return reduced_speed_ ? kMargin * config_->operator_ui.reduced_speed_mps
+  return reduced_speed_ ? reduced_speed_hold_mps(config_->operator_ui)
                         : std::numeric_limits<double>::infinity();
 }
 
 // Reduced speed's hard cap on whatever the planner did (an avoidance detour does not follow the
 // path's capped time law): the joint step is scaled down until the flange moves at most v dt
 // this cycle. A scaled step is shorter along the same joint direction, so the separation guard's
-// verdict on it still holds. The flange is the TCP: the path is the flange's.
+// verdict on it still holds.
 void ControlLoop::limit_tcp_speed(const JointVector& q_from_rad) {
   const double limit = tcp_speed_limit_mps();
   if (!(limit < std::numeric_limits<double>::infinity())) return;
-  constexpr int kMaxPasses = 4;
   const double max_step_m = limit * to_seconds(config_->loop.period_ns);
-  const Eigen::Vector3d from = flange_pose(robot_, q_from_rad).translation();
-  for (int pass = 0; pass < kMaxPasses; ++pass) {
-    const double step_m = (flange_pose(robot_, state_.q_cmd_rad).translation() - from).norm();
-    if (step_m <= max_step_m) return;
-    state_.q_cmd_rad = q_from_rad + (max_step_m / step_m) * (state_.q_cmd_rad - q_from_rad);
-  }
+  state_.q_cmd_rad = limit_flange_step(robot_, q_from_rad, state_.q_cmd_rad, max_step_m);
 }
 
 // Table 2's figures. The arm is avoiding from the cycle it leaves the old path (the rule table
@@ -590,6 +583,7 @@ void ControlLoop::publish_status(TimeNs compute_ns) {
   }
   s.tcp_speed_mps = tcp_speed_mps_;
   s.reduced_speed = reduced_speed_;
+  s.full_speed_locked = config_->operator_ui.full_speed_locked;
   s.speed_limit_mps = reduced_speed_ ? config_->operator_ui.reduced_speed_mps : 0.0;
   s.start_requested = start_requested_;
   s.inputs_allow_motion = inputs_allow_motion_;

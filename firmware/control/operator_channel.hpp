@@ -41,6 +41,7 @@ struct StatusSnapshot {
   std::uint64_t overruns = 0;
   double tcp_speed_mps = 0.0;  // measured: the flange's speed over the last cycle
   bool reduced_speed = false;
+  bool full_speed_locked = false;   // no valid commissioning record: reduced speed only
   double speed_limit_mps = 0.0;     // the TCP's limit in force (0: none beyond the planner's)
   bool start_requested = false;     // a start is waiting for the drives (or the inputs)
   bool inputs_allow_motion = true;  // enabling held and e-stop released (or none wired)

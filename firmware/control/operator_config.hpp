@@ -20,6 +20,9 @@ struct OperatorConfig {
   bool start_at_boot = true;  // start as soon as the drives are enabled, without `aca ctl start`
   bool reduced_speed_at_start = false;             // motion starts in reduced speed
   double reduced_speed_mps = kIsoReducedSpeedMps;  // the TCP's limit in reduced speed
+  // Not a key: set by `aca run` when the cell needs a commissioning record and has no valid one
+  // (docs/commissioning.md). The loop then starts in reduced speed and refuses to leave it.
+  bool full_speed_locked = false;
 };
 
 // Where the enabling and e-stop inputs come from (hal/digital_input.hpp).

@@ -12,6 +12,9 @@ inline constexpr std::uint16_t kStatusword = 0x6041;
 inline constexpr std::uint16_t kModesOfOperation = 0x6060;
 inline constexpr std::uint16_t kModesOfOperationDisplay = 0x6061;
 inline constexpr std::uint16_t kPositionActual = 0x6064;
+// Position actual internal value: the encoder's increments before the drive's polarity (0x607E)
+// and home offset (0x607C), which 0x6064 includes (commissioning compares the two).
+inline constexpr std::uint16_t kPositionActualInternal = 0x6063;
 inline constexpr std::uint16_t kFollowingErrorWindow = 0x6065;
 inline constexpr std::uint16_t kVelocityActual = 0x606C;
 inline constexpr std::uint16_t kTargetPosition = 0x607A;

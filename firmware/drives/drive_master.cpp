@@ -65,6 +65,8 @@ void DriveMaster::receive(TimeNs now) {
   check_bus(now);
   for (int j = 0; j < kArmJoints; ++j) {
     advance_boot(j, now);
+    if (feedback_.joints[static_cast<std::size_t>(j)].phase == DrivePhase::kOperational)
+      channels_[static_cast<std::size_t>(j)].sdo.poll(now, sdo_timeout_);
     check_timeouts(j, now);
   }
   update_summary(now);
@@ -335,6 +337,21 @@ void DriveMaster::latch(int joint, DriveFaultKind kind, TimeNs now, std::uint32_
     if (own.kind == DriveFaultKind::kNone) own = fault;
   }
   if (feedback_.fault.kind == DriveFaultKind::kNone) feedback_.fault = fault;
+}
+
+bool DriveMaster::request_upload(int joint, std::uint16_t index, std::uint8_t sub, TimeNs now) {
+  Channel& c = channels_[static_cast<std::size_t>(joint)];
+  if (feedback_.joints[static_cast<std::size_t>(joint)].phase != DrivePhase::kOperational ||
+      c.sdo.status() == canopen::SdoClient::Status::kPending)
+    return false;
+  canopen::SdoRequest request;
+  request.upload = true;
+  request.index = index;
+  request.sub = sub;
+  c.sdo.reset();
+  c.sdo.start(c.node, request, now);
+  send(canopen::sdo_request_frame(c.node, request));  // a refused send ends as a timeout
+  return true;
 }
 
 // --- transmit ----------------------------------------------------------------------------------

@@ -112,6 +112,18 @@ class DriveMaster {
   // which transmit() sends only the master's heartbeat. feedback().shut_down tells when.
   void shut_down();
 
+  // Service data while operational (commissioning reads 0x6063): an expedited SDO upload of one
+  // object from joint's drive, sent at once. False when the drive is not operational or a
+  // transfer is pending; the outcome (kDone with upload_value(), kAborted, kTimedOut after the
+  // SDO timeout) is upload_status(joint) from a later receive() on.
+  bool request_upload(int joint, std::uint16_t index, std::uint8_t sub, TimeNs now);
+  canopen::SdoClient::Status upload_status(int joint) const {
+    return channels_[static_cast<std::size_t>(joint)].sdo.status();
+  }
+  std::uint32_t upload_value(int joint) const {
+    return channels_[static_cast<std::size_t>(joint)].sdo.value();
+  }
+
  private:
   enum class ShutdownStep : std::uint8_t { kNone, kShutdown, kDisableVoltage, kPreOperational };
 

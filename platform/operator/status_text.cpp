@@ -44,6 +44,7 @@ std::string status_json(const StatusSnapshot& s) {
       .integer("overruns", static_cast<std::int64_t>(s.overruns))
       .number("tcp_speed_mps", s.tcp_speed_mps)
       .boolean("reduced_speed", s.reduced_speed)
+      .boolean("full_speed_locked", s.full_speed_locked)
       .number("speed_limit_mps", s.speed_limit_mps)
       .boolean("start_requested", s.start_requested)
       .end_object();
