@@ -144,14 +144,16 @@ void SimDrive::on_sync(TimeNs now) {
     if (state_ == State::kOperationEnabled) {
       // CSP: interpolate from the previous target to this one over one SYNC period.
       ref_from_rad_ = ref_to_rad_;
-      ref_to_rad_ = units_.rad_from_counts(pending_target_);
+      ref_to_rad_ = units_.rad_from_counts(internal_from_user(pending_target_));
       ref_v_rad_s_ = (ref_to_rad_ - ref_from_rad_) / to_seconds(sync_period_);
       ref_start_ = now;
     }
   }
   if ((tpdo_cob_ & kPdoCobIdInvalid) != 0) return;
   status_value_ = statusword();
-  position_value_ = static_cast<std::uint32_t>(units_.counts_from_rad(q_rad_));
+  const std::int32_t internal = units_.counts_from_rad(q_rad_);
+  internal_value_ = static_cast<std::uint32_t>(internal);
+  position_value_ = static_cast<std::uint32_t>(user_from_internal(internal));
   hal::CanFrame f;
   f.id = tpdo_cob_ & 0x7FF;
   int offset = 0;
@@ -161,8 +163,9 @@ void SimDrive::on_sync(TimeNs now) {
     std::uint32_t abort = 0;
     const auto index = static_cast<std::uint16_t>(tpdo_map_[i] >> 16);
     if (index == cia402::kVelocityActual) {
-      put_le(f, offset, bytes,
-             static_cast<std::uint32_t>(std::lround(v_rad_s_ / units_.rad_per_count())));
+      put_le(
+          f, offset, bytes,
+          static_cast<std::uint32_t>(std::lround(polarity_ * v_rad_s_ / units_.rad_per_count())));
     } else if (lookup(index, static_cast<std::uint8_t>(tpdo_map_[i] >> 8), e, abort)) {
       put_le(f, offset, bytes, *e.value);
     }
@@ -210,6 +213,7 @@ bool SimDrive::lookup(std::uint16_t index, std::uint8_t sub, Entry& out, std::ui
       {cia402::kModesOfOperation, 0, {&mode_, 1, true}},
       {cia402::kModesOfOperationDisplay, 0, {&mode_, 1, false}},
       {cia402::kPositionActual, 0, {&position_value_, 4, false}},
+      {cia402::kPositionActualInternal, 0, {&internal_value_, 4, false}},
       {cia402::kFollowingErrorWindow, 0, {&following_window_counts_, 4, true}},
       {cia402::kTargetPosition, 0, {&target_counts_, 4, true}},
   };

@@ -62,6 +62,14 @@ class SimDrive final : public SimCanNode {
     vendor_id_ = vendor_id;
     product_code_ = product_code;
   }
+  // --- commissioning faults: a drive parameterised otherwise than the config assumes ---
+  // Position polarity (0x607E bit 7) set: the motor turns against the target's sense, while the
+  // position actual value (0x6064) is reported in the target's sense, so only the internal
+  // value (0x6063, the encoder's increments) shows it; the joint moves the wrong way.
+  void set_polarity_inverted(bool inverted) { polarity_ = inverted ? -1 : 1; }
+  // A home offset (0x607C) in counts: 0x6064 = polarity * 0x6063 + offset, so the joint's zero is
+  // off by offset counts.
+  void set_home_offset_counts(std::int32_t counts) { home_offset_counts_ = counts; }
 
  private:
   enum class Nmt : std::uint8_t { kPreOperational, kOperational, kStopped };
@@ -88,6 +96,13 @@ class SimDrive final : public SimCanNode {
   // Quick stop option 0x605A: after the ramp, switch on disabled (1, 2) or hold (5, 6).
   bool quick_stop_disables() const { return quick_stop_option_ == 1 || quick_stop_option_ == 2; }
   std::uint16_t statusword() const;
+  // 0x6064/0x607A (the master's counts) <-> 0x6063 (the encoder's increments).
+  std::int32_t internal_from_user(std::int32_t user) const {
+    return polarity_ * (user - home_offset_counts_);
+  }
+  std::int32_t user_from_internal(std::int32_t internal) const {
+    return polarity_ * internal + home_offset_counts_;
+  }
 
   SimCanBus& bus_;
   std::uint8_t node_;
@@ -114,6 +129,9 @@ class SimDrive final : public SimCanNode {
   std::uint32_t target_counts_ = 0;
   std::uint32_t status_value_ = 0;
   std::uint32_t position_value_ = 0;
+  std::uint32_t internal_value_ = 0;  // 0x6063
+  std::int32_t polarity_ = 1;
+  std::int32_t home_offset_counts_ = 0;
   std::uint32_t vendor_id_ = 0x00000ACA;  // 0x1018: the default DriveIdentity's
   std::uint32_t product_code_ = 0x00003016;
   std::uint32_t heartbeat_consumer_ = 0;  // 0x1016 sub 1: node << 16 | time in ms

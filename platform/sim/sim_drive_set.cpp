@@ -16,6 +16,13 @@ std::array<SimDrive, kArmJoints> build(SimCanBus& bus, const DriveConfig& config
 
 }  // namespace
 
+SimDriveDynamics cell_drive_dynamics(const RobotConfig& robot) {
+  SimDriveDynamics dynamics;
+  dynamics.velocity_limit_rad_s = 1.1 * robot.limits.qd_max_radps.maxCoeff();
+  dynamics.acceleration_limit_rad_s2 = 1.5 * robot.limits.qdd_max_radps2.maxCoeff();
+  return dynamics;
+}
+
 std::array<SimDrive, kArmJoints> SimDriveSet::make_drives(SimCanBus& bus, const DriveConfig& config,
                                                           const SimDriveDynamics& dynamics,
                                                           const JointVector& q0) {

@@ -6,10 +6,15 @@
 
 #include "core/arm.hpp"
 #include "firmware/drives/drive_config.hpp"
+#include "firmware/robot/robot_config.hpp"
 #include "platform/sim/sim_can_bus.hpp"
 #include "platform/sim/sim_drive.hpp"
 
 namespace aca::sim {
+
+// The cell's drives can do a little more than the controller ever asks (its joint limits come
+// from the robot config), as real drives are sized to.
+SimDriveDynamics cell_drive_dynamics(const RobotConfig& robot);
 
 class SimDriveSet {
  public:

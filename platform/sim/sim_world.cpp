@@ -26,13 +26,9 @@ void SimWorld::boot(const Config& config, const Scenario& scenario, TimeNs epoch
   skeleton_.reset(scenario.seed, epoch, scenario.sensor,
                   base_from_kinect(config.camera.mount).inverse());
   drives_.reset();
-  // The simulated drives can do a little more than the controller ever asks (its joint limits
-  // come from the robot config), as real drives are sized to; a quick stop brakes at each
-  // drive's configured quick-stop deceleration (drives.quick_stop_decel_radps2).
-  SimDriveDynamics dynamics;
-  dynamics.velocity_limit_rad_s = 1.1 * config.robot.limits.qd_max_radps.maxCoeff();
-  dynamics.acceleration_limit_rad_s2 = 1.5 * config.robot.limits.qdd_max_radps2.maxCoeff();
-  drives_.emplace(config.drives, dynamics, q0);
+  // A quick stop brakes at each drive's configured quick-stop deceleration
+  // (drives.quick_stop_decel_radps2).
+  drives_.emplace(config.drives, cell_drive_dynamics(config.robot), q0);
   drives_->power_on_at(epoch);
   drives_->advance(epoch);
   fault_applied_.fill(false);

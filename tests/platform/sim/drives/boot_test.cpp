@@ -122,3 +122,29 @@ TEST(SimDrivesBoot, TwoRunsAreBitIdentical) {
 
 }  // namespace
 }  // namespace aca::test
+
+namespace aca::test {
+namespace {
+
+// Service data while operational (aca commission): 0x6063 read by SDO beside the TPDOs, refused
+// before the drive is operational; a drive with its polarity inverted reports the encoder the
+// other way round from 0x6064.
+TEST(SimDrivesServiceData, ReadsTheEncoderInternalValueWhileOperational) {
+  SimRig rig;
+  EXPECT_FALSE(rig.master.request_upload(1, cia402::kPositionActualInternal, 0, rig.now));
+  rig.drives.drive(1).set_polarity_inverted(true);
+  ASSERT_TRUE(rig.boot());
+  ASSERT_TRUE(rig.master.request_upload(1, cia402::kPositionActualInternal, 0, rig.now));
+  for (int k = 0; k < 5 && rig.master.upload_status(1) != canopen::SdoClient::Status::kDone; ++k)
+    rig.step(rig.master.feedback().q_actual_rad, true);
+  ASSERT_EQ(rig.master.upload_status(1), canopen::SdoClient::Status::kDone);
+  const JointUnits units(rig.config.joints[1]);
+  const auto internal = static_cast<std::int32_t>(rig.master.upload_value(1));
+  const std::int32_t reported = units.counts_from_rad(rig.master.feedback().q_actual_rad[1]);
+  EXPECT_NE(reported, 0);
+  EXPECT_NEAR(internal, -reported, 2);
+  EXPECT_EQ(rig.master.feedback().fault.kind, DriveFaultKind::kNone);
+}
+
+}  // namespace
+}  // namespace aca::test
