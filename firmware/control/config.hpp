@@ -56,6 +56,16 @@ struct CameraConfig {
   bool model_fit = true;
 };
 
+// [commissioning] (docs/commissioning.md): the record `aca commission` writes and `aca run` reads,
+// and the cell's fence, which the working path must stay inside. Read by platform/app only.
+struct CommissioningConfig {
+  bool required = false;           // aca run needs a valid record before full speed
+  std::array<char, 256> record{};  // the record's path ("": none, so never commissioned)
+  // The cell's fence as a box in the base frame: every waypoint of the working path inside it.
+  Eigen::Vector3d cell_min_base_m{-1.5, -1.5, 0.0};
+  Eigen::Vector3d cell_max_base_m{1.5, 1.5, 2.0};
+};
+
 struct Config {
   LoopConfig loop;
   RtConfig rt;
@@ -72,8 +82,9 @@ struct Config {
   SeparationConfig separation;
   SpeedFilterConfig speed_filter;
   PlanningConfig planning;
-  OperatorConfig operator_ui;  // [operator]: aca ctl, the status page, the speed mode
-  SafetyInputsConfig inputs;   // [inputs]: the enabling and e-stop inputs
+  OperatorConfig operator_ui;         // [operator]: aca ctl, the status page, the speed mode
+  SafetyInputsConfig inputs;          // [inputs]: the enabling and e-stop inputs
+  CommissioningConfig commissioning;  // [commissioning]: the record aca run needs
 };
 
 // The safety module's configuration assembled from the controller's.

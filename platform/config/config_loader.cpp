@@ -152,6 +152,8 @@ void read_config(Section& root, Config& config) {
   read_operator_config(operator_ui, config.operator_ui);
   Section inputs = root.sub("inputs");
   read_inputs_config(inputs, config.inputs);
+  Section commissioning = root.sub("commissioning");
+  read_commissioning_config(commissioning, config.commissioning);
   root.finish();
 }
 

@@ -60,4 +60,20 @@ void read_inputs_config(Section& s, SafetyInputsConfig& out) {
   s.finish();
 }
 
+void read_commissioning_config(Section& s, CommissioningConfig& out) {
+  s.doc(
+       "aca run needs a valid commissioning record before full speed (always with "
+       "drives.bus.backend = \"socketcan\"); without one it runs in reduced speed only")
+      .boolean("required", out.required);
+  s.doc("the commissioning record `aca commission` writes and `aca run` reads (\"\": none)");
+  read_fixed_text(s, "record", out.record);
+  s.doc("the cell's fence, lower corner in the base frame: the working path stays inside")
+      .vec3("cell_min_base_m", out.cell_min_base_m, -10.0, 10.0);
+  s.doc("the cell's fence, upper corner in the base frame")
+      .vec3("cell_max_base_m", out.cell_max_base_m, -10.0, 10.0);
+  if (!(out.cell_min_base_m.array() < out.cell_max_base_m.array()).all())
+    s.error_at("cell_max_base_m", "must exceed cell_min_base_m on every axis");
+  s.finish();
+}
+
 }  // namespace aca::config

@@ -1,5 +1,5 @@
 #pragma once
-#include "firmware/control/operator_config.hpp"
+#include "firmware/control/config.hpp"
 #include "platform/config/toml_section.hpp"
 
 namespace aca::config {
@@ -8,5 +8,7 @@ namespace aca::config {
 void read_operator_config(Section& section, OperatorConfig& out);
 // Reads the [inputs] table: the enabling and e-stop inputs.
 void read_inputs_config(Section& section, SafetyInputsConfig& out);
+// Reads the [commissioning] table: the record aca run needs and the cell's fence.
+void read_commissioning_config(Section& section, CommissioningConfig& out);
 
 }  // namespace aca::config

@@ -3,6 +3,8 @@
 #include <array>
 #include <utility>
 
+#include "platform/config/measured_keys.hpp"
+
 namespace aca::config {
 
 std::string unit_of(std::string_view key) {
@@ -30,6 +32,14 @@ std::string section_of(const std::string& key) {
   return dot == std::string::npos ? "" : key.substr(0, dot);
 }
 
+// The keys to measure on the real cell (measured_keys.cpp) say so in their meaning.
+std::string meaning(const ParameterRow& row) {
+  for (const MeasuredKey& k : measured_keys()) {
+    if (row.key == k.key) return "**measure on the cell**: " + row.doc;
+  }
+  return row.doc;
+}
+
 std::string cell(const std::string& text) {
   std::string out;
   for (char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
@@ -51,7 +61,9 @@ std::string config_markdown(const ParameterCatalog& catalog) {
       "this check). Checks that span keys are in the modules' documents: [avoidance.md]"
       "(avoidance.md), [robot.md](robot.md), [drives.md](drives.md), [tracking.md](tracking.md).\n"
       "Each key's unit is the one its name's suffix states (`_m`, `_s`, `_mps`, `_per_s`, ...).\n"
-      "`[]` marks an array of tables (`[[drives.joint]]`): its keys apply to every element.\n";
+      "`[]` marks an array of tables (`[[drives.joint]]`): its keys apply to every element.\n"
+      "**measure on the cell** marks a key whose default is an assumption to be measured on the\n"
+      "real cell ([commissioning.md](commissioning.md)); `aca check-config` warns while it is.\n";
   std::string section = "\x01";
   for (const ParameterRow& row : catalog) {
     const std::string s = section_of(row.key);
@@ -63,7 +75,7 @@ std::string config_markdown(const ParameterCatalog& catalog) {
     }
     md += "| `" + row.key.substr(s.empty() ? 0 : s.size() + 1) + "` | " + row.type + " | " +
           row.unit + " | " + cell(row.default_value) + " | " + cell(row.range) + " | " +
-          cell(row.doc) + " |\n";
+          cell(meaning(row)) + " |\n";
   }
   return md;
 }
