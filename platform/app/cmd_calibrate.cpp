@@ -15,6 +15,7 @@
 #include "core/kinect_disparity.hpp"
 #include "firmware/common/camera_pose.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
+#include "platform/app/camera_steps.hpp"
 #include "platform/app/commands.hpp"
 #include "platform/calibration/kinect_extrinsics.hpp"
 #include "platform/config/config_loader.hpp"
@@ -65,7 +66,28 @@ bool load_views(const std::string& path, std::vector<calibration::CalibrationVie
   return errors.ok();
 }
 
+// The config's [camera.mount] is the starting guess.
+calibration::CalibrationResult calibrate(const std::vector<calibration::CalibrationView>& views,
+                                         const Config& config) {
+  const RobotModel robot(config.robot);
+  return calibration::calibrate_kinect_extrinsics(robot, views,
+                                                  base_from_kinect(config.camera.mount));
+}
+
 }  // namespace
+
+bool kinect_pose_from_views(const std::string& views_path, const Config& config,
+                            Eigen::Isometry3d& base_from_kinect, std::string& error) {
+  std::vector<calibration::CalibrationView> views;
+  if (!load_views(views_path, views, error)) return false;
+  const calibration::CalibrationResult r = calibrate(views, config);
+  if (!r.ok) {
+    error = r.error;
+    return false;
+  }
+  base_from_kinect = r.base_from_kinect;
+  return true;
+}
 
 const char* const kCalibrateUsage = "usage: aca calibrate --views FILE --config FILE\n";
 
@@ -96,9 +118,7 @@ int cmd_calibrate(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 2;
   }
-  const RobotModel robot(loaded.config->robot);
-  const calibration::CalibrationResult r = calibration::calibrate_kinect_extrinsics(
-      robot, views, base_from_kinect(loaded.config->camera.mount));
+  const calibration::CalibrationResult r = calibrate(views, *loaded.config);
   if (!r.ok) {
     std::fprintf(stderr, "aca calibrate: %s\n", r.error.c_str());
     return 1;

@@ -2,7 +2,10 @@
 #include <string_view>
 
 #include "platform/app/commands.hpp"
+#include "platform/commission/commissioning_record.hpp"
 #include "platform/config/config_loader.hpp"
+#include "platform/config/measured_keys.hpp"
+#include "platform/config/toml_section.hpp"
 
 namespace aca::app {
 
@@ -12,6 +15,20 @@ constexpr const char* kUsage =
     "usage: aca check-config FILE   validate a config file\n"
     "       aca check-config --doc   print docs/config.md: every key, its default, range, "
     "meaning\n";
+
+// On a cell that needs commissioning, one warning per key still at its shipped default:
+// "FILE:LINE: KEY: warning: ..." (LINE 0: the key is not in the file). Not errors: exit 0.
+void warn_unmeasured(const std::string& path, const Config& config) {
+  if (!commission::commissioning_required(config)) return;
+  config::ErrorSink errors(path);
+  const toml::table table = config::parse_file(path, errors);
+  for (const config::MeasuredKey* k : config::measured_keys_at_default(config)) {
+    const toml::node* node = table.at_path(k->key).node();
+    const auto line = node != nullptr ? node->source().begin.line : 0;
+    std::fprintf(stderr, "%s:%u: %s: warning: still the shipped default; measure on the cell: %s\n",
+                 path.c_str(), static_cast<unsigned>(line), k->key, k->what);
+  }
+}
 
 }  // namespace
 
@@ -35,6 +52,7 @@ int cmd_check_config(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", result.error.c_str());
     return 2;
   }
+  warn_unmeasured(argv[1], *result.config);
   std::printf("%s: ok\n", argv[1]);
   return 0;
 }

@@ -10,15 +10,18 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "core/kinect_disparity.hpp"
 #include "firmware/perception/perception.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
 #include "hal/freenect/freenect_camera.hpp"
 #include "hal/posix/monotonic_clock.hpp"
 #include "platform/app/args.hpp"
+#include "platform/app/camera_steps.hpp"
 #include "platform/app/commands.hpp"
 #include "platform/app/tool_scripts.hpp"
 #include "platform/storage/control_storage.hpp"
@@ -121,7 +124,50 @@ void print_summary(const std::vector<FrameRecord>& frames) {
   }
 }
 
+// The depth entries of a recording's INDEX.txt ("d-TIME-....pgm"), in order.
+std::vector<std::string> depth_files(const std::string& recording) {
+  std::vector<std::string> files;
+  std::ifstream index(recording + "/INDEX.txt");
+  for (std::string line; std::getline(index, line);) {
+    if (!line.empty() && line[0] == 'd') files.push_back(recording + "/" + line);
+  }
+  return files;
+}
+
 }  // namespace
+
+// The frames are read from the files, not through libfreenect's replay: the same perception on
+// the same frames, without fakenect's real-time pacing.
+bool background_from_recording(const std::string& recording, const Config& config,
+                               commission::BackgroundSummary& summary, std::string& error) {
+  char reason[512] = {};
+  if (!hal::validate_fakenect_recording(recording.c_str(), reason, sizeof(reason))) {
+    error = reason;
+    return false;
+  }
+  perception::Perception& perceiver = platform::control_storage().perception;
+  perceiver.configure(perception::PerceptionConfig{});
+  static hal::DepthFrame frame;  // 600 kB: not on the stack
+  std::vector<std::uint16_t> raw(hal::kDepthPixels);
+  summary = {};
+  for (const std::string& file : depth_files(recording)) {
+    if (!hal::read_fakenect_depth(file.c_str(), raw.data(), reason, sizeof(reason))) {
+      error = reason;
+      return false;
+    }
+    for (int i = 0; i < hal::kDepthPixels; ++i)
+      frame.depth_mm[static_cast<std::size_t>(i)] =
+          static_cast<std::uint16_t>(std::lround(raw_to_mm(raw[static_cast<std::size_t>(i)])));
+    ++frame.sequence;
+    const perception::PerceptionResult& r =
+        perceiver.process(frame, {}, base_from_kinect(config.camera.mount));
+    ++summary.frames;
+    if (r.verdict == perception::FrameVerdict::kLearning) ++summary.learning_frames;
+    if (r.verdict == perception::FrameVerdict::kNoReadings) ++summary.no_reading_frames;
+    if (r.skeleton.person_detected) ++summary.person_frames;
+  }
+  return true;
+}
 
 const char* const kPerceiveUsage = kUsage;
 

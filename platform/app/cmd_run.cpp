@@ -7,6 +7,7 @@
 #include "platform/app/commands.hpp"
 #include "platform/box/box_runner.hpp"
 #include "platform/box/exit_status.hpp"
+#include "platform/commission/commissioning_record.hpp"
 #include "platform/config/config_loader.hpp"
 #include "platform/sim/paced_cell.hpp"
 
@@ -24,6 +25,8 @@ constexpr const char* kUsage =
     "  --canlog FILE   every CAN frame sent or received, candump -l format\n"
     "  --telemetry-max-mb N  the telemetry file rotates at N MB (default 64; 0: never) into\n"
     "                  FILE.1 ... FILE.K, --telemetry-keep K (default 4): 265 MB/h at 250 Hz\n"
+    "A cell that needs commissioning ([commissioning] required, or SocketCAN drives) starts in\n"
+    "reduced speed; without a valid record (aca commission) it stays there: full speed locked.\n"
     "The end (--duration, SIGINT, SIGTERM) is an orderly shutdown: the arm ramps to standstill\n"
     "and holds, the drives get CiA 402 shutdown then disable voltage, then NMT pre-operational.\n"
     "exit status:\n"
@@ -37,9 +40,12 @@ constexpr const char* kUsage =
 constexpr std::uint64_t kDefaultTelemetryMaxMb = 64;
 constexpr std::uint64_t kDefaultTelemetryKeep = 4;
 
-void write_report(const std::string& path, const Args& args, const box::BoxRun& run, bool dry_run) {
+void write_report(const std::string& path, const Args& args, const box::BoxRun& run, bool dry_run,
+                  const OperatorConfig& speed) {
   report::JsonWriter json;
   json.begin_object().text("config", args.get("config")).boolean("dry_run", dry_run);
+  json.boolean("reduced_speed_at_start", speed.reduced_speed_at_start)
+      .boolean("full_speed_locked", speed.full_speed_locked);
   json.boolean("sched_fifo", run.rt.fifo_scheduled)
       .boolean("memory_locked", run.rt.memory_locked)
       .boolean("cpu_pinned", run.rt.cpu_pinned)
@@ -74,6 +80,19 @@ void print_run(const box::BoxRun& run) {
   }
 }
 
+// The speed mode the record allows (docs/commissioning.md): a cell that needs commissioning
+// always starts in reduced speed (the first motion after a commissioning too), and without a
+// valid record it may not leave it.
+void apply_commissioning(Config& config, const std::string& config_path) {
+  if (!commission::commissioning_required(config)) return;
+  config.operator_ui.reduced_speed_at_start = true;
+  const commission::RecordCheck check = commission::check_record(config, config_path);
+  if (check.valid) return;
+  config.operator_ui.full_speed_locked = true;
+  std::fprintf(stderr, "aca run: %s: reduced speed only (aca commission --config %s)\n",
+               check.reason.c_str(), config_path.c_str());
+}
+
 }  // namespace
 
 const char* const kRunUsage = kUsage;
@@ -88,11 +107,12 @@ int cmd_run(int argc, char** argv) {
                  args.ok() ? "--config is required" : args.error().c_str(), kUsage);
     return box::kExitBadInput;
   }
-  const config::LoadResult config = config::load_config(args.get("config"));
+  config::LoadResult config = config::load_config(args.get("config"));
   if (!config.config) {
     std::fprintf(stderr, "%s\n", config.error.c_str());
     return box::kExitBadInput;
   }
+  apply_commissioning(*config.config, args.get("config"));
   // Static: the paced cell keeps a pointer to it for the whole run.
   static sim::ScenarioLoad scenario;
   if (args.has("scenario")) {
@@ -133,7 +153,8 @@ int cmd_run(int argc, char** argv) {
     return box::kExitRunTimeError;
   }
   print_run(run);
-  if (args.has("report")) write_report(args.get("report"), args, run, options.dry_run);
+  if (args.has("report"))
+    write_report(args.get("report"), args, run, options.dry_run, config.config->operator_ui);
   const int status = box::exit_status(run.report, run.shutdown_complete);
   if (status != box::kExitClean) {
     std::fprintf(

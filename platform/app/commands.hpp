@@ -36,6 +36,9 @@ int cmd_ctl(int argc, char** argv);
 int cmd_cycletime(int argc, char** argv);
 int cmd_perceive(int argc, char** argv);
 int cmd_calibrate(int argc, char** argv);
+int cmd_commission(int argc, char** argv);
+// "VERSION (git HASH)", as aca --version prints it (main.cpp: CMake's project() and git).
+const char* aca_version();
 
 extern const char* const kCheckConfigUsage;
 extern const char* const kTrackEvalUsage;
@@ -46,5 +49,6 @@ extern const char* const kCycletimeUsage;
 extern const char* const kPerceiveUsage;
 extern const char* const kCalibrateUsage;
 extern const char* const kCtlUsage;
+extern const char* const kCommissionUsage;
 
 }  // namespace aca::app

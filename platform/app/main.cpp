@@ -34,6 +34,9 @@ constexpr Command kCommands[] = {
      &aca::app::kRunUsage},
     {"ctl", aca::app::cmd_ctl, "COMMAND --config FILE  operator commands to a running aca run",
      &aca::app::kCtlUsage},
+    {"commission", aca::app::cmd_commission,
+     "--config FILE [--step NAME] ...  commissioning steps into the record aca run needs",
+     &aca::app::kCommissionUsage},
     {"cycletime", aca::app::cmd_cycletime, "[--cycles N] [--rt] ...  measure the cycle time",
      &aca::app::kCycletimeUsage},
 #if ACA_WITH_FREENECT
@@ -64,6 +67,10 @@ bool wants_help(int argc, char** argv) {
 }
 
 }  // namespace
+
+const char* aca::app::aca_version() {
+  return ACA_VERSION " (git " ACA_GIT_HASH ")";
+}
 
 int main(int argc, char** argv) {
   if (argc < 2) {

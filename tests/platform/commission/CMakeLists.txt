@@ -1,0 +1,1 @@
+aca_test_suite(commission LIBS aca_platform)
