@@ -1,9 +1,11 @@
 #pragma once
 // The two cells aca commission runs against: the simulated cell's drives on virtual time
 // (drives.bus.backend = "sim": testable here) and the box's SocketCAN bus in real time.
+#include <optional>
 #include <string>
 
 #include "hal/posix/monotonic_clock.hpp"
+#include "hal/socketcan/can_relay_inputs.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
 #include "platform/commission/commissioner.hpp"
 #include "platform/sim/sim_drive_set.hpp"
@@ -26,18 +28,23 @@ class SimCommissionCell final : public CommissionCell {
   TimeNs now_ = 0;
 };
 
-// The config's SocketCAN interface; wait_until() sleeps on CLOCK_MONOTONIC.
+// The config's SocketCAN interface, and with inputs.backend = "socketcan" the safety relay's
+// message on its own socket; wait_until() sleeps on CLOCK_MONOTONIC, then reads the relay.
 class SocketCanCommissionCell final : public CommissionCell {
  public:
-  SocketCanCommissionCell() : port_(clock_) {}
+  SocketCanCommissionCell() : port_(clock_), relay_port_(clock_) {}
   bool open(const Config& config, std::string& error);
   hal::CanPort& port() override { return port_; }
   TimeNs now() override { return clock_.now(); }
-  void wait_until(TimeNs t) override { clock_.sleep_until(t); }
+  void wait_until(TimeNs t) override;
+  hal::DigitalInput* enabling() override { return relay_ ? &relay_->enabling() : nullptr; }
+  hal::DigitalInput* estop() override { return relay_ ? &relay_->estop() : nullptr; }
 
  private:
   hal::MonotonicClock clock_;
   hal::SocketCanPort port_;
+  hal::SocketCanPort relay_port_;
+  std::optional<hal::CanRelayInputs> relay_;
 };
 
 }  // namespace aca::commission

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "firmware/control/reduced_speed.hpp"
+#include "firmware/control/safety_inputs.hpp"
 #include "firmware/robot/path.hpp"
 #include "firmware/robot/path_check.hpp"
 #include "platform/config/toml_section.hpp"
@@ -59,6 +60,7 @@ Commissioner::Commissioner(const Config& config, CommissionCell& cell, Commissio
       robot_(config.robot),
       period_ns_(config.loop.period_ns) {
   t_ = cell_.now();
+  inputs_since_ = t_;
 }
 
 Commissioner::~Commissioner() {
@@ -151,7 +153,32 @@ StepResult Commissioner::drives() {
   return r;
 }
 
+bool Commissioner::motion_allowed(std::string& why) {
+  hal::DigitalInput* enabling = cell_.enabling();
+  hal::DigitalInput* estop = cell_.estop();
+  if (enabling == nullptr && estop == nullptr) return true;
+  const hal::DigitalReading e = enabling != nullptr ? enabling->read() : hal::DigitalReading{};
+  const hal::DigitalReading s = estop != nullptr ? estop->read() : hal::DigitalReading{};
+  const SafetyInputVerdict v =
+      judge_safety_inputs(enabling != nullptr ? &e : nullptr, estop != nullptr ? &s : nullptr,
+                          inputs_since_, t_, from_seconds(config_.inputs.timeout_s));
+  if (v.motion_allowed) return true;
+  why = v.stop ? std::string("stopped: ") + to_string(v.event)
+               : std::string("the safety relay's inputs are not confirmed yet");
+  return false;
+}
+
 bool Commissioner::enable(std::string& why) {
+  // The operator holds the enabling device (and releases the e-stop) before anything moves.
+  const TimeNs hold_end = t_ + from_seconds(kHoldEnablingTimeoutS);
+  std::string inputs;
+  while (!motion_allowed(inputs)) {
+    if (t_ >= hold_end) {
+      why = "hold the enabling device to jog (" + inputs + ")";
+      return false;
+    }
+    cycle(master_->feedback().q_actual_rad, false);
+  }
   const TimeNs end = t_ + from_seconds(kEnableTimeoutS);
   while (t_ < end) {
     const DriveFeedback& f = master_->feedback();
@@ -240,6 +267,11 @@ bool Commissioner::move_joint(int j, double delta_rad, double& peak_tcp_mps, std
     const DriveFeedback& f = master_->feedback();
     if (f.fault.kind != DriveFaultKind::kNone) {
       why = fault_text();
+      return false;
+    }
+    if (!motion_allowed(why)) {
+      master_->quick_stop_all();  // as the loop's FAULT: the drives brake and hold
+      why = "J" + std::to_string(j + 1) + ": jog " + why;
       return false;
     }
     const Eigen::Vector3d flange = flange_pose(robot_, f.q_actual_rad).translation();

@@ -16,6 +16,7 @@
 #include "firmware/drives/drive_master.hpp"
 #include "firmware/robot/kinematics.hpp"
 #include "hal/can_port.hpp"
+#include "hal/digital_input.hpp"
 #include "platform/commission/commissioning_record.hpp"
 
 namespace aca::commission {
@@ -28,6 +29,10 @@ class CommissionCell {
   virtual hal::CanPort& port() = 0;
   virtual TimeNs now() = 0;
   virtual void wait_until(TimeNs t) = 0;
+  // The safety relay's enabling device and e-stop, read at each cycle (nullptr: not wired). A
+  // jog moves only while both allow motion, judged as the control loop judges them.
+  virtual hal::DigitalInput* enabling() { return nullptr; }
+  virtual hal::DigitalInput* estop() { return nullptr; }
 };
 
 // What learning the empty cell's background from a recording gave (perception's verdicts).
@@ -54,6 +59,8 @@ inline constexpr double kJogAccelFraction = 0.25;      // of qdd_max
 inline constexpr double kMountToleranceM = 0.02;       // config mount vs calibration
 inline constexpr double kMountToleranceRad = 1.0 * M_PI / 180.0;
 inline constexpr double kPathErrorToleranceM = 0.01;  // the CLIK's flange vs the path
+// Real drives: how long the jog waits for the operator to hold the enabling device.
+inline constexpr double kHoldEnablingTimeoutS = 30.0;
 
 class Commissioner {
  public:
@@ -76,6 +83,8 @@ class Commissioner {
   bool enable(std::string& why);
   bool settle(const JointVector& q_target_rad, std::string& why);
   bool read_internal(int joint, std::int32_t& counts, std::string& why);
+  // The relay's verdict now (true when nothing is wired); why when it stops motion.
+  bool motion_allowed(std::string& why);
   // Jogs joint j by delta_rad from the standstill at q_from; the peak TCP speed seen into peak.
   bool move_joint(int j, double delta_rad, double& peak_tcp_mps, std::string& why);
   std::string fault_text() const;
@@ -87,6 +96,7 @@ class Commissioner {
   RobotModel robot_;
   TimeNs period_ns_;
   TimeNs t_ = 0;
+  TimeNs inputs_since_ = 0;  // when the inputs began to be expected (the first input pending)
   bool booted_ = false;
   JointVector q_cmd_rad_ = JointVector::Zero();
 };

@@ -153,3 +153,59 @@ TEST(Commissioner, ThePersonInTheBackgroundRecordingFailsTheBackground) {
 
 }  // namespace
 }  // namespace aca::commission
+
+namespace aca::commission {
+namespace {
+
+// An enabling device the test holds and lets go of; the e-stop stays released.
+class Input final : public hal::DigitalInput {
+ public:
+  explicit Input(CommissionCell& cell) : cell_(cell) {}
+  hal::DigitalReading read() override { return {true, active, cell_.now()}; }
+  bool active = true;
+
+ private:
+  CommissionCell& cell_;
+};
+
+// The simulated drives with the relay's two inputs wired; the enabling device is let go of
+// release_after_s into the run.
+class RelayCell final : public CommissionCell {
+ public:
+  RelayCell(const Config& config, double release_after_s)
+      : sim_(config), release_at_(from_seconds(release_after_s)) {}
+  hal::CanPort& port() override { return sim_.port(); }
+  TimeNs now() override { return sim_.now(); }
+  void wait_until(TimeNs t) override {
+    sim_.wait_until(t);
+    if (t >= release_at_) enabling_.active = false;
+  }
+  hal::DigitalInput* enabling() override { return &enabling_; }
+  hal::DigitalInput* estop() override { return &estop_; }
+  SimCommissionCell& sim() { return sim_; }
+
+ private:
+  SimCommissionCell sim_;
+  TimeNs release_at_;
+  Input enabling_{*this};
+  Input estop_{*this};
+};
+
+TEST(CommissionerInputs, TheJogRunsWhileTheEnablingDeviceIsHeld) {
+  const Config config = sim_config();
+  RelayCell cell(config, 1e9);
+  EXPECT_TRUE(Commissioner(config, cell, {}).run("jog").passed);
+}
+
+TEST(CommissionerInputs, LettingGoOfTheEnablingDeviceStopsTheJog) {
+  const Config config = sim_config();
+  RelayCell cell(config, 1.0);  // after the boot, during the jogs
+  Commissioner c(config, cell, {});
+  const StepResult r = c.run("jog");
+  EXPECT_FALSE(r.passed);
+  EXPECT_NE(r.message.find(": jog stopped: enabling_released"), std::string::npos) << r.message;
+  EXPECT_EQ(r.message.find("J6"), std::string::npos) << r.message;  // it stopped before J6
+}
+
+}  // namespace
+}  // namespace aca::commission
