@@ -132,6 +132,40 @@ TEST_F(CommissionCommand, RunIsLockedToReducedSpeedWithoutAValidRecord) {
       << r.output;
 }
 
+// The first `frames` entries of a recording, linked into a folder of their own.
+std::string first_frames(const std::string& recording, const std::string& dir, int frames) {
+  std::filesystem::create_directories(dir);
+  std::ifstream in(recording + "/INDEX.txt");
+  std::ofstream index(dir + "/INDEX.txt");
+  std::string line;
+  for (int i = 0; i < frames && std::getline(in, line); ++i) {
+    index << line << "\n";
+    std::filesystem::create_symlink(recording + "/" + line, dir + "/" + line);
+  }
+  return dir;
+}
+
+// The background step through perception on the OpenISS walk-in recording: its first 50 frames
+// (30 learning, 20 of the empty room) pass; 100 frames, in which the person walks in, fail.
+TEST_F(CommissionCommand, TheBackgroundStepOnARealRecording) {
+  const std::string walkin = shared_dir() + "/data/kinect/openiss-walkin";
+  if (!std::filesystem::exists(walkin + "/INDEX.txt")) GTEST_SKIP() << "no " << walkin;
+  std::ofstream(config_, std::ios::app) << "[camera]\nbackend = \"freenect\"\n";
+  const std::string step = "commission --config " + config_ + " --step background --background ";
+  CommandOutput r = aca(step + first_frames(walkin, dir_ + "/empty", 50));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(
+      r.output.find("background   PASS  the empty cell's background learned; nobody seen in 20"),
+      std::string::npos)
+      << r.output;
+  r = aca(step + first_frames(walkin, dir_ + "/walkin", 100));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(
+      r.output.find("background   FAIL  the empty cell is not empty to perception: a person in"),
+      std::string::npos)
+      << r.output;
+}
+
 // The ctl's status JSON of a running aca run on socket, once its loop has published one ("" in
 // timeout_s otherwise).
 std::string ctl_status(const std::string& socket, double timeout_s) {
