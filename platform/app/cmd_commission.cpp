@@ -13,6 +13,7 @@
 #include "platform/box/exit_status.hpp"
 #include "platform/commission/commission_cells.hpp"
 #include "platform/config/config_loader.hpp"
+#include "platform/operator/ctl_client.hpp"
 #if ACA_WITH_FREENECT
 #include "platform/app/camera_steps.hpp"
 #endif
@@ -154,6 +155,13 @@ int cmd_commission(int argc, char** argv) {
     return box::kExitRunTimeError;
   }
 
+  // Two CANopen masters on one bus would fight over the drives: not while aca run answers.
+  const std::string socket(config.operator_ui.socket_path.data());
+  if (!socket.empty() && op::ctl_request(socket, "status", 500).ok) {
+    std::fprintf(stderr, "aca commission: aca run is running (it answers on %s): stop it first\n",
+                 socket.c_str());
+    return box::kExitRunTimeError;
+  }
   std::unique_ptr<commission::SimCommissionCell> sim;
   std::unique_ptr<commission::SocketCanCommissionCell> real;
   commission::CommissionCell* cell = nullptr;

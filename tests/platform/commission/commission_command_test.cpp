@@ -188,6 +188,14 @@ TEST_F(CommissionCommand, CtlCannotLeaveReducedSpeedWithoutARecord) {
     ChildProcess child(aca_binary() + " run --no-rt --config " + config_ + " --duration 20");
     const std::string before = ctl_status(socket, 10.0);
     EXPECT_NE(before.find("\"reduced_speed\": true"), std::string::npos) << before;
+    // Not a second master on the running controller's bus.
+    const CommandOutput beside =
+        run_with_output(aca_binary() + " commission --config " + config_ + " 2>&1");
+    EXPECT_EQ(beside.exit_code, 1);
+    EXPECT_NE(
+        beside.output.find("aca run is running (it answers on " + socket + "): stop it first"),
+        std::string::npos)
+        << beside.output;
     EXPECT_EQ(
         run_with_output(aca_binary() + " ctl --socket " + socket + " reduced-speed off").exit_code,
         0);
