@@ -45,7 +45,7 @@ test-release: $(BUILD)/aca
 # steps, the fakenect replays at recorded pace: release-only, to keep CI well under 30 minutes).
 DEBUG_TESTS = aca test_config test_control test_memory test_drives test_sim_drives \
   test_socketcan test_canlog test_robot test_safety test_calibration test_core test_fuzz_replay \
-  test_bad_input test_operator test_report
+  test_bad_input test_operator test_report test_commission
 test-debug: deps $(DEBUG_BUILD)/CMakeCache.txt
 	cmake --build $(DEBUG_BUILD) -j $(JOBS) --target $(DEBUG_TESTS)
 	cd $(DEBUG_BUILD) && ctest --output-on-failure -j $(JOBS) -LE slow

@@ -64,6 +64,10 @@ std::string CtlHandler::respond(std::string_view request) {
   const std::optional<CtlRequest> r = parse_ctl_request(request.substr(0, request.find('\n')));
   if (!r) return "error: unknown request; expected " + std::string(kCtlUsage) + "\n";
   if (r->status) return status_json_ + "\n";
+  if (r->command == OperatorCommand::kReducedSpeedOff && full_speed_locked_) {
+    return "error: full speed is locked: no valid commissioning record (aca commission, "
+           "docs/commissioning.md)\n";
+  }
   if (!channel_.send(r->command)) return "error: the control loop is not taking commands\n";
   return "ok " + std::string(request.substr(0, request.find('\n'))) + "\n";
 }

@@ -4,6 +4,7 @@
 // the group are admitted (SO_PEERCRED); the file mode already keeps everyone else out, the
 // credential check also covers a socket whose mode was changed behind our back.
 #include <sys/types.h>
+#include <atomic>
 #include <string>
 #include <string_view>
 
@@ -28,6 +29,9 @@ class CtlHandler : public RequestHandler {
 
   void set_status(std::string json) { status_json_ = std::move(json); }
   void set_policy(const PeerPolicy& policy) { policy_ = policy; }
+  // From the loop's snapshot: without a valid commissioning record the loop ignores
+  // `reduced-speed off`, so the operator is told so instead of an "ok" that changes nothing.
+  void set_full_speed_locked(bool locked) { full_speed_locked_ = locked; }
 
   bool complete(std::string_view received) const override;
   std::string respond(std::string_view request) override;
@@ -38,6 +42,7 @@ class CtlHandler : public RequestHandler {
   OperatorChannel& channel_;
   PeerPolicy policy_;
   std::string status_json_ = "{}";
+  std::atomic<bool> full_speed_locked_{false};  // a test sets it beside the serving thread
 };
 
 // Creates the socket at path (a stale socket file of a dead controller is replaced; a live one

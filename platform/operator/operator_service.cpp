@@ -58,6 +58,7 @@ void OperatorService::service() {
     const std::string json = status_json(latest_);
     http_handler_.set_status(json);
     ctl_handler_.set_status(json);
+    ctl_handler_.set_full_speed_locked(latest_.full_speed_locked);
   }
   if (has_latest_ && http_.is_open()) record_history();
   http_.service();

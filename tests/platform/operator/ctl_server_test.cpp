@@ -104,6 +104,20 @@ TEST_F(CtlServer, CommandsReachTheMailboxInOrder) {
   EXPECT_EQ(status.text, R"({"state":"READY"})");
 }
 
+TEST_F(CtlServer, FullSpeedIsRefusedWhileTheRecordLocksIt) {
+  handler_.set_full_speed_locked(true);
+  const op::CtlReply refused = op::ctl_request(path_, "reduced-speed off");
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.text.find("no valid commissioning record"), std::string::npos) << refused.text;
+  EXPECT_EQ(op::ctl_request(path_, "reduced-speed on").text, "ok reduced-speed on");
+  OperatorCommand c;
+  ASSERT_TRUE(channel_.take_command(c));
+  EXPECT_EQ(c, OperatorCommand::kReducedSpeedOn);
+  EXPECT_FALSE(channel_.take_command(c));  // the refused command never reached the loop
+  handler_.set_full_speed_locked(false);
+  EXPECT_EQ(op::ctl_request(path_, "reduced-speed off").text, "ok reduced-speed off");
+}
+
 TEST_F(CtlServer, MalformedOversizedAndSilentClientsGetAnErrorAndAClose) {
   const op::CtlReply unknown = op::ctl_request(path_, "launch");
   EXPECT_FALSE(unknown.ok);
