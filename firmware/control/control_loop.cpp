@@ -4,6 +4,7 @@
 
 #include "core/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
+#include "firmware/control/input_checks.hpp"
 #include "firmware/control/safety_inputs.hpp"
 #include "firmware/robot/path_check.hpp"
 #include "firmware/safety/untracked_person.hpp"
@@ -62,6 +63,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
                                       io_.stopwatch);
   new_result_ = nullptr;
   state_.depth.learning = io_.camera != nullptr;
+  view_usable_ = true;
   drives_.emplace(config.drives, *io_.can);
   storage_->avoidance.configure(safety_config(config), config.planning, config.strategy);
   start_requested_ = false;
@@ -240,7 +242,8 @@ void ControlLoop::take_operator_commands() {
 // While perception learns the background it cannot see anybody: the arm starts then only when
 // the operator declared the scene empty (camera.empty_at_start).
 bool ControlLoop::may_start() const {
-  return inputs_allow_motion_ && (!state_.depth.learning || config_->camera.empty_at_start);
+  return inputs_allow_motion_ && view_usable_ &&
+         (!state_.depth.learning || config_->camera.empty_at_start);
 }
 
 void ControlLoop::receive_drives() {
@@ -261,6 +264,10 @@ void ControlLoop::read_sensors() {
     if (io_.skeleton->latest(state_.measurement) && take_skeleton(state_.measurement)) {
       last_input_time_ = state_.measurement.time_ns;
       state_.new_measurement = true;
+      // Stop in the cycle that reads a broken measurement (input_checks.hpp).
+      if (!seen_joints_finite(state_.measurement)) {
+        supervisor_.handle(SupervisorEvent::kInvalidInput, state_.now, cycle_);
+      }
     }
   } else if (io_.camera != nullptr) {
     state_.camera_status = io_.camera->status();
@@ -386,6 +393,8 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
   depth.has_point = false;
   state_.untracked.has_point = false;
   depth.learning = r.verdict == perception::FrameVerdict::kLearning;
+  // The start waits for a frame with readings: a blank view is no view of the cell.
+  view_usable_ = r.verdict != perception::FrameVerdict::kNoReadings;
   if (r.verdict == perception::FrameVerdict::kNoReadings) {
     state_.camera_status = hal::CameraStatus::kStalled;
     supervisor_.handle(SupervisorEvent::kCameraStalled, state_.now, cycle_);

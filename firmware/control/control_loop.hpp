@@ -240,6 +240,7 @@ class ControlLoop {
   TimeNs compute_max_ns_ = 0;
   TimeNs booted_at_ = 0;
   bool inputs_allow_motion_ = true;  // this cycle's enabling and e-stop verdict
+  bool view_usable_ = true;          // the newest depth result had readings (start held if not)
 };
 
 }  // namespace aca

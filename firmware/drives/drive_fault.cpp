@@ -30,6 +30,8 @@ const char* drive_fault_name(DriveFaultKind kind) {
       return "implausible_feedback";
     case DriveFaultKind::kIdentityMismatch:
       return "identity_mismatch";
+    case DriveFaultKind::kEnableLost:
+      return "enable_lost";
   }
   return "unknown";
 }

@@ -22,6 +22,9 @@ enum class DriveFaultKind : std::uint8_t {
   // speed or acceleration, operation enabled that was never commanded (forged or corrupt TPDOs).
   kImplausibleFeedback,
   kIdentityMismatch,  // 0x1018 vendor id or product code is not the configured drive's
+  // Left operation enabled by itself (not quick stop, not fault) while commanded enabled: its
+  // power stage is off (STO opened, the drive's own reaction).
+  kEnableLost,
 };
 
 const char* drive_fault_name(DriveFaultKind kind);

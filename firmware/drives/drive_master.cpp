@@ -147,6 +147,14 @@ void DriveMaster::on_tpdo(int joint, const hal::CanFrame& frame, TimeNs now) {
   if (following_error && (f.state == State::kOperationEnabled || is_fault_state(f.state)))
     latch(joint, DriveFaultKind::kFollowingError, now, pdo.statusword);
   if (is_fault_state(f.state)) latch(joint, DriveFaultKind::kDriveFault, now, f.last_emcy_code);
+  // Out of operation enabled while the master keeps commanding it, and not into quick stop or
+  // fault: the power stage went off by itself (STO opened, a drive's own reaction). That TPDO is
+  // the evidence; waiting for the transition timeout would let the other joints run on.
+  const bool dropped = previous_state == State::kOperationEnabled &&
+                       f.state != State::kOperationEnabled && f.state != State::kQuickStopActive &&
+                       !is_fault_state(f.state);
+  if (dropped && c.goal == cia402::Goal::kEnabled && shutdown_ == ShutdownStep::kNone)
+    latch(joint, DriveFaultKind::kEnableLost, now, f.statusword);
 }
 
 void DriveMaster::check_plausible(int joint, double previous_velocity, TimeNs dt, State previous,

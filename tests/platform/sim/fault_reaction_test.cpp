@@ -71,6 +71,26 @@ TEST(DrivesInTheCell, ADriveThatNeverEnablesNeverStartsTheArm) {
   EXPECT_EQ(run.report.faults.front().kind, "transition_timeout");
 }
 
+// A skeleton with a seen joint at NaN is input the estimator cannot use: SAFE_STOP
+// invalid_input in the cycle that reads it (the UKF alone would just drop the joint and go on).
+TEST(SensorInTheCell, NanJointStopsTheArmWithInvalidInput) {
+  const std::string person =
+      "[[human]]\nkind = \"scripted\"\nstart_base_m = [-0.45, -1.35]\nenter_s = 0.5\n";
+  const sim::SimRun clean = run_with("person.toml", person);
+  ASSERT_TRUE(clean.ok);
+  EXPECT_EQ(clean.report.stop_reason,
+            "stop_commanded");  // the scenario's end: the person alone is fine
+  const sim::SimRun run =
+      run_with("nan.toml", person + "[[fault]]\nkind = \"nan_joint\"\nstart_s = 2.0\ntarget = 8\n");
+  ASSERT_TRUE(run.ok);
+  EXPECT_EQ(run.report.final_state, "SAFE_STOP");
+  EXPECT_EQ(run.report.stop_reason, "invalid_input");
+  ASSERT_FALSE(run.report.transitions.empty());
+  const SupervisorTransition& stop = run.report.transitions.back();
+  EXPECT_GE(stop.time, from_seconds(2.0));
+  EXPECT_LT(stop.time, from_seconds(2.5));  // the next frames, a latency later
+}
+
 TEST(DrivesInTheCell, FaultIsNotClearedWhenTheFaultGoesAway) {
   // The heartbeat comes back after 0.5 s: the controller stays in FAULT (recovery is explicit).
   const sim::SimRun run = run_with(
