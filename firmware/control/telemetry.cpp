@@ -1,5 +1,6 @@
 #include "firmware/control/telemetry.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace aca {
@@ -16,7 +17,25 @@ std::uint64_t fold(std::uint64_t hash, const T& value) {
   return hash;
 }
 
+template <typename Array>
+bool all_finite(const Array& values) {
+  for (const auto v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+bool telemetry_finite(const TelemetryRecord& r) {
+  for (const auto& point : r.body_base_m) {
+    if (!all_finite(point)) return false;
+  }
+  return all_finite(r.q_cmd_rad) && all_finite(r.q_meas_rad) && all_finite(r.ee_base_m) &&
+         all_finite(r.human_nearest_base_m) && std::isfinite(r.min_separation_m) &&
+         std::isfinite(r.approach_speed_mps) && std::isfinite(r.robot_avoid_speed_mps) &&
+         std::isfinite(r.protective_distance_m) && std::isfinite(r.true_separation_m);
+}
 
 std::uint64_t hash_decided(const TelemetryRecord& r, std::uint64_t hash) {
   // Field by field: struct padding must not enter the hash.

@@ -6,8 +6,8 @@
 #include <cstdint>
 
 #include "core/arm.hpp"
-#include "core/time.hpp"
 #include "core/spsc_ring.hpp"
+#include "core/time.hpp"
 #include "firmware/control/stage.hpp"
 
 namespace aca {
@@ -53,6 +53,9 @@ using TelemetryRing = SpscRing<TelemetryRecord, kTelemetryCapacity>;
 
 // FNV-1a over the decided fields, folded into a running hash.
 std::uint64_t hash_decided(const TelemetryRecord& r, std::uint64_t hash);
+// Every real field of the record is finite (the soak's NaN check: a NaN anywhere in the cycle's
+// state shows in what it decided or estimated).
+bool telemetry_finite(const TelemetryRecord& r);
 inline constexpr std::uint64_t kHashSeed = 1469598103934665603ull;
 
 }  // namespace aca

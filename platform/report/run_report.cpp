@@ -125,6 +125,7 @@ void write_fields(JsonWriter& json, const RunReport& r) {
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.telemetry_hash));
   json.text("telemetry_hash", hash)
       .integer("telemetry_dropped", static_cast<std::int64_t>(r.telemetry_dropped))
+      .integer("non_finite_records", static_cast<std::int64_t>(r.non_finite_records))
       .number("sim_time_s", r.sim_time_s)
       .number("wall_time_s", r.wall_time_s)
       .number("realtime_factor", r.realtime_factor)

@@ -36,6 +36,9 @@ struct RunReport {
   std::vector<SupervisorTransition> transitions;
   std::uint64_t telemetry_hash = 0;
   std::uint64_t telemetry_dropped = 0;
+  // Telemetry records with a NaN or an infinity in a real field (telemetry_finite(); the
+  // simulation counts them as it drains the ring, the box does not look: 0).
+  std::uint64_t non_finite_records = 0;
   double sim_time_s = 0;
   double wall_time_s = 0;
   double realtime_factor = 0;       // simulated seconds per wall-clock second

@@ -27,7 +27,10 @@ void read_fault(config::Section& s, Scenario& scenario) {
             {"blank_frames", FaultKind::kBlankFrames},
             {"estop_pressed", FaultKind::kEstopPressed},
             {"enabling_released", FaultKind::kEnablingReleased},
-            {"relay_silent", FaultKind::kRelaySilent}});
+            {"relay_silent", FaultKind::kRelaySilent},
+            {"overrun_burst", FaultKind::kOverrunBurst},
+            {"perception_hang", FaultKind::kPerceptionHang},
+            {"master_killed", FaultKind::kMasterKilled}});
   if (!s.has("kind")) s.error_here("kind is required");
   s.real("start_s", f.start_s, 0.0, 1e6, true);
   s.real("duration_s", f.duration_s, 0.0, 1e6);
@@ -59,6 +62,9 @@ void read_scripted_human(config::Section& s, Scenario& scenario) {
   spec.start_base_m = read_vec2(s, "start_base_m", spec.start_base_m, true);
   s.real("enter_s", spec.enter_s, 0.0, 1e6);
   s.real("leave_s", spec.leave_s, -1.0, 1e6);
+  s.real("repeat_s", spec.repeat_s, 0.0, 1e6);
+  if (spec.repeat_s > 0.0 && spec.leave_s >= 0.0 && spec.leave_s > spec.enter_s + spec.repeat_s)
+    s.error_at("leave_s", "must be within one repeat_s of enter_s");
   s.real("height_m", spec.height_m, 1.0, 2.2);
   s.real("girth", spec.girth, 0.7, 1.5);
   s.each("waypoint", [&](config::Section& w) {
@@ -184,8 +190,26 @@ const char* to_string(FaultKind kind) {
       return "enabling_released";
     case FaultKind::kRelaySilent:
       return "relay_silent";
+    case FaultKind::kOverrunBurst:
+      return "overrun_burst";
+    case FaultKind::kPerceptionHang:
+      return "perception_hang";
+    case FaultKind::kMasterKilled:
+      return "master_killed";
   }
   return "?";
+}
+
+bool FaultSpec::active_at(TimeNs t) const {
+  const TimeNs start = from_seconds(start_s);
+  return t >= start && (duration_s == 0.0 || t < start + from_seconds(duration_s));
+}
+
+bool fault_active(const Scenario& scenario, FaultKind kind, TimeNs t) {
+  for (const FaultSpec& f : scenario.faults) {
+    if (f.kind == kind && f.active_at(t)) return true;
+  }
+  return false;
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/kinect_intrinsics.hpp"
+#include "core/time.hpp"
 #include "platform/sim/human/recorded_human.hpp"
 #include "platform/sim/human/scripted_human.hpp"
 #include "platform/sim/sensor_latency.hpp"
@@ -25,6 +26,11 @@ enum class FaultKind : std::uint8_t {
   kEstopPressed,        // the safety relay reports the e-stop pressed (inputs.backend = "sim")
   kEnablingReleased,    // the relay reports the enabling device released
   kRelaySilent,         // the relay sends nothing (a dead relay, a cut cable)
+  // The control cycle takes longer than its period (a host stall): each cycle of the fault's
+  // window counts 1.5 periods of compute (the lockstep runner's stopwatch, nothing else changes).
+  kOverrunBurst,
+  kPerceptionHang,  // depth camera: the perception task takes no frame any more (a hung thread)
+  kMasterKilled,    // the controller stops cycling (killed): no RPDO, no SYNC, no heartbeat
 };
 
 const char* to_string(FaultKind kind);
@@ -44,6 +50,8 @@ struct FaultSpec {
   double start_s = 0.0;
   double duration_s = 0.0;  // 0 = until the end
   int target = 0;           // joint (NaN) or drive (0..5) the fault hits
+  // Active on [start, start + duration) of scenario time t, duration 0 meaning until the end.
+  bool active_at(TimeNs t) const;
 };
 
 // Which simulated camera serves the controller: the config's [camera] backend (sim_skeleton or
@@ -71,6 +79,10 @@ struct SensorSpec {
 // The latency a simulated camera delivers with: the scenario's, or the published figure for the
 // Kinect v1's depth stream or its SDK skeleton.
 LatencySpec sensor_latency(const SensorSpec& spec, bool depth_camera);
+
+struct Scenario;
+// Whether a fault of this kind is active at scenario time t.
+bool fault_active(const Scenario& scenario, FaultKind kind, TimeNs t);
 
 struct Scenario {
   std::string file;

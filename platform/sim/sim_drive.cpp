@@ -68,6 +68,7 @@ void SimDrive::reset_communication() {
   tpdo_map_[1] = 0;
   heartbeat_consumer_ = 0;  // communication objects (0x1000-0x1FFF) take their defaults
   master_heartbeat_at_ = -1;
+  master_lost_deadline_ = master_lost_seen_at_ = -1;
   nmt_ = Nmt::kPreOperational;
   rpdo_pending_ = false;
   last_sync_ = -1;
@@ -414,6 +415,16 @@ std::uint16_t SimDrive::statusword() const {
 
 // --- time --------------------------------------------------------------------------------------
 
+void SimDrive::set_refuse_switch_on(bool refuse) {
+  const bool switched_on = state_ == State::kReadyToSwitchOn || state_ == State::kSwitchedOn ||
+                           state_ == State::kOperationEnabled;
+  if (refuse && !refuse_switch_on_ && switched_on) {
+    state_ = State::kSwitchOnDisabled;
+    v_rad_s_ = 0.0;  // power stage off, holding brake engaged
+  }
+  refuse_switch_on_ = refuse;
+}
+
 void SimDrive::advance(TimeNs now) {
   const auto step = static_cast<TimeNs>(dyn_.step_s * 1e9);
   while (motion_time_ + step <= now) {
@@ -454,6 +465,8 @@ bool SimDrive::is_master_heartbeat(const hal::CanFrame& frame) const {
 void SimDrive::watch_master(TimeNs now) {
   const auto timeout = static_cast<TimeNs>(heartbeat_consumer_ & 0xFFFF) * kNsPerMs;
   if (timeout == 0 || master_heartbeat_at_ < 0 || now - master_heartbeat_at_ <= timeout) return;
+  master_lost_deadline_ = master_heartbeat_at_ + timeout;
+  master_lost_seen_at_ = now;
   master_heartbeat_at_ = -1;
   on_master_lost();
 }

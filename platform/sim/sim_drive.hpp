@@ -46,14 +46,19 @@ class SimDrive final : public SimCanNode {
   bool pre_operational() const { return nmt_ == Nmt::kPreOperational; }
   // The master's heartbeat was missed (0x1016 consumer timeout) since the last reset.
   bool master_heartbeat_missed() const { return master_missed_; }
+  // When the consumer's time ran out (the last master heartbeat plus the 0x1016 time: the
+  // evidence) and when the drive saw it (-1: not since the last reset).
+  TimeNs master_lost_deadline() const { return master_lost_deadline_; }
+  TimeNs master_lost_seen_at() const { return master_lost_seen_at_; }
 
   // --- fault injection ---
   // A drive fault with this EMCY error code (default: continuous over-current).
   void inject_fault(std::uint16_t emcy_code = 0x2310);
   // The heartbeat producer stops (true) or resumes (false).
   void set_heartbeat_lost(bool lost) { heartbeat_lost_ = lost; }
-  // The drive ignores shutdown and stays in "switch on disabled" (e.g. STO input open).
-  void set_refuse_switch_on(bool refuse) { refuse_switch_on_ = refuse; }
+  // The drive ignores shutdown and stays in "switch on disabled" (e.g. STO input open). A drive
+  // that is switched on when it starts refusing loses its power stage at once, as with STO.
+  void set_refuse_switch_on(bool refuse);
   // The joint is mechanically blocked: it cannot move, so a moving target ends in a following
   // error.
   void set_jammed(bool jammed) { jammed_ = jammed; }
@@ -121,6 +126,8 @@ class SimDrive final : public SimCanNode {
   std::uint32_t quick_stop_option_ = 2;   // 0x605A (CiA 402 default)
   TimeNs master_heartbeat_at_ = -1;       // last master heartbeat (-1: none since reset)
   bool master_missed_ = false;
+  TimeNs master_lost_deadline_ = -1;
+  TimeNs master_lost_seen_at_ = -1;
   // The segmented upload of the device name (0x1008) in progress, if any.
   bool name_upload_active_ = false;
   bool name_upload_toggle_ = false;

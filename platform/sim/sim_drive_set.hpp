@@ -24,6 +24,7 @@ class SimDriveSet {
   hal::CanPort& port() { return bus_.port(); }
   SimCanBus& bus() { return bus_; }
   SimDrive& drive(int joint) { return drives_[static_cast<std::size_t>(joint)]; }
+  const SimDrive& drive(int joint) const { return drives_[static_cast<std::size_t>(joint)]; }
   JointVector true_q_rad() const;
 
  private:

@@ -23,6 +23,29 @@ namespace {
 // The firmware's big state and the simulated cell: static, one per process, like on the box.
 ACA_RT_STATE canlog::CanLogRing g_can_log;
 
+// The loop's stopwatch in the lockstep sim: real time, plus the stalls an overrun_burst fault
+// puts into a cycle (the second reading of a cycle, after CAN decode, comes late by the stall),
+// so a burst shows in the cycle's measured compute exactly as a host stall would, and nothing
+// else of the run changes.
+class StallingStopwatch final : public hal::StopwatchSource {
+ public:
+  explicit StallingStopwatch(const hal::StopwatchSource& real) : real_(real) {}
+  TimeNs ticks_ns() const override {
+    if (readings_until_stall_ > 0 && --readings_until_stall_ == 0) offset_ns_ += stall_ns_;
+    return real_.ticks_ns() + offset_ns_;
+  }
+  void stall_next_cycle(TimeNs ns) {
+    stall_ns_ = ns;
+    readings_until_stall_ = 2;
+  }
+
+ private:
+  const hal::StopwatchSource& real_;
+  mutable TimeNs offset_ns_ = 0;
+  mutable int readings_until_stall_ = 0;
+  TimeNs stall_ns_ = 0;
+};
+
 struct SimContext {
   const Config* config = nullptr;
   const Scenario* scenario = nullptr;
@@ -44,6 +67,8 @@ struct SimContext {
   JointVector previous_q = JointVector::Zero();
   JointVector previous_qd_cmd = JointVector::Zero();  // the controller's last commanded velocity
   FakenectWriter* recorder = nullptr;
+  CycleObserver* observer = nullptr;
+  std::uint64_t non_finite_records = 0;
   TimeNs perception_visible_at = 0;  // the staged perception result reaches the loop then
   // Depth runs: the fused skeletons against the true joints at their capture time.
   std::array<double, kJointCount> joint_error_sum_m{};
@@ -58,6 +83,7 @@ void drain_telemetry(SimContext& c) {
   TelemetryRecord r;
   while (c.loop.telemetry().pop(r)) {
     r.true_separation_m = c.true_separation_m;
+    if (!telemetry_finite(r)) ++c.non_finite_records;
     c.hash = hash_decided(r, c.hash);
     if (c.csv != nullptr) c.csv->write(r);
   }
@@ -122,6 +148,8 @@ void account_skeleton(SimContext& c, const perception::PerceptionResult& r,
 // then.
 void perceive(SimContext& c, SimDepthCamera& camera, const Eigen::Isometry3d& base_from_kinect,
               TimeNs now) {
+  // A hung task takes no frame: its last result stays the newest the loop ever gets.
+  if (fault_active(*c.scenario, FaultKind::kPerceptionHang, now)) return;
   PerceptionTask& task = c.loop.perception_task();
   if (!task.poll(camera, Publish::kStage)) return;
   const perception::PerceptionResult& r = task.staged_message().result;
@@ -149,7 +177,8 @@ void control_thread(void* arg) {
   c.world.boot(*c.config, *c.scenario, 0, ControlLoop::path_start(*c.config));
   ControlIo io;
   io.clock = &c.clock;
-  io.stopwatch = &c.stopwatch;
+  StallingStopwatch stopwatch(c.stopwatch);
+  io.stopwatch = &stopwatch;
   canlog::LoggingCanPort logged(c.world.can_port(), c.clock, g_can_log);
   SimDepthCamera* depth = c.world.depth_camera();
   if (depth != nullptr) depth->set_recorder(c.recorder);
@@ -170,16 +199,24 @@ void control_thread(void* arg) {
   const std::uint64_t before = memory::counted_allocations();
   const TimeNs wall_start = c.stopwatch.ticks_ns();
   memory::arm_allocation_counter();
+  bool killed = false;  // a killed master never comes back
   for (std::uint64_t k = 0; k < cycles; ++k) {
     const TimeNs intended = static_cast<TimeNs>(k) * period;
     c.clock.sleep_until(intended);
     step_world(c, intended);
-    if (depth != nullptr) release_perception(c, intended);
-    if (k + 1 == cycles) c.loop.command(SupervisorEvent::kStop);
-    c.loop.run_cycle(intended);
+    killed = killed || fault_active(*c.scenario, FaultKind::kMasterKilled, intended);
+    if (!killed) {
+      if (depth != nullptr) release_perception(c, intended);
+      if (k + 1 == cycles) c.loop.command(SupervisorEvent::kStop);
+      if (fault_active(*c.scenario, FaultKind::kOverrunBurst, intended)) {
+        stopwatch.stall_next_cycle(period + period / 2);
+      }
+      c.loop.run_cycle(intended);
+    }
     account_truth(c);
-    if (depth != nullptr) perceive(c, *depth, base_from_camera, intended);
+    if (!killed && depth != nullptr) perceive(c, *depth, base_from_camera, intended);
     drain_telemetry(c);
+    if (c.observer != nullptr) c.observer->after_cycle(k, intended, !killed, c.loop, c.world);
   }
   memory::disarm_allocation_counter();
   c.wall_ns = c.stopwatch.ticks_ns() - wall_start;
@@ -199,6 +236,8 @@ void reset_context(SimContext& context, const Config& config, const Scenario& sc
   context.joint_error_count.fill(0);
   context.frames_with_person = context.frames_detected = 0;
   context.recorder = nullptr;
+  context.observer = nullptr;
+  context.non_finite_records = 0;
   context.perception_visible_at = 0;
   context.wall_ns = 0;
   context.clock.reset();
@@ -264,6 +303,7 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
     context.recorder = &*recorder;
   }
   context.csv = csv.is_open() ? &csv : nullptr;
+  context.observer = outputs.observer;
   static char canlog_buffer[1 << 16];
   if (!outputs.canlog.empty()) {
     context.canlog = std::fopen(outputs.canlog.c_str(), "w");
@@ -284,6 +324,7 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   run.report.stack_size_bytes = s.size_bytes;
   run.report.stack_high_water_bytes = s.high_water_bytes;
   run.report.telemetry_hash = context.hash;
+  run.report.non_finite_records = context.non_finite_records;
   run.report.true_min_separation_m = context.true_min_separation_m < 1e8
                                          ? context.true_min_separation_m
                                          : report::RunReport::kNoSeparation;

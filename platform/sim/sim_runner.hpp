@@ -10,6 +10,18 @@
 
 namespace aca::sim {
 
+class SimWorld;
+
+// Called after every cycle of virtual time on the control thread, with the allocation counter
+// armed (so it must not allocate): the fault campaign's probe (platform/campaign). loop_ran is
+// false while a master_killed fault has stopped the controller (the cell still steps).
+class CycleObserver {
+ public:
+  virtual ~CycleObserver() = default;
+  virtual void after_cycle(std::uint64_t cycle, TimeNs t, bool loop_ran, const ControlLoop& loop,
+                           const SimWorld& world) = 0;
+};
+
 struct SimOutputs {
   std::string telemetry_csv;  // empty: none
   std::string canlog;         // candump -l log of every CAN frame; empty: none
@@ -17,6 +29,7 @@ struct SimOutputs {
   // Run the scenario once more without its people for the report's throughput_ratio (about
   // doubles the wall time of a run with people); false: throughput_ratio stays kNoThroughput.
   bool empty_cell_reference = true;
+  CycleObserver* observer = nullptr;  // none: nullptr
 };
 
 struct SimRun {

@@ -164,9 +164,7 @@ double SimWorld::true_separation(const JointVector& q_rad) const {
 void SimWorld::apply_relay_faults(TimeNs t) {
   bool estop = false, enabling = false, silent = false;
   for (const FaultSpec& f : scenario_->faults) {
-    const TimeNs start = from_seconds(f.start_s);
-    const TimeNs ts = t - epoch_;
-    if (ts < start || (f.duration_s != 0.0 && ts >= start + from_seconds(f.duration_s))) continue;
+    if (!f.active_at(t - epoch_)) continue;
     estop = estop || f.kind == FaultKind::kEstopPressed;
     enabling = enabling || f.kind == FaultKind::kEnablingReleased;
     silent = silent || f.kind == FaultKind::kRelaySilent;
@@ -186,10 +184,7 @@ void SimWorld::apply_faults(TimeNs t) {
   std::array<bool, kArmJoints> refuses_enable{};
   for (std::size_t i = 0; i < scenario_->faults.size(); ++i) {
     const FaultSpec& f = scenario_->faults[i];
-    const TimeNs start = from_seconds(f.start_s);
-    const bool active =
-        t >= start && (f.duration_s == 0.0 || t < start + from_seconds(f.duration_s));
-    if (!active) continue;
+    if (!f.active_at(t)) continue;
     const auto drive = static_cast<std::size_t>(f.target % kArmJoints);
     switch (f.kind) {
       case FaultKind::kSensorDropout:
@@ -216,7 +211,11 @@ void SimWorld::apply_faults(TimeNs t) {
       case FaultKind::kEstopPressed:
       case FaultKind::kEnablingReleased:
       case FaultKind::kRelaySilent:
-        break;                      // the relay's (apply_relay_faults)
+        break;  // the relay's (apply_relay_faults)
+      case FaultKind::kOverrunBurst:
+      case FaultKind::kPerceptionHang:
+      case FaultKind::kMasterKilled:
+        break;                      // the controller's host, not the cell (sim_runner)
       case FaultKind::kDriveFault:  // one-shot: the drive latches it until a fault reset
         if (i < fault_applied_.size() && !fault_applied_[i]) {
           drives_->drive(static_cast<int>(drive)).inject_fault();

@@ -47,6 +47,7 @@ class SimWorld {
   hal::DigitalInput& enabling_input() { return relay_.enabling(); }
   hal::DigitalInput& estop_input() { return relay_.estop(); }
   JointVector true_arm_q() const { return drives_->true_q_rad(); }
+  const SimDrive& drive(int joint) const { return drives_->drive(joint); }
 
   // Ground truth of the last step: every human in the cell, and which one the sensor reports.
   int human_count() const { return human_count_; }

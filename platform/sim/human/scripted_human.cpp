@@ -150,6 +150,9 @@ void ScriptedHuman::joints_at(double t_s, std::array<Eigen::Vector3d, kJointCoun
 
 HumanTruth ScriptedHuman::at(double t_s) const {
   HumanTruth truth;
+  if (spec_.repeat_s > 0.0 && t_s > spec_.enter_s) {
+    t_s = spec_.enter_s + std::fmod(t_s - spec_.enter_s, spec_.repeat_s);
+  }
   truth.present = t_s >= spec_.enter_s && (spec_.leave_s < 0.0 || t_s < spec_.leave_s);
   if (!truth.present) return truth;
   // Velocities by central difference of the (smooth, deterministic) motion.

@@ -26,8 +26,11 @@ struct HumanReach {
 
 struct ScriptedHumanSpec {
   Eigen::Vector2d start_base_m = Eigen::Vector2d(3.0, 0.0);
-  double enter_s = 0.0;    // appears at the start point at this time
-  double leave_s = -1.0;   // disappears at this time (< 0: stays)
+  double enter_s = 0.0;   // appears at the start point at this time
+  double leave_s = -1.0;  // disappears at this time (< 0: stays)
+  // > 0: the whole script (walk, reaches, leave) repeats with this period from enter_s on, so a
+  // soak has people coming and going for hours from one short script.
+  double repeat_s = 0.0;
   double height_m = 1.75;  // scales the body
   double girth = -1.0;     // the cell's body (truth_body.hpp); < 0: drawn from the run's seed
   std::vector<HumanWaypoint> waypoints;

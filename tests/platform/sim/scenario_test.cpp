@@ -110,3 +110,49 @@ TEST(SimCommand, WritesTheReportFields) {
 
 }  // namespace
 }  // namespace aca
+
+namespace aca {
+namespace {
+
+// repeat_s: the whole script comes round again, so a soak has people coming and going.
+TEST(Scenario, RepeatedWalkerComesAndGoesEveryPeriod) {
+  const auto s = sim::load_scenario_text(
+      "duration_s = 100.0\n[[human]]\nkind = \"scripted\"\nstart_base_m = [3.0, 0.0]\n"
+      "enter_s = 2.0\nleave_s = 6.0\nrepeat_s = 10.0\n"
+      "[[human.waypoint]]\nto_base_m = [1.0, 0.0]\nspeed_mps = 1.0\n",
+      "repeat.toml");
+  ASSERT_TRUE(s.ok) << s.error;
+  const sim::ScriptedHuman& h = s.scenario.scripted_humans.front();
+  EXPECT_FALSE(h.at(1.0).present);
+  EXPECT_TRUE(h.at(3.0).present);
+  EXPECT_FALSE(h.at(7.0).present);
+  EXPECT_TRUE(h.at(13.0).present);  // the next round
+  EXPECT_FALSE(h.at(17.0).present);
+  const auto hip = static_cast<std::size_t>(index(Joint::kHipCenter));
+  EXPECT_NEAR((h.at(53.5).joint_base_m[hip] - h.at(3.5).joint_base_m[hip]).norm(), 0.0, 1e-9);
+}
+
+TEST(Scenario, RepeatShorterThanTheVisitIsRefused) {
+  const auto s = sim::load_scenario_text(
+      "duration_s = 10.0\n[[human]]\nkind = \"scripted\"\nstart_base_m = [3.0, 0.0]\n"
+      "enter_s = 2.0\nleave_s = 30.0\nrepeat_s = 10.0\n",
+      "repeat_bad.toml");
+  EXPECT_FALSE(s.ok);
+  EXPECT_NE(s.error.find("leave_s"), std::string::npos) << s.error;
+}
+
+TEST(Scenario, HostFaultKindsLoad) {
+  for (const char* kind : {"overrun_burst", "perception_hang", "master_killed"}) {
+    const auto s = sim::load_scenario_text(std::string("duration_s = 4.0\n[[fault]]\nkind = \"") +
+                                               kind + "\"\nstart_s = 1.0\nduration_s = 0.5\n",
+                                           "host_faults.toml");
+    ASSERT_TRUE(s.ok) << s.error;
+    EXPECT_STREQ(sim::to_string(s.scenario.faults.front().kind), kind);
+    EXPECT_FALSE(sim::fault_active(s.scenario, s.scenario.faults.front().kind, from_seconds(0.9)));
+    EXPECT_TRUE(sim::fault_active(s.scenario, s.scenario.faults.front().kind, from_seconds(1.2)));
+    EXPECT_FALSE(sim::fault_active(s.scenario, s.scenario.faults.front().kind, from_seconds(1.5)));
+  }
+}
+
+}  // namespace
+}  // namespace aca
