@@ -161,13 +161,14 @@ aca_module(platform/sim/human DEPS firmware_robot platform_recordings)
 aca_module(platform/sim DEPS platform_sim_kinect platform_sim_human platform_config platform_canlog
            platform_memory platform_report platform_storage platform_wiring hal_posix)
 aca_module(platform/suite DEPS platform_sim platform_report)
+aca_module(platform/campaign DEPS platform_sim platform_report)
 if(ACA_WITH_FREENECT)
   target_compile_definitions(platform_wiring PRIVATE ACA_WITH_FREENECT=1)
 endif()
 
 # Everything the platform offers, for the binary, the tests and the benchmarks.
 add_library(aca_platform INTERFACE)
-target_link_libraries(aca_platform INTERFACE platform_suite platform_sim platform_box platform_calibration
+target_link_libraries(aca_platform INTERFACE platform_suite platform_campaign platform_sim platform_box platform_calibration
                       platform_config ${ACA_OPTIONAL_FREENECT})
 
 # The allocation counter interposes malloc/new: an OBJECT library so that its definitions are
@@ -196,7 +197,7 @@ endif()
 add_executable(aca ${APP_SOURCES} $<TARGET_OBJECTS:aca_alloc_counter>)
 target_compile_options(aca PRIVATE ${ACA_WARNINGS})
 target_link_libraries(aca PRIVATE aca_platform)
-aca_declare_layer(platform_app platform/app platform_suite platform_sim platform_box platform_calibration
+aca_declare_layer(platform_app platform/app platform_suite platform_campaign platform_sim platform_box platform_calibration
                   platform_config platform_operator ${ACA_OPTIONAL_FREENECT})
 add_dependencies(aca layering)
 target_compile_definitions(aca PRIVATE $<$<BOOL:${ACA_WITH_FREENECT}>:ACA_WITH_FREENECT=1

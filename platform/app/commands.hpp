@@ -36,6 +36,7 @@ int cmd_ctl(int argc, char** argv);
 int cmd_cycletime(int argc, char** argv);
 int cmd_perceive(int argc, char** argv);
 int cmd_calibrate(int argc, char** argv);
+int cmd_fault_campaign(int argc, char** argv);
 
 extern const char* const kCheckConfigUsage;
 extern const char* const kTrackEvalUsage;
@@ -46,5 +47,6 @@ extern const char* const kCycletimeUsage;
 extern const char* const kPerceiveUsage;
 extern const char* const kCalibrateUsage;
 extern const char* const kCtlUsage;
+extern const char* const kFaultCampaignUsage;
 
 }  // namespace aca::app

@@ -36,6 +36,9 @@ constexpr Command kCommands[] = {
      &aca::app::kCtlUsage},
     {"cycletime", aca::app::cmd_cycletime, "[--cycles N] [--rt] ...  measure the cycle time",
      &aca::app::kCycletimeUsage},
+    {"fault-campaign", aca::app::cmd_fault_campaign,
+     "--scenario FILE ...  every fault kind x every phase, reaction table",
+     &aca::app::kFaultCampaignUsage},
 #if ACA_WITH_FREENECT
     {"perceive", aca::app::cmd_perceive,
      "--recording DIR [--json OUT] [--png DIR]  depth perception", &aca::app::kPerceiveUsage},

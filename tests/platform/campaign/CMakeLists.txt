@@ -1,0 +1,1 @@
+aca_test_suite(campaign LIBS aca_platform LABELS slow)
