@@ -5,6 +5,9 @@
 #   make debug      ASan + UBSan build in build-debug
 #   make bench      Google Benchmark suite -> build/bench.json
 #   make cycletime  cycle-time report of the real loop on the simulated platform
+#   make soak       10^6 depth-path cycles with people (0 heap, no NaN, stack, ring) and 10^7
+#                   UKF steps (docs/reliability.md); not part of make test
+#   make fault-campaign  every fault kind x every phase -> $(BUILD)/fault_campaign.md
 #   make fuzz       libFuzzer targets (clang, ASan+UBSan) in build-fuzz, FUZZ_SECONDS (60) each
 #   make format     clang-format every source file
 #   make config-doc regenerate docs/config.md from the config readers
@@ -18,7 +21,7 @@ FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format config-doc clean package cross-aarch64
+.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format config-doc clean package cross-aarch64 soak fault-campaign
 
 all: $(BUILD)/aca
 
@@ -81,6 +84,21 @@ bench: $(BUILD)/aca
 
 cycletime: $(BUILD)/aca
 	$(BUILD)/aca cycletime --json $(BUILD)/cycletime.json --plot $(BUILD)/cycletime.png
+
+# The soak (docs/reliability.md), niced: the machine's other work goes first. SOAK_CYCLES and
+# UKF_STEPS make shorter runs.
+SOAK_CYCLES ?= 1000000
+UKF_STEPS ?= 10000000
+soak: $(BUILD)/aca
+	nice -n 10 $(BUILD)/aca sim --scenario scenarios/soak.toml --no-empty-cell --cycles $(SOAK_CYCLES) \
+	  --report $(BUILD)/soak-depth.json
+	python3 tools/soak_check.py $(BUILD)/soak-depth.json $(SOAK_CYCLES)
+	ACA_UKF_STEPS=$(UKF_STEPS) nice -n 10 $(BUILD)/tests/firmware/tracking/test_tracking \
+	  --gtest_filter='RandomSteps.*'
+
+fault-campaign: $(BUILD)/aca
+	nice -n 10 $(BUILD)/aca fault-campaign --scenario scenarios/fault_campaign.toml \
+	  --markdown $(BUILD)/fault_campaign.md
 
 config-doc: $(BUILD)/aca
 	$(BUILD)/aca check-config --doc > docs/config.md

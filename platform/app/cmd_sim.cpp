@@ -21,7 +21,7 @@ constexpr const char* kUsage =
     "usage: aca sim --scenario FILE [--config FILE] [--seed N] [--report FILE.json]\n"
     "               [--telemetry FILE.csv] [--plots DIR] [--canlog FILE.log]\n"
     "               [--strategy expert|flacco] [--camera skeleton|depth] [--compare]\n"
-    "               [--record DIR] [--no-empty-cell]\n"
+    "               [--record DIR] [--no-empty-cell] [--cycles N]\n"
     "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
     "               [--strategy expert|flacco] [--camera skeleton|depth]\n"
     "               [--jobs J] [--shard I/M] [--only K [--telemetry FILE.csv]]\n";
@@ -167,7 +167,7 @@ const char* const kSimUsage = kUsage;
 int cmd_sim(int argc, char** argv) {
   Args args(argc, argv,
             {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite",
-             "strategy", "record", "camera", "only", "jobs", "shard"},
+             "strategy", "record", "camera", "only", "jobs", "shard", "cycles"},
             {"compare", "no-empty-cell"});
   if (args.ok() && args.has("suite")) return suite_command(args);
   if (args.ok() && !args.has("scenario")) {
@@ -193,6 +193,18 @@ int cmd_sim(int argc, char** argv) {
   if (!config.config) {
     std::fprintf(stderr, "%s\n", config.error.c_str());
     return 2;
+  }
+  // --cycles: the scenario's first N cycles only (a soak's shorter measurement).
+  std::uint64_t cycles = 0;
+  const auto max_cycles =
+      static_cast<std::uint64_t>(from_seconds(sim::kMaxDurationS) / config.config->loop.period_ns);
+  if (args.has("cycles") && !args.get_u64("cycles", cycles, 1, max_cycles)) {
+    std::fprintf(stderr, "aca sim: %s\n", args.error().c_str());
+    return 2;
+  }
+  if (cycles > 0) {
+    scenario.scenario.duration_s =
+        to_seconds(static_cast<TimeNs>(cycles) * config.config->loop.period_ns);
   }
   Config run_config = *config.config;
   if (!apply_strategy(args, run_config)) return 2;

@@ -3,6 +3,7 @@
 // After every step the state must be finite and the covariance SPD.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <random>
 
 #include "core/rt_state.hpp"
@@ -19,6 +20,16 @@ struct Chain3Tree {
 using Tracker = JointTracker<Chain3Tree>;
 ACA_RT_STATE Tracker g_tracker;
 
+// 10^6 steps in CI (10^5 under the sanitizers); make soak runs 10^7 (ACA_UKF_STEPS).
+std::int64_t step_count() {
+  if (const char* env = std::getenv("ACA_UKF_STEPS")) return std::strtoll(env, nullptr, 10);
+#ifdef ACA_SANITIZE
+  return 100'000;
+#else
+  return 1'000'000;
+#endif
+}
+
 TEST(RandomSteps, MillionStepsStayFiniteAndSpd) {
   g_tracker.configure(TrackingConfig{});
   std::mt19937 rng(2024);
@@ -27,13 +38,9 @@ TEST(RandomSteps, MillionStepsStayFiniteAndSpd) {
   JointObservation<3> obs;
   TimeNs t = 0;
   const Eigen::Vector3d base(0.0, 0.0, 2.0);
-  int non_spd = 0, non_finite = 0;
-#ifdef ACA_SANITIZE
-  constexpr int kSteps = 100'000;  // ASan+UBSan build: 10^5 (the release build runs 10^6)
-#else
-  constexpr int kSteps = 1'000'000;
-#endif
-  for (int step = 0; step < kSteps; ++step) {
+  std::int64_t non_spd = 0, non_finite = 0;
+  const std::int64_t kSteps = step_count();
+  for (std::int64_t step = 0; step < kSteps; ++step) {
     const double gap = u01(rng);
     t += gap < 0.05 ? 0 : gap < 0.9 ? 33'333'333 : from_seconds(3.0 * u01(rng));
     obs.time_ns = t;
@@ -57,6 +64,8 @@ TEST(RandomSteps, MillionStepsStayFiniteAndSpd) {
   EXPECT_EQ(non_finite, 0);
   EXPECT_EQ(non_spd, 0);
   EXPECT_GT(g_tracker.counters().updates, static_cast<std::uint32_t>(kSteps / 2));
+  std::printf("steps %lld non_finite %lld non_spd %lld\n", static_cast<long long>(kSteps),
+              static_cast<long long>(non_finite), static_cast<long long>(non_spd));
   EXPECT_GT(g_tracker.counters().gated_joints, 0u);
   EXPECT_GT(g_tracker.counters().nonfinite_inputs, 0u);
   RecordProperty("spd_repairs", static_cast<int>(g_tracker.ukf_counters().spd_repairs));
