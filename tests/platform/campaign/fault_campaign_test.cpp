@@ -43,15 +43,19 @@ TEST(FaultCampaign, EveryKindWhileAvoidingStopsWithinOneCycle) {
   }
 }
 
-TEST(FaultCampaign, PhasesAreFoundInTheirOrder) {
-  const campaign::Campaign c = run({sim::FaultKind::kBusOff}, campaign::campaign_phases());
+// Blank frames in every phase: the phases come in their order, and a covered lens from the
+// start never lets the arm start (the learned background of blank frames is no view).
+TEST(FaultCampaign, BlankFramesInEveryPhaseAndThePhasesInOrder) {
+  const campaign::Campaign c = run({sim::FaultKind::kBlankFrames}, campaign::campaign_phases());
   ASSERT_TRUE(c.error.empty()) << c.error;
   for (int p = 1; p < campaign::kPhaseCount; ++p) {
     EXPECT_GT(c.moments.t_s[p], c.moments.t_s[p - 1]) << campaign::to_string(campaign::Phase(p));
   }
   for (const campaign::CaseResult& r : c.rows) EXPECT_TRUE(r.ok) << describe(r);
-  // Booting: before the drives are enabled, so the controller is not yet in RUN.
-  EXPECT_NE(c.rows.front().seen.rfind("RUN", 0), 0u) << c.rows.front().seen;
+  const campaign::CaseResult& booting = c.rows.front();
+  EXPECT_EQ(booting.seen, "READY");  // before the drives were enabled
+  EXPECT_EQ(booting.final_state, "READY") << describe(booting);
+  EXPECT_LT(booting.stop_distance_m, 1e-4) << describe(booting);
 }
 
 }  // namespace

@@ -89,6 +89,24 @@ TEST_F(SimDrivesFaults, BusOffDetectedInTheSameCycle) {
   EXPECT_EQ(rig.master.feedback().bus_state, hal::BusState::kBusOff);
 }
 
+// STO opening on an enabled drive: its next TPDO says switch on disabled while the master still
+// commands it enabled. That TPDO is the evidence (the transition timeout would be 50 cycles).
+TEST_F(SimDrivesFaults, DriveThatDropsOutOfOperationEnabledIsLatchedOnItsNextTpdo) {
+  rig.drives.drive(1).set_refuse_switch_on(true);  // between two cycles
+  EXPECT_EQ(rig.drives.drive(1).state(), State::kSwitchOnDisabled);
+  EXPECT_EQ(cycles_until_fault(), 2);  // the SYNC of cycle 1 samples it, cycle 2 reads it
+  EXPECT_EQ(fault().kind, DriveFaultKind::kEnableLost);
+  EXPECT_EQ(fault().joint, 1);
+  EXPECT_STREQ(drive_fault_name(fault().kind), "enable_lost");
+}
+
+// The orderly end takes drives out of operation enabled on purpose: no fault.
+TEST_F(SimDrivesFaults, DisablingOnPurposeIsNoEnableLost) {
+  for (int n = 0; n < 50; ++n) rig.step(hold, false);
+  EXPECT_EQ(fault().kind, DriveFaultKind::kNone);
+  EXPECT_NE(rig.drives.drive(0).state(), State::kOperationEnabled);
+}
+
 TEST_F(SimDrivesFaults, FullTxQueueIsABusFault) {
   rig.drives.bus().refuse_sends(1);
   // The refused frame is seen through the port's counter in the next receive().
