@@ -359,9 +359,7 @@ CaseResult run_case(const Config& base, const sim::Scenario& scenario, FaultKind
     r.note = text;
   }
   if (kind == FaultKind::kBusOff && probe.stop_ >= 0) {
-    r.note =
-        "the quick stop is latched but cannot leave a bus-off controller: the drives stop on "
-        "their last set-point, then on their master-heartbeat consumer";
+    r.note = "quick stop latched; a bus-off port sends nothing: the drives stop on their own";
   }
   if (probe.evidence_ >= 0 && probe.seen_ != SupervisorState::kRun && r.reaction_cycles == 0 &&
       probe.stop_ == probe.evidence_ && r.final_state == "READY") {
