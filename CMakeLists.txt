@@ -172,14 +172,15 @@ aca_module(platform/sim DEPS platform_sim_kinect platform_sim_human platform_con
            platform_memory platform_report platform_storage platform_wiring hal_posix)
 aca_module(platform/suite DEPS platform_sim platform_report)
 aca_module(platform/commission DEPS firmware_control platform_config platform_sim hal_socketcan hal_posix)
+aca_module(platform/campaign DEPS platform_sim platform_report)
 if(ACA_WITH_FREENECT)
   target_compile_definitions(platform_wiring PRIVATE ACA_WITH_FREENECT=1)
 endif()
 
 # Everything the platform offers, for the binary, the tests and the benchmarks.
 add_library(aca_platform INTERFACE)
-target_link_libraries(aca_platform INTERFACE platform_suite platform_sim platform_box platform_calibration
-                      platform_config platform_commission ${ACA_OPTIONAL_FREENECT})
+target_link_libraries(aca_platform INTERFACE platform_suite platform_campaign platform_sim platform_box
+                      platform_calibration platform_config platform_commission ${ACA_OPTIONAL_FREENECT})
 
 # The allocation counter interposes malloc/new: an OBJECT library so that its definitions are
 # linked into every executable, never dropped by the archiver.
@@ -209,8 +210,9 @@ add_executable(aca ${APP_SOURCES} $<TARGET_OBJECTS:aca_alloc_counter>)
 target_compile_options(aca PRIVATE ${ACA_WARNINGS})
 aca_use_pch(aca aca_pch_platform)
 target_link_libraries(aca PRIVATE aca_platform)
-aca_declare_layer(platform_app platform/app platform_suite platform_sim platform_box platform_calibration
-                  platform_config platform_operator platform_commission ${ACA_OPTIONAL_FREENECT})
+aca_declare_layer(platform_app platform/app platform_suite platform_campaign platform_sim platform_box
+                  platform_calibration platform_config platform_operator platform_commission
+                  ${ACA_OPTIONAL_FREENECT})
 add_dependencies(aca layering)
 target_compile_definitions(aca PRIVATE $<$<BOOL:${ACA_WITH_FREENECT}>:ACA_WITH_FREENECT=1
                            ACA_FAKENECT_DIR="${ACA_FAKENECT_DIR}">)

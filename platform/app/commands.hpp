@@ -39,6 +39,7 @@ int cmd_calibrate(int argc, char** argv);
 int cmd_commission(int argc, char** argv);
 // "VERSION (git HASH)", as aca --version prints it (main.cpp: CMake's project() and git).
 const char* aca_version();
+int cmd_fault_campaign(int argc, char** argv);
 
 extern const char* const kCheckConfigUsage;
 extern const char* const kTrackEvalUsage;
@@ -50,5 +51,6 @@ extern const char* const kPerceiveUsage;
 extern const char* const kCalibrateUsage;
 extern const char* const kCtlUsage;
 extern const char* const kCommissionUsage;
+extern const char* const kFaultCampaignUsage;
 
 }  // namespace aca::app
