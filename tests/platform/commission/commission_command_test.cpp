@@ -180,11 +180,11 @@ std::string ctl_status(const std::string& socket, double timeout_s) {
 }
 
 // reduced-speed off through aca ctl, then the mode the loop is in: without a valid record the
-// command is ignored; with one it is taken (so the check can fail).
+// command is refused (exit 1) and the mode stays; with one it is taken (so the check can fail).
 TEST_F(CommissionCommand, CtlCannotLeaveReducedSpeedWithoutARecord) {
   const std::string socket = dir_ + "/aca.sock";
   std::ofstream(config_, std::ios::app) << "[operator]\nsocket_path = \"" << socket << "\"\n";
-  const auto speed_mode_after_off = [&]() {
+  const auto speed_mode_after_off = [&](int expected_ctl_exit) {
     ChildProcess child(aca_binary() + " run --no-rt --config " + config_ + " --duration 20");
     const std::string before = ctl_status(socket, 10.0);
     EXPECT_NE(before.find("\"reduced_speed\": true"), std::string::npos) << before;
@@ -196,18 +196,21 @@ TEST_F(CommissionCommand, CtlCannotLeaveReducedSpeedWithoutARecord) {
         beside.output.find("aca run is running (it answers on " + socket + "): stop it first"),
         std::string::npos)
         << beside.output;
-    EXPECT_EQ(
-        run_with_output(aca_binary() + " ctl --socket " + socket + " reduced-speed off").exit_code,
-        0);
+    const CommandOutput off =
+        run_with_output(aca_binary() + " ctl --socket " + socket + " reduced-speed off 2>&1");
+    EXPECT_EQ(off.exit_code, expected_ctl_exit) << off.output;
+    if (expected_ctl_exit != 0) {
+      EXPECT_NE(off.output.find("no valid commissioning record"), std::string::npos) << off.output;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(300));  // 75 cycles
     return ctl_status(socket, 5.0);
   };
-  std::string s = speed_mode_after_off();
+  std::string s = speed_mode_after_off(1);
   EXPECT_NE(s.find("\"reduced_speed\": true"), std::string::npos) << s;
   EXPECT_NE(s.find("\"full_speed_locked\": true"), std::string::npos) << s;
 
   ASSERT_EQ(aca("commission --config " + config_).exit_code, 0);
-  s = speed_mode_after_off();
+  s = speed_mode_after_off(0);
   EXPECT_NE(s.find("\"reduced_speed\": false"), std::string::npos) << s;
   EXPECT_NE(s.find("\"full_speed_locked\": false"), std::string::npos) << s;
 }
