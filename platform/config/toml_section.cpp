@@ -9,10 +9,30 @@
 
 namespace aca::config {
 
+namespace {
+
+// A quoted key may hold any character ("a\nb" is a key), and toml++ quotes the character it saw,
+// a newline too: an error must stay one line, so control characters are written as \xNN.
+std::string one_line(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7F) {
+      out += c;
+    } else {
+      char escaped[8];
+      std::snprintf(escaped, sizeof escaped, "\\x%02X", static_cast<unsigned char>(c));
+      out += escaped;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 void ErrorSink::report(std::int64_t line, std::string_view key, std::string_view message) {
   if (!message_.empty() || catalog_ != nullptr) return;
-  message_ =
-      file_ + ":" + std::to_string(line) + ": " + std::string(key) + ": " + std::string(message);
+  message_ = one_line(file_ + ":" + std::to_string(line) + ": " + std::string(key) + ": " +
+                      std::string(message));
 }
 
 Section::Section(ErrorSink& errors, const toml::table& table, std::string path)
@@ -211,18 +231,8 @@ toml::table parse_text(std::string_view text, const std::string& path, ErrorSink
   toml::parse_result result = toml::parse(text, std::string_view{path});
   if (!result) {
     const auto& err = result.error();
-    // toml++ quotes the character it saw, a newline too: the message must stay one line.
-    std::string description;
-    for (const char c : err.description()) {
-      if (static_cast<unsigned char>(c) >= 0x20) {
-        description += c;
-      } else {
-        char escaped[8];
-        std::snprintf(escaped, sizeof escaped, "\\x%02X", static_cast<unsigned char>(c));
-        description += escaped;
-      }
-    }
-    errors.report(static_cast<std::int64_t>(err.source().begin.line), "(syntax)", description);
+    errors.report(static_cast<std::int64_t>(err.source().begin.line), "(syntax)",
+                  err.description());
     return {};
   }
   return std::move(result).table();
