@@ -419,16 +419,17 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
 }
 
 // The UKF fuses each new measurement at its capture time; every cycle reads the estimate
-// extrapolated to the cycle's time. One filter step is spread over two cycles (time update in
-// the frame's cycle, measurement update in the next) so that no cycle pays for a whole step:
-// the fusion waits one period (4 ms of the 33 ms between frames).
+// extrapolated to the cycle's time. One filter step is spread over three cycles (the sigma
+// points in the frame's cycle, the prior's moments in the next, the measurement in the third)
+// so that no cycle pays for more than a third of a step: the fusion waits two periods (8 ms of
+// the 33 ms between frames; the guard's reaction_cycles count them).
 void ControlLoop::estimate_track_human() {
   HumanTracker& tracker = storage_->tracker;
   if (state_.new_measurement) {
     tracker.begin_update(state_.measurement);
     ++stats_.measurements;
   } else {
-    tracker.finish_update();
+    tracker.continue_update();
   }
   const HumanEstimate& h = tracker.predict_to(state_.now);
   human_ = h.tracked ? &h : nullptr;

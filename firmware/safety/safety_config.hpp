@@ -53,9 +53,10 @@ struct SeparationConfig {
   // skeleton's figure includes the SDK's own perception; the depth path's 3 ms staging and at
   // most one 33 ms frame fit in the 46 ms by which its latency is below the skeleton's).
   double perception_s = 0.0;
-  // A result can arrive just after a cycle started: one cycle until it is read, one to compute
-  // and send the set-point.
-  int reaction_cycles = 2;
+  // A result can arrive just after a cycle started: one cycle until it is read, one for each of
+  // the first two parts of the filter step (ControlLoop::estimate_track_human spreads it over
+  // three cycles); the third part's cycle computes and sends the set-point.
+  int reaction_cycles = 3;
   double cycle_s = 0.004;  // derived: loop.period_ms
   // RPDOs + SYNC on the wire (7 frames of <= 135 bits at 1 Mbit/s: 0.95 ms), rounded up.
   double bus_s = 0.001;

@@ -6,7 +6,7 @@
 //   tracker.configure(config.tracking, base_from_kinect(config.camera.mount));   // boot
 //   every cycle:  if (new measurement) tracker.update(measurement);
 //                 const HumanEstimate& h = tracker.predict_to(now);
-//   (the loop spreads update() over two cycles: begin_update(), then finish_update())
+//   (the loop spreads update() over three cycles: begin_update(), then continue_update() twice)
 #include <Eigen/Geometry>
 #include <array>
 
@@ -45,9 +45,11 @@ class HumanTracker {
   // Fuses a new measurement (joints with visible == false or confidence < min_confidence are
   // left out). Runs one UKF predict + update.
   void update(const SkeletonMeasurement& m);
-  // update() in two halves for the control loop (JointTracker::begin_update): the time update
-  // now, the measurement update at the next finish_update() (a no-op when nothing is pending).
+  // update() in three parts for the control loop (JointTracker::begin_update): the sigma points
+  // now, the prior's moments at the next continue_update(), the measurement at the one after
+  // (each a no-op when nothing is pending); finish_update() completes what is left.
   void begin_update(const SkeletonMeasurement& m);
+  void continue_update() { tracker_.continue_update(); }
   void finish_update() { tracker_.finish_update(); }
   // Estimate at time t (at most max_predict_ahead_s past the last measurement); cheap: no
   // filter step, one mean extrapolation.

@@ -67,12 +67,12 @@ class JointTracker {
     cfg_ = config;
     ukf_.set_params(cfg_.ukf, cfg_.spd_jitter);
     initialized_ = false;
-    update_pending_ = false;
+    pending_ = Pending::kNothing;
     counters_ = TrackerCounters{};
   }
 
   bool tracked() const { return initialized_; }
-  bool update_pending() const { return update_pending_; }
+  bool update_pending() const { return pending_ != Pending::kNothing; }
   TimeNs posterior_time() const { return t_post_; }
   const Filter& filter() const { return ukf_; }
   Filter& filter() { return ukf_; }
@@ -85,10 +85,12 @@ class JointTracker {
     finish_update();
   }
 
-  // The two halves of update(), for a control loop that spreads one filter step over two cycles
-  // so that no cycle pays for a whole step. Between them the filter holds the prior at the
-  // capture time (a consistent state: predict_to extrapolates it). A new measurement first
-  // finishes the pending one.
+  // update() spread over three calls, for a control loop that runs one filter step over three
+  // cycles so that no cycle pays for a whole step: begin_update() propagates the sigma points to
+  // the capture time, the next continue_update() takes their moments (the prior), the one after
+  // it fuses the measurement. Until the prior is complete the filter holds the posterior at the
+  // previous capture time, then the prior at this one: consistent states that predict_to
+  // extrapolates. A new measurement, and finish_update(), first complete the pending step.
   void begin_update(const JointObservation<J>& obs_in) {
     finish_update();
     obs_ = obs_in;
@@ -107,22 +109,34 @@ class JointTracker {
       return;
     }
     last_dt_ = to_seconds(obs_.time_ns - t_post_);
-    predict_posterior(last_dt_);
-    t_post_ = obs_.time_ns;
-    update_pending_ = true;
+    if (last_dt_ > 0.0) {
+      begin_prediction(last_dt_);
+      pending_ = Pending::kPriorMoments;
+    } else {  // a frame at the posterior's own time: nothing to predict
+      pending_ = Pending::kMeasurement;
+    }
   }
 
+  // One more part of the pending step (none: a no-op).
+  void continue_update() {
+    switch (pending_) {
+      case Pending::kNothing:
+        return;
+      case Pending::kPriorMoments:
+        ukf_.predict_moments(cov_tmp_);
+        t_post_ = obs_.time_ns;
+        pending_ = Pending::kMeasurement;
+        return;
+      case Pending::kMeasurement:
+        pending_ = Pending::kNothing;
+        fuse_measurement();
+        return;
+    }
+  }
+
+  // Completes the pending step, whatever part of it is left.
   void finish_update() {
-    if (!update_pending_) return;
-    update_pending_ = false;
-    fill_measurement(obs_);
-    gate(obs_);
-    const double nis = ukf_.update_linear(z_, r_, mask_);
-    ++counters_.updates;
-    consecutive_updates_ = last_dt_ <= cfg_.dropout_gap_s ? consecutive_updates_ + 1 : 1;
-    last_seen_ = obs_.time_ns;
-    if (nis < 0.0) ++counters_.update_failures;
-    check_health(nis);
+    while (pending_ != Pending::kNothing) continue_update();
   }
 
   // Extrapolates the posterior to time t (clamped to [posterior, posterior + max ahead]).
@@ -302,15 +316,28 @@ class JointTracker {
     }
   }
 
-  void predict_posterior(double gap_s) {
-    if (gap_s <= 0.0) return;
+  // The time update over gap_s > 0 in steps of at most max_step_s, all but the last step's
+  // moments (continue_update() takes them).
+  void begin_prediction(double gap_s) {
     const int steps = std::max(1, static_cast<int>(std::ceil(gap_s / cfg_.max_step_s - 1e-9)));
     const double dt = gap_s / steps;
     for (int s = 0; s < steps; ++s) {
+      if (s > 0) ukf_.predict_moments(cov_tmp_);
       ukf_.model().set_dt(dt);
       build_q(dt);
-      ukf_.predict(cov_tmp_);
+      ukf_.predict_sigma_points();
     }
+  }
+
+  void fuse_measurement() {
+    fill_measurement(obs_);
+    gate(obs_);
+    const double nis = ukf_.update_linear(z_, r_, mask_);
+    ++counters_.updates;
+    consecutive_updates_ = last_dt_ <= cfg_.dropout_gap_s ? consecutive_updates_ + 1 : 1;
+    last_seen_ = obs_.time_ns;
+    if (nis < 0.0) ++counters_.update_failures;
+    check_health(nis);
   }
 
   void fill_measurement(const JointObservation<J>& obs) {
@@ -437,7 +464,8 @@ class JointTracker {
   double last_nis_per_dof_ = 0.0;
   int last_gated_joints_ = 0;
   bool initialized_;
-  bool update_pending_;  // begin_update() done, finish_update() not yet
+  enum class Pending { kNothing, kPriorMoments, kMeasurement };
+  Pending pending_ = Pending::kNothing;  // what is left of the step begin_update() started
 };
 
 }  // namespace aca::tracking

@@ -89,56 +89,48 @@ class Ukf {
     dd_coef_ = p.beta - p.alpha * p.alpha;
     jitter_ = spd_jitter;
   }
-  double wm0() const {
-    return wm0_;
-  }
-  double wc0() const {
-    return wc0_;
-  }
-  double wi() const {
-    return w_;
-  }
-  double scale() const {
-    return scale_;
-  }
+  double wm0() const { return wm0_; }
+  double wc0() const { return wc0_; }
+  double wi() const { return w_; }
+  double scale() const { return scale_; }
 
   void reset(const State& x, const Cov& p) {
     x_ = x;
     p_ = p;
   }
-  State& x() {
-    return x_;
-  }
-  Cov& p() {
-    return p_;
-  }
-  const State& x() const {
-    return x_;
-  }
-  const Cov& p() const {
-    return p_;
-  }
-  Model& model() {
-    return model_;
-  }
-  const UkfCounters& counters() const {
-    return counters_;
-  }
+  State& x() { return x_; }
+  Cov& p() { return p_; }
+  const State& x() const { return x_; }
+  const Cov& p() const { return p_; }
+  Model& model() { return model_; }
+  const UkfCounters& counters() const { return counters_; }
 
   // Time update (eq. 9-11). The model must already know dt; q is the process noise Q_k.
   void predict(const Cov& q) {
+    predict_sigma_points();
+    predict_moments(q);
+  }
+
+  // The time update in two halves that a control loop can run in different cycles: the sigma
+  // points through the model (the factor of P, 2N + 1 propagations), then their moments (the
+  // products). Between them x() and p() are still the posterior (p() repaired if it was not SPD),
+  // so an extrapolation from them stays consistent.
+  void predict_sigma_points() {
     factor_covariance();
     model_.propagate_mean(x_, y0_);
-    const State x_prior = x_;
     for (int j = 0; j < N; ++j) {
       delta_ = scale_ * l_.col(j);
-      model_.propagate_pair(x_prior, delta_, j, y0_, y_plus_, y_minus_);
+      model_.propagate_pair(x_, delta_, j, y0_, y_plus_, y_minus_);
       a_.col(j) = y_plus_ - y_minus_;
       for (int r = 0; r < NL; ++r) {
         const int row = Model::kNonlinearRow[static_cast<std::size_t>(r)];
         s_(r, j) = (y_plus_(row) - y0_(row)) + (y_minus_(row) - y0_(row));
       }
     }
+  }
+
+  // q is the process noise Q_k of the step whose sigma points were propagated last.
+  void predict_moments(const Cov& q) {
     d_nl_ = w_ * s_.rowwise().sum();
     x_ = y0_;
     for (int r = 0; r < NL; ++r) x_(Model::kNonlinearRow[static_cast<std::size_t>(r)]) += d_nl_(r);
@@ -245,9 +237,7 @@ class Ukf {
   static constexpr int block_end(int state_row) {
     return std::min(N, (state_row / kBlock + 1) * kBlock);
   }
-  static constexpr int state_row_end(int r) {
-    return block_end(r);
-  }
+  static constexpr int state_row_end(int r) { return block_end(r); }
   static constexpr int nonlinear_row_end(int r) {
     return block_end(Model::kNonlinearRow[static_cast<std::size_t>(r)]);
   }

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "platform/app/commands.hpp"
@@ -32,12 +33,41 @@ const char* camera_name(sim::SimCamera camera) {
   return "config";
 }
 
-// One run, in its worker: the record as JSON, or {"index": k, "error": ...}.
-std::string run_one(const Config& config, const SuiteRequest& request, std::uint64_t k) {
+sim::Scenario suite_scenario(const Config& config, const SuiteRequest& request, std::uint64_t k) {
   sim::Scenario scenario = sim::random_scenario(config, request.seed, static_cast<int>(k));
   if (request.camera != sim::SimCamera::kFromConfig) scenario.sensor.camera = request.camera;
+  return scenario;
+}
+
+// The empty cells of the suite's fault-free runs, one per duration, run once in this process
+// before the workers fork: random_scenario varies a run's people, seed and faults, and an empty
+// cell has no people and one seed (sim::empty_cell), so fault-free runs of one duration share
+// it. Runs with a fault run their own. A third to a half of a suite's work was these references.
+using EmptyCellMemo = std::map<double, double>;  // duration (s) -> progress (m)
+
+bool memoise_empty_cells(const Config& config, const SuiteRequest& request,
+                         const std::vector<std::uint64_t>& tasks, EmptyCellMemo& memo,
+                         std::string& error) {
+  for (const std::uint64_t k : tasks) {
+    const sim::Scenario scenario = suite_scenario(config, request, k);
+    if (!scenario.faults.empty() || memo.count(scenario.duration_s) != 0) continue;
+    const double progress = sim::run_empty_cell(config, sim::empty_cell(scenario), error);
+    if (progress < 0.0) return false;
+    memo[scenario.duration_s] = progress;
+  }
+  return true;
+}
+
+// One run, in its worker: the record as JSON, or {"index": k, "error": ...}.
+std::string run_one(const Config& config, const SuiteRequest& request, const EmptyCellMemo& memo,
+                    std::uint64_t k) {
+  const sim::Scenario scenario = suite_scenario(config, request, k);
   sim::SimOutputs outputs;
   if (request.only >= 0) outputs.telemetry_csv = request.telemetry_csv;
+  const auto reference = memo.find(scenario.duration_s);
+  if (scenario.faults.empty() && reference != memo.end()) {
+    outputs.empty_cell_progress_m = reference->second;
+  }
   const sim::SimRun run = sim::run_scenario(config, scenario, outputs);
   report::JsonWriter json;
   if (!run.ok) {
@@ -125,8 +155,13 @@ int run_suite(const Config& config, const SuiteRequest& request) {
   Progress progress(tasks.size(), request.only >= 0);
   std::string run_error;
   const auto start = Clock::now();
+  EmptyCellMemo memo;
+  if (!memoise_empty_cells(config, request, tasks, memo, run_error)) {
+    std::fprintf(stderr, "aca sim: the suite's empty cell: %s\n", run_error.c_str());
+    return 1;
+  }
   const suite::PoolOutcome pool = suite::run_in_workers(
-      tasks, request.jobs, [&](std::uint64_t k) { return run_one(config, request, k); },
+      tasks, request.jobs, [&](std::uint64_t k) { return run_one(config, request, memo, k); },
       [&](std::uint64_t k, const std::string& text) {
         const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
         suite::SuiteRunRecord record;

@@ -252,23 +252,36 @@ SimContext& sim_context() {
   return context;
 }
 
+}  // namespace
+
 // The progress the same arm makes in the same time in the same cell without its people: the
 // scenario run again, people removed, everything else (config, camera, sensor model, faults,
-// duration, seed) as it was, through the same code path. It runs after the run it is the
-// reference of, whose figures and telemetry hash are taken by then; it writes no file, and the
-// next run re-initialises the loop and the cell at boot as after any run. A scenario without
-// people is its own reference (the lockstep run is deterministic: SimRunner tests).
-double empty_cell_progress(const Config& config, const Scenario& scenario, double progress_m,
-                           std::string& error) {
-  if (scenario.scripted_humans.empty() && scenario.recorded_humans.empty()) return progress_m;
+// duration) as it was, through the same code path. It runs after the run it is the reference
+// of, whose figures and telemetry hash are taken by then; it writes no file, and the next run
+// re-initialises the loop and the cell at boot as after any run. A scenario without people is
+// its own reference (the lockstep run is deterministic: SimRunner tests).
+Scenario empty_cell(const Scenario& scenario) {
   Scenario empty = scenario;
   empty.scripted_humans.clear();
   empty.recorded_humans.clear();
+  empty.seed = kEmptyCellSeed;
+  return empty;
+}
+
+double run_empty_cell(const Config& config, const Scenario& empty, std::string& error) {
   SimContext& context = sim_context();
   reset_context(context, config, empty);
   memory::PaintedStack stack(config.rt.stack_bytes);
   if (!stack.run(control_thread, &context, error)) return -1.0;
   return context.loop.statistics().path_progress_m;
+}
+
+namespace {
+
+double empty_cell_progress(const Config& config, const Scenario& scenario, double progress_m,
+                           std::string& error) {
+  if (scenario.scripted_humans.empty() && scenario.recorded_humans.empty()) return progress_m;
+  return run_empty_cell(config, empty_cell(scenario), error);
 }
 
 // throughput_ratio: progress over the empty cell's (1 when neither moved, e.g. a drive that
@@ -359,7 +372,9 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
   if (outputs.empty_cell_reference) {
     // Last: the reference run re-uses the loop and the cell this report was collected from.
     run.report.empty_cell_progress_m =
-        empty_cell_progress(config, scenario, run.report.path_progress_m, run.error);
+        outputs.empty_cell_progress_m >= 0.0
+            ? outputs.empty_cell_progress_m
+            : empty_cell_progress(config, scenario, run.report.path_progress_m, run.error);
     if (!run.error.empty()) return run;
     run.report.throughput_ratio =
         throughput_ratio(run.report.path_progress_m, run.report.empty_cell_progress_m);

@@ -74,6 +74,29 @@ void BM_UkfStep(benchmark::State& state) {
 }
 BENCHMARK(BM_UkfStep)->Unit(benchmark::kMicrosecond);
 
+// The three parts of a step the control loop runs in three cycles (sigma points, the prior's
+// moments, the measurement): the worst of them is what a cycle pays. Each is timed alone, the
+// other two run with the timer paused; the sum is BM_UkfStep plus the pauses' cache effects.
+void BM_UkfStepPart(benchmark::State& state) {
+  const Inputs in = make_inputs();
+  aca::UkfParams params;
+  g_filter.set_params(params, 1e-9);
+  g_filter.model().set_dt(kDt);
+  const auto part = state.range(0);
+  for (auto _ : state) {
+    state.PauseTiming();
+    g_filter.reset(in.x, g_p0);
+    if (part > 0) g_filter.predict_sigma_points();
+    if (part > 1) g_filter.predict_moments(g_q);
+    state.ResumeTiming();
+    if (part == 0) g_filter.predict_sigma_points();
+    if (part == 1) g_filter.predict_moments(g_q);
+    if (part == 2) g_filter.update_linear(in.z, in.r, in.mask);
+    benchmark::DoNotOptimize(g_filter.x().data());
+  }
+}
+BENCHMARK(BM_UkfStepPart)->ArgName("part")->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
 // The same step with the caches flushed before each: what the control loop sees, since the
 // seven cycles between two frames evict the filter's ~0.4 MB of workspaces.
 ACA_RT_STATE std::array<char, 8 << 20> g_cache_flush;

@@ -81,25 +81,37 @@ TEST(Prediction, PositionDecaysWithTheConfiguredTimeConstantButNotTheVelocity) {
   EXPECT_NEAR(g_tracker.estimate().velocity_base_mps[0].x(), 1.0, 0.02);
 }
 
-// The loop's two-cycle update ends in exactly the state of update(); in between, the estimate is
-// the prior extrapolated (finite, tracked, at most one frame's motion from the final one).
+// The loop's three-cycle update ends in exactly the state of update(); until the prior's moments
+// the filter holds the posterior unchanged, then the prior; the estimate in between is finite,
+// tracked and at most one frame's motion from the final one.
 ACA_RT_STATE HumanTracker g_split;
+ACA_RT_STATE SkeletonTracker15::Cov g_posterior_p;
 
-TEST(SplitUpdate, BeginThenFinishEqualsUpdate) {
+TEST(SplitUpdate, BeginThenTwoContinuesEqualUpdate) {
   const TrackingConfig config;
   g_tracker.configure(config, Eigen::Isometry3d::Identity());
   g_split.configure(config, Eigen::Isometry3d::Identity());
   std::mt19937 rng_a(9), rng_b(9);
   for (int f = 0; f < 60; ++f) {
     const SkeletonMeasurement m = test::walker_measurement(f, rng_a);
+    const SkeletonTracker15::State posterior_x = g_split.tracker().filter().x();
+    g_posterior_p = g_split.tracker().filter().p();
     g_tracker.update(m);
     g_split.begin_update(test::walker_measurement(f, rng_b));
+    EXPECT_EQ(g_split.tracker().update_pending(), f > 0) << f;  // frame 0 initialises at once
+    if (f > 0) {
+      EXPECT_EQ(g_split.tracker().filter().x(), posterior_x) << f;
+      EXPECT_EQ(g_split.tracker().filter().p(), g_posterior_p) << f;
+      EXPECT_LT(g_split.tracker().posterior_time(), m.time_ns) << f;
+    }
+    g_split.continue_update();
+    EXPECT_EQ(g_split.tracker().update_pending(), f > 0) << f;
     const HumanEstimate& prior = g_split.predict_to(m.time_ns + 4'000'000);
     ASSERT_TRUE(prior.tracked);
     const Eigen::Vector3d prior_hip = prior.joint_base_m[8];
     ASSERT_TRUE(prior_hip.allFinite());
-    EXPECT_EQ(g_split.tracker().update_pending(), f > 0) << f;  // frame 0 initialises at once
-    g_split.finish_update();
+    EXPECT_EQ(g_split.tracker().posterior_time(), m.time_ns) << f;
+    g_split.continue_update();
     EXPECT_FALSE(g_split.tracker().update_pending());
     if (f > 0) {
       const Eigen::Vector3d post_hip = g_split.predict_to(m.time_ns + 4'000'000).joint_base_m[8];

@@ -56,6 +56,45 @@ TEST(ScenarioSuite, EveryRunEndsDefinedAndAllocationFree) {
   EXPECT_GT(with_fault, 3);  // the suite really injects faults
 }
 
+// aca sim --suite runs one empty cell for all its fault-free runs of a duration (their throughput
+// reference): that holds only while random_scenario varies nothing but people, seed and faults
+// (an empty cell has no people and one seed). Checked on both cameras over suite runs with
+// different seeds, and a run given the memo reports what it reports without. The empty cell's
+// own seed (sensor and drive noise, the first frame's time) moves its progress by well under
+// 2 %: the shared seed trades that noise for one reference for all.
+TEST(ScenarioSuite, FaultFreeRunsShareOneEmptyCell) {
+  const auto config = *config::load_config(test::source_dir() + "/config/sim.toml").config;
+  sim::SuiteOptions options;
+  options.duration_s = 4.0;
+  options.fault_probability = 0.0;
+  for (const sim::SimCamera camera : {sim::SimCamera::kSkeleton, sim::SimCamera::kDepth}) {
+    double shared = -1.0;
+    for (int k = 0; k < 4; ++k) {
+      sim::Scenario s = sim::random_scenario(config, 3, k, options);
+      s.sensor.camera = camera;
+      sim::Scenario own_seed = s;
+      own_seed.scripted_humans.clear();  // the run's own seed, not the shared one
+      std::string error;
+      const double progress = sim::run_empty_cell(config, sim::empty_cell(s), error);
+      ASSERT_GT(progress, 0.5) << s.name << ": " << error;
+      EXPECT_NEAR(progress, sim::run_empty_cell(config, own_seed, error), 0.02 * progress)
+          << s.name;
+      if (k == 0) shared = progress;
+      EXPECT_EQ(progress, shared) << s.name;
+      if (k == 0) {
+        sim::SimOutputs memo;
+        memo.empty_cell_progress_m = shared;
+        const sim::SimRun fresh = sim::run_scenario(config, s, {});
+        const sim::SimRun memoised = sim::run_scenario(config, s, memo);
+        ASSERT_TRUE(fresh.ok && memoised.ok) << fresh.error << memoised.error;
+        EXPECT_EQ(fresh.report.throughput_ratio, memoised.report.throughput_ratio);
+        EXPECT_EQ(fresh.report.empty_cell_progress_m, memoised.report.empty_cell_progress_m);
+        EXPECT_EQ(fresh.report.telemetry_hash, memoised.report.telemetry_hash);
+      }
+    }
+  }
+}
+
 // Issue 6's property in the full cell, for both strategies: the arm never closes in on a person
 // to within D_HR_min (people who walk into it, and the arm's braking at its drives' limits once
 // they have, are counted apart), and no guard stop ends in a following error. The expert failed
