@@ -87,6 +87,8 @@ bool fault_active(const Scenario& scenario, FaultKind kind, TimeNs t);
 struct Scenario {
   std::string file;
   std::string name;
+  std::string
+      situation;  // a suite's scenarios: what its people do (scenario_suite.hpp); "": a file
   double duration_s = 60.0;
   std::uint64_t seed = 1;
   std::string config_path;  // controller config, relative paths from the scenario's folder

@@ -19,6 +19,12 @@ double depth_sigma_m(double z_m) {
 
 }  // namespace
 
+bool in_kinect_view(const Eigen::Vector3d& p) {
+  return p.z() >= kMinRangeM && p.z() <= kMaxRangeM &&
+         std::abs(std::atan2(p.x(), p.z())) <= kHalfFovX &&
+         std::abs(std::atan2(p.y(), p.z())) <= kHalfFovY;
+}
+
 void SimSkeletonSensor::reset(std::uint64_t seed, TimeNs first_frame, const SensorSpec& spec,
                               const Eigen::Isometry3d& kinect_from_base) {
   *this = SimSkeletonSensor{};
@@ -51,9 +57,7 @@ int SimSkeletonSensor::observe(const HumanTruth& truth,
   for (int j = 0; j < kJointCount; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     const Eigen::Vector3d p = kinect_from_base_ * truth.joint_base_m[jj];
-    const bool in_view = p.z() >= kMinRangeM && p.z() <= kMaxRangeM &&
-                         std::abs(std::atan2(p.x(), p.z())) <= kHalfFovX &&
-                         std::abs(std::atan2(p.y(), p.z())) <= kHalfFovY;
+    const bool in_view = in_kinect_view(p);
     // Draw the noise whether or not the joint is seen, so one joint's visibility does not shift
     // every other joint's random stream.
     const Eigen::Vector3d jitter(gaussian(), gaussian(), gaussian());

@@ -19,6 +19,11 @@
 
 namespace aca::sim {
 
+// Whether a point in the Kinect's frame (z forward, x right, y down) is inside its 57 x 43 degree
+// field of view and its 0.8-4 m range: the joints the simulated sensor sees (and where the
+// suite's scripts put a person who is to be seen).
+bool in_kinect_view(const Eigen::Vector3d& p_kinect_m);
+
 class SimSkeletonSensor final : public hal::SkeletonSensor {
  public:
   static constexpr TimeNs kFramePeriod = kNsPerS / 30;

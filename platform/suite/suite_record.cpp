@@ -79,6 +79,7 @@ SuiteRunRecord make_record(std::int64_t index, const sim::Scenario& scenario,
   SuiteRunRecord rec;
   rec.index = index;
   rec.name = scenario.name;
+  rec.situation = scenario.situation.empty() ? "-" : scenario.situation;
   rec.people = static_cast<std::int64_t>(scenario.scripted_humans.size());
   rec.fault = scenario.faults.empty() ? "-" : sim::to_string(scenario.faults[0].kind);
   rec.final_state = r.final_state;
@@ -109,6 +110,7 @@ void write_record(report::JsonWriter& json, const SuiteRunRecord& r) {
   json.begin_object()
       .integer("index", r.index)
       .text("name", r.name)
+      .text("situation", r.situation)
       .integer("people", r.people)
       .text("fault", r.fault)
       .text("final_state", r.final_state)
@@ -145,9 +147,10 @@ bool read_record(const nlohmann::json& object, SuiteRunRecord* r, std::string* e
   FieldReader f(object, error);
   FieldReader timing = f.in("timing");
   return f.integer("index", &r->index) && f.text("name", &r->name) &&
-         f.integer("people", &r->people) && f.text("fault", &r->fault) &&
-         f.text("final_state", &r->final_state) && f.text("stop_reason", &r->stop_reason) &&
-         f.hex("telemetry_hash", &r->telemetry_hash) && f.integer("cycles", &r->cycles) &&
+         f.text("situation", &r->situation) && f.integer("people", &r->people) &&
+         f.text("fault", &r->fault) && f.text("final_state", &r->final_state) &&
+         f.text("stop_reason", &r->stop_reason) && f.hex("telemetry_hash", &r->telemetry_hash) &&
+         f.integer("cycles", &r->cycles) &&
          f.integer("heap_allocations_in_loop", &r->heap_allocations_in_loop) &&
          f.real("path_cycles", &r->path_cycles) &&
          f.real("ee_path_error_max_mm", &r->ee_path_error_max_mm) &&
@@ -168,14 +171,14 @@ bool read_record(const nlohmann::json& object, SuiteRunRecord* r, std::string* e
 }
 
 std::string run_line(const SuiteRunRecord& r) {
-  char line[320];
+  char line[360];
   std::snprintf(line, sizeof line,
-                "%-14s people %lld fault %-15s final %-9s reason %-16s path cycles %4.1f "
+                "%-14s %-16s people %lld fault %-15s final %-9s reason %-16s path cycles %4.1f "
                 "min sep %6.3f robot-viol %4lld human-viol %4lld",
-                r.name.c_str(), static_cast<long long>(r.people), r.fault.c_str(),
-                r.final_state.c_str(), r.stop_reason.empty() ? "-" : r.stop_reason.c_str(),
-                r.path_cycles, r.true_min_separation_m,
-                static_cast<long long>(r.robot_caused_violations),
+                r.name.c_str(), r.situation.c_str(), static_cast<long long>(r.people),
+                r.fault.c_str(), r.final_state.c_str(),
+                r.stop_reason.empty() ? "-" : r.stop_reason.c_str(), r.path_cycles,
+                r.true_min_separation_m, static_cast<long long>(r.robot_caused_violations),
                 static_cast<long long>(r.human_caused_violations));
   return line;
 }

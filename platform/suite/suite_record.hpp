@@ -17,6 +17,7 @@ namespace aca::suite {
 struct SuiteRunRecord {
   std::int64_t index = 0;  // k of the suite: the scenario is random_scenario(config, seed, k)
   std::string name;
+  std::string situation = "-";  // what its people do (sim::Situation); "-": not a suite's
   std::int64_t people = 0;
   std::string fault = "-";  // the first injected fault's kind; "-": none
   std::string final_state;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -63,6 +64,34 @@ void write_totals(report::JsonWriter& json, const SuiteTotals& t) {
       .number("throughput_ratio_mean", t.throughput_ratio_mean)
       .number("throughput_ratio_min", t.throughput_ratio_min)
       .number("mode_changes_per_min_max", t.mode_changes_per_min_max);
+}
+
+// The runs of each situation, by its name (in name order, so the report is the same however
+// it was run): the suite's figures split by what the people did.
+std::map<std::string, std::vector<SuiteRunRecord>> runs_by_situation(
+    const std::vector<SuiteRunRecord>& runs) {
+  std::map<std::string, std::vector<SuiteRunRecord>> split;
+  for (const SuiteRunRecord& r : runs) split[r.situation].push_back(r);
+  return split;
+}
+
+void write_by_situation(report::JsonWriter& json, const std::vector<SuiteRunRecord>& runs) {
+  json.begin_object("by_situation");
+  for (const auto& [situation, subset] : runs_by_situation(runs)) {
+    const SuiteTotals t = compute_totals(subset);
+    json.begin_object(situation.c_str())
+        .integer("runs", static_cast<std::int64_t>(subset.size()))
+        .integer("robot_caused_violations", t.robot_caused)
+        .integer("runs_with_robot_caused_violations",
+                 static_cast<std::int64_t>(t.runs_robot_violation))
+        .integer("braking_violations", t.braking)
+        .integer("human_caused_violations", t.human_caused)
+        .number("true_min_separation_m", t.true_min_separation_m)
+        .number("throughput_ratio_mean", t.throughput_ratio_mean)
+        .number("throughput_ratio_min", t.throughput_ratio_min)
+        .end_object();
+  }
+  json.end_object();
 }
 
 void write_timing(report::JsonWriter& json, const SuiteReport& r, const SuiteTotals& t) {
@@ -198,6 +227,7 @@ std::string to_json(const SuiteReport& r) {
       .text("shard", shard_text(r.shard))
       .integer("runs_in_report", static_cast<std::int64_t>(r.runs.size()));
   write_totals(json, t);
+  write_by_situation(json, r.runs);
   write_timing(json, r, t);
   json.begin_array("runs");
   for (const SuiteRunRecord& rec : r.runs) write_record(json, rec);
@@ -307,6 +337,16 @@ void print_suite_summary(std::FILE* out, const SuiteReport& r) {
                "production: throughput ratio mean %.3f min %.3f (1 = an empty cell), action "
                "changes per minute at most %.1f\n",
                t.throughput_ratio_mean, t.throughput_ratio_min, t.mode_changes_per_min_max);
+  for (const auto& [situation, subset] : runs_by_situation(r.runs)) {
+    const SuiteTotals s = compute_totals(subset);
+    std::fprintf(out,
+                 "  %-16s %4zu runs: robot-caused %5lld (in %3llu runs), braking %5lld, "
+                 "throughput mean %.3f min %.3f\n",
+                 situation.c_str(), subset.size(), static_cast<long long>(s.robot_caused),
+                 static_cast<unsigned long long>(s.runs_robot_violation),
+                 static_cast<long long>(s.braking), s.throughput_ratio_mean,
+                 s.throughput_ratio_min);
+  }
   const double minutes = r.timing.wall_time_s / 60.0;
   std::fprintf(out,
                "timing: wall %.1f s with %llu worker process(es), %.1f runs per minute, "
