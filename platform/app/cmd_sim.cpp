@@ -8,6 +8,7 @@
 #include "platform/app/commands.hpp"
 #include "platform/app/tool_scripts.hpp"
 #include "platform/config/config_loader.hpp"
+#include "platform/sim/scenario_suite.hpp"
 #include "platform/sim/sim_runner.hpp"
 #include "platform/suite/worker_pool.hpp"
 
@@ -24,7 +25,9 @@ constexpr const char* kUsage =
     "               [--record DIR] [--no-empty-cell] [--cycles N]\n"
     "       aca sim --suite N [--seed S] [--config FILE] [--report FILE.json]\n"
     "               [--strategy expert|flacco] [--camera skeleton|depth]\n"
-    "               [--jobs J] [--shard I/M] [--only K [--telemetry FILE.csv]]\n";
+    "               [--jobs J] [--shard I/M] [--only K [--telemetry FILE.csv]]\n"
+    "       aca sim --suite N [--seed S] [--config FILE] [--camera skeleton|depth]\n"
+    "               --only K --write-scenario FILE.toml\n";
 
 bool write_report(const std::string& path, const sim::Scenario& scenario,
                   const report::RunReport& r) {
@@ -130,6 +133,30 @@ int compare_strategies(const Config& base, const sim::Scenario& scenario) {
   return 0;
 }
 
+// --write-scenario: run K of the suite as a scenario file (its config named relative to the
+// file's folder; the camera left to the config or to --camera when it is run), not run.
+int write_suite_scenario(const Config& config, const SuiteRequest& request,
+                         const std::string& path) {
+  if (request.only < 0) {
+    std::fprintf(stderr, "aca sim: --write-scenario needs --only K\n");
+    return 2;
+  }
+  sim::Scenario s = sim::random_scenario(config, request.seed, static_cast<int>(request.only));
+  namespace fs = std::filesystem;
+  const fs::path folder = fs::absolute(path).parent_path();
+  const std::string config_path =
+      fs::relative(fs::absolute(request.config_path), folder).generic_string();
+  std::ofstream out(path);
+  out << "# aca sim --suite " << request.count << " --seed " << request.seed << " --only "
+      << request.only << " (docs/suites.md, situations)\n"
+      << sim::scenario_toml(s, config_path);
+  if (!out) {
+    std::fprintf(stderr, "aca sim: %s: cannot write\n", path.c_str());
+    return 1;
+  }
+  return 0;
+}
+
 // aca sim --suite N ...: the options, the config, then the suite (cmd_sim_suite.cpp).
 int suite_command(Args& args) {
   SuiteRequest request;
@@ -157,6 +184,8 @@ int suite_command(Args& args) {
   }
   Config suite_config = *config.config;
   if (!apply_strategy(args, suite_config)) return 2;
+  if (args.has("write-scenario"))
+    return write_suite_scenario(suite_config, request, args.get("write-scenario"));
   return run_suite(suite_config, request);
 }
 
@@ -167,7 +196,7 @@ const char* const kSimUsage = kUsage;
 int cmd_sim(int argc, char** argv) {
   Args args(argc, argv,
             {"scenario", "config", "seed", "report", "telemetry", "plots", "canlog", "suite",
-             "strategy", "record", "camera", "only", "jobs", "shard", "cycles"},
+             "strategy", "record", "camera", "only", "jobs", "shard", "cycles", "write-scenario"},
             {"compare", "no-empty-cell"});
   if (args.ok() && args.has("suite")) return suite_command(args);
   if (args.ok() && !args.has("scenario")) {

@@ -2,6 +2,9 @@
 
 #include <sys/stat.h>
 
+#include <cstdio>
+#include <sstream>
+
 #include "core/arm.hpp"
 #include "core/skeleton.hpp"
 #include "platform/config/toml_section.hpp"
@@ -225,6 +228,7 @@ ScenarioLoad read_scenario(const toml::table& table, const std::string& path,
   s.file = path;
   config::Section root(errors, table, "");
   root.text("name", s.name);
+  root.text("situation", s.situation);
   root.real("duration_s", s.duration_s, 0.004, kMaxDurationS, true);
   root.integer_as("seed", s.seed, 0, INT64_MAX);
   std::string config_path = "../config/sim.toml";
@@ -245,6 +249,61 @@ ScenarioLoad read_scenario(const toml::table& table, const std::string& path,
 }
 
 }  // namespace
+
+namespace {
+
+// Shortest round trip: the file reads back to the same double.
+std::string exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+std::string exact(const Eigen::Vector2d& v) {
+  return "[" + exact(v.x()) + ", " + exact(v.y()) + "]";
+}
+
+std::string exact(const Eigen::Vector3d& v) {
+  return "[" + exact(v.x()) + ", " + exact(v.y()) + ", " + exact(v.z()) + "]";
+}
+
+void write_scripted(std::ostream& out, const ScriptedHumanSpec& h) {
+  out << "\n[[human]]\nkind = \"scripted\"\nstart_base_m = " << exact(h.start_base_m)
+      << "\nenter_s = " << exact(h.enter_s) << "\nheight_m = " << exact(h.height_m) << "\n";
+  if (h.leave_s >= 0.0) out << "leave_s = " << exact(h.leave_s) << "\n";
+  if (h.repeat_s > 0.0) out << "repeat_s = " << exact(h.repeat_s) << "\n";
+  if (h.girth > 0.0) out << "girth = " << exact(h.girth) << "\n";
+  for (const HumanWaypoint& w : h.waypoints) {
+    out << "  [[human.waypoint]]\n  to_base_m = " << exact(w.to_base_m)
+        << "\n  speed_mps = " << exact(w.speed_mps) << "\n  pause_s = " << exact(w.pause_s) << "\n";
+  }
+  for (const HumanReach& r : h.reaches) {
+    out << "  [[human.reach]]\n  start_s = " << exact(r.start_s)
+        << "\n  duration_s = " << exact(r.duration_s)
+        << "\n  target_base_m = " << exact(r.target_base_m) << "\n  arm = \""
+        << (r.right_arm ? "right" : "left") << "\"\n";
+  }
+}
+
+}  // namespace
+
+std::string scenario_toml(const Scenario& s, const std::string& config) {
+  std::ostringstream out;
+  out << "name = \"" << s.name << "\"\n";
+  if (!s.situation.empty()) out << "situation = \"" << s.situation << "\"\n";
+  out << "duration_s = " << exact(s.duration_s) << "\nseed = " << s.seed << "\nconfig = \""
+      << config << "\"\n";
+  if (s.sensor.camera != SimCamera::kFromConfig) {
+    out << "\n[sensor]\ncamera = \""
+        << (s.sensor.camera == SimCamera::kDepth ? "depth" : "skeleton") << "\"\n";
+  }
+  for (const FaultSpec& f : s.faults) {
+    out << "\n[[fault]]\nkind = \"" << to_string(f.kind) << "\"\nstart_s = " << exact(f.start_s)
+        << "\nduration_s = " << exact(f.duration_s) << "\ntarget = " << f.target << "\n";
+  }
+  for (const ScriptedHuman& h : s.scripted_humans) write_scripted(out, h.spec());
+  return out.str();
+}
 
 ScenarioLoad load_scenario(const std::string& path) {
   config::ErrorSink errors(path);

@@ -105,6 +105,10 @@ struct ScenarioLoad {
 };
 
 ScenarioLoad load_scenario(const std::string& path);
+// The scenario as a file load_scenario reads back to the same scripts (its scripted people and
+// faults, the sensor's camera; numbers written exactly): a suite's run as a file to edit.
+// config: the file's `config` key, relative to where the file will be.
+std::string scenario_toml(const Scenario& scenario, const std::string& config);
 // The same from text already in memory (path names it in messages and anchors relative paths):
 // the fuzzers' entry.
 ScenarioLoad load_scenario_text(std::string_view text, const std::string& path);

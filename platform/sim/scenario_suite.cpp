@@ -208,7 +208,8 @@ ScriptedHumanSpec reach_at_tool(Cell& c, Draw& d) {
 
 ScriptedHumanSpec walk_at_base(Cell& c, Draw& d) {
   ScriptedHumanSpec h = c.new_person();
-  h.start_base_m = far_point_in_view(c, d);
+  // From the far side of the view, 2-3 m out: the Kinect's 4 m range sees the last 1.3 m or so.
+  h.start_base_m = d.uniform(2.0, 3.0) * outward(far_point_in_view(c, d));
   h.enter_s = d.uniform(0.0, 3.0);
   const Eigen::Vector2d stop = d.uniform(0.35, 0.6) * outward(h.start_base_m);
   h.waypoints.push_back({stop, kBaseWalkerSpeedMps, d.uniform(1.0, 3.0)});

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/command_output.hpp"
@@ -86,6 +87,34 @@ TEST(SuiteCommand, EveryRunIsBitIdenticalToTheRunAlone) {
     EXPECT_EQ(suite["runs"][1]["index"], 4);
     EXPECT_EQ(alone["runs"][0]["telemetry_hash"], suite["runs"][1]["telemetry_hash"]) << camera;
   }
+}
+
+// A suite's run with --strategy is the single run of the same scenario with that strategy
+// (docs/avoidance.md: the Flacco suite's unchanged figures were not the suite bypassing the
+// strategy or the guard): run K written as a file (--write-scenario) and run alone with aca sim
+// --scenario gives the suite's telemetry hash, for both strategies, and the two differ.
+TEST(SuiteCommand, AStrategyReachesASuitesRunAsItReachesASingleRun) {
+  const std::string file = test::binary_dir() + "/suite_cmd_run4.toml";
+  std::remove(file.c_str());
+  ASSERT_EQ(test::run_with_output(suite_command("--only 4 --write-scenario " + file)).exit_code, 0);
+  std::map<std::string, std::string> hashes;
+  for (const char* strategy : {"expert", "flacco"}) {
+    const std::string s = std::string(" --strategy ") + strategy;
+    const nlohmann::json suite = run_for_report(
+        suite_command("--only 4 --report " + out_path("strategy") + s), out_path("strategy"));
+    ASSERT_EQ(suite["strategy"], strategy);
+    const std::string single = test::binary_dir() + "/suite_cmd_single.json";
+    const nlohmann::json alone = run_for_report(test::aca_binary() + " sim --scenario " + file +
+                                                    " --camera skeleton --report " + single + s,
+                                                single);
+    ASSERT_TRUE(alone.is_object());
+    // The suite writes its hashes with a 0x, the single run's report without.
+    EXPECT_EQ("0x" + alone["telemetry_hash"].get<std::string>(),
+              suite["runs"][0]["telemetry_hash"].get<std::string>())
+        << strategy;
+    hashes[strategy] = suite["runs"][0]["telemetry_hash"].get<std::string>();
+  }
+  EXPECT_NE(hashes["expert"], hashes["flacco"]);
 }
 
 // docs/suites.md: GNU parallel runs the shards, suite-merge joins them.

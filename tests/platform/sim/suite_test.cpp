@@ -26,14 +26,17 @@ TEST(ScenarioSuite, EveryRunEndsDefinedAndAllocationFree) {
   const auto config = *config::load_config(test::source_dir() + "/config/sim.toml").config;
   sim::SuiteOptions options;
   options.duration_s = 10.0;
-  options.fault_probability = 0.5;
   int with_fault = 0;
   for (int k = 0; k < 24; ++k) {
     const sim::Scenario s = sim::random_scenario(config, 11, k, options);
     const sim::SimRun run = sim::run_scenario(config, s, {});
     ASSERT_TRUE(run.ok) << s.name << ": " << run.error;
     EXPECT_EQ(run.report.heap_allocations_in_loop, 0u) << s.name;
-    EXPECT_TRUE(run.report.final_state == "SAFE_STOP" || run.report.final_state == "FAULT")
+    // A killed controller keeps its last state; the drives' heartbeat consumer stops the arm
+    // (the fault campaign's judgement, tests/platform/campaign).
+    const bool killed = !s.faults.empty() && s.faults[0].kind == sim::FaultKind::kMasterKilled;
+    EXPECT_TRUE(killed || run.report.final_state == "SAFE_STOP" ||
+                run.report.final_state == "FAULT")
         << s.name;
     if (s.faults.empty()) {
       // Either the scenario's end, or a drive's following error (a quick stop): an abrupt
@@ -53,7 +56,7 @@ TEST(ScenarioSuite, EveryRunEndsDefinedAndAllocationFree) {
       }
     }
   }
-  EXPECT_GT(with_fault, 3);  // the suite really injects faults
+  EXPECT_EQ(with_fault, 3);  // the suite really injects faults: one run in each block of 8
 }
 
 // Issue 6's property in the full cell, for both strategies: the arm never closes in on a person
@@ -77,7 +80,7 @@ TEST_P(ArmNeverClosesIn, WithinDminInTwentyFourRandomRunsWithoutSensorLatency) {
   config.strategy = GetParam();
   sim::SuiteOptions options;
   options.duration_s = 10.0;
-  options.fault_probability = 0.0;
+  options.faults = false;
   int two_people = 0;
   for (int k = 0; k < 24; ++k) {
     sim::Scenario s = sim::random_scenario(config, 11, k, options);
