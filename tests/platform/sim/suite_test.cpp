@@ -81,6 +81,10 @@ TEST_P(ArmNeverClosesIn, WithinDminInTwentyFourRandomRunsWithoutSensorLatency) {
   sim::SuiteOptions options;
   options.duration_s = 10.0;
   options.faults = false;
+  // The skeleton sensor reports two people, as the Kinect SDK tracks two; a third is never seen
+  // (docs/scenarios.md), so nothing can keep the arm from him: the suites' three-person runs are
+  // judged on the depth path, which sees every candidate.
+  options.max_people = 2;
   int two_people = 0;
   for (int k = 0; k < 24; ++k) {
     sim::Scenario s = sim::random_scenario(config, 11, k, options);
