@@ -55,6 +55,15 @@ TEST(SuiteCommand, WorkersShardsAndMergeGiveTheSameReport) {
   EXPECT_NE(one_job["runs"][0]["telemetry_hash"], one_job["runs"][1]["telemetry_hash"]);
   EXPECT_GT(one_job["timing"]["realtime_factor_min"].get<double>(), 0.0);
   EXPECT_GT(one_job["timing"]["runs_per_minute"].get<double>(), 0.0);
+  // The split by situation covers every run once, each under its record's situation.
+  int split = 0;
+  for (const auto& [situation, figures] : one_job["by_situation"].items()) {
+    split += figures["runs"].get<int>();
+    int runs = 0;
+    for (const auto& run : one_job["runs"]) runs += run["situation"] == situation ? 1 : 0;
+    EXPECT_EQ(figures["runs"].get<int>(), runs) << situation;
+  }
+  EXPECT_EQ(split, 6);
 
   const nlohmann::json two_jobs =
       run_for_report(suite_command("--jobs 2 --report " + out_path("jobs2")), out_path("jobs2"));
