@@ -217,15 +217,30 @@ ScriptedHumanSpec walk_at_base(Cell& c, Draw& d) {
   return h;
 }
 
+// The floor distance from a point to a segment.
+double segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double n2 = ab.squaredNorm();
+  const double t = n2 > 1e-12 ? std::clamp((p - a).dot(ab) / n2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
 // To and fro on a line from the path towards the far side of the view, between a point by the
 // path and one half a metre or more further off, every leg at v_H_danger +- 10 %, until the run
-// ends.
+// ends. The line never comes nearer the base than the path does (he hovers by the path, not
+// between it and the robot, nor through the robot's base): redrawn until it keeps clear.
 ScriptedHumanSpec hover_at_danger(Cell& c, Draw& d) {
   const double v_danger = c.config.safety.v_h_danger_mps;
-  const Eigen::Vector2d p = point_on_path(c, d).head<2>();
-  const Eigen::Vector2d dir = (far_point_in_view(c, d) - p).normalized();
-  const Eigen::Vector2d near = p + d.uniform(0.35, 0.5) * dir;
-  const Eigen::Vector2d far = near + d.uniform(0.5, 0.8) * dir;
+  const double clearance = floor_distance_to_path(c.config, Eigen::Vector2d::Zero());
+  Eigen::Vector2d near, far;
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    const Eigen::Vector2d p = point_on_path(c, d).head<2>();
+    const Eigen::Vector2d dir = (far_point_in_view(c, d) - p).normalized();
+    near = p + d.uniform(0.35, 0.5) * dir;
+    far = near + d.uniform(0.5, 0.8) * dir;
+    if (segment_distance(Eigen::Vector2d::Zero(), near, far) >= clearance) break;
+  }
   ScriptedHumanSpec h = c.new_person();
   h.start_base_m = far;
   h.enter_s = d.uniform(0.0, 2.0);
@@ -367,10 +382,7 @@ double floor_distance_to_path(const Config& config, const Eigen::Vector2d& p) {
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector2d a = path.p_base_m[static_cast<std::size_t>(i)].head<2>();
     const Eigen::Vector2d b = path.p_base_m[static_cast<std::size_t>((i + 1) % n)].head<2>();
-    const Eigen::Vector2d ab = b - a;
-    const double t =
-        ab.squaredNorm() > 1e-12 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-    best = std::min(best, (a + t * ab - p).norm());
+    best = std::min(best, segment_distance(p, a, b));
   }
   return best;
 }

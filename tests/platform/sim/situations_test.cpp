@@ -127,6 +127,13 @@ AssertionResult hover_holds(const Config& config, const sim::Scenario& s) {
   const double v = config.safety.v_h_danger_mps;
   const auto& legs = s.scripted_humans[0].spec().waypoints;
   if (legs.size() < 4) return AssertionFailure() << legs.size() << " legs";
+  // By the path, never nearer the base than the path is: not through the robot's base.
+  const double clearance = sim::floor_distance_to_path(config, Eigen::Vector2d::Zero());
+  const sim::ScriptedHuman& h = s.scripted_humans[0];
+  for (double t = h.spec().enter_s; t < s.duration_s; t += 0.05) {
+    if (hip_at(h, t).norm() < clearance - 1e-9)
+      return AssertionFailure() << "at " << hip_at(h, t).norm() << " m from the base";
+  }
   for (const sim::HumanWaypoint& w : legs) {
     if (std::abs(w.speed_mps - v) > sim::kHoverBand * v + 1e-12)
       return AssertionFailure() << "a leg at " << w.speed_mps << " m/s";
