@@ -253,9 +253,16 @@ ScriptedHumanSpec hover_at_danger(Cell& c, Draw& d) {
   return h;
 }
 
+// In view at the first frame, and not standing in the robot: at least as far from the base as
+// the path is (the view's range band holds the base itself), redrawn until so.
 ScriptedHumanSpec in_view_at_start(Cell& c, Draw& d) {
-  const Eigen::Vector2d start =
-      floor_point_in_view(c.config, d.uniform(2.4, 3.6), d.uniform(-20.0, 20.0) * M_PI / 180.0);
+  const double clearance = floor_distance_to_path(c.config, Eigen::Vector2d::Zero());
+  Eigen::Vector2d start;
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    start =
+        floor_point_in_view(c.config, d.uniform(2.4, 3.6), d.uniform(-20.0, 20.0) * M_PI / 180.0);
+    if (start.norm() >= clearance) break;
+  }
   return random_walker(c, d, start, 0.0);
 }
 

@@ -145,6 +145,9 @@ AssertionResult hover_holds(const Config& config, const sim::Scenario& s) {
 AssertionResult in_view_holds(const Config& config, const sim::Scenario& s) {
   const sim::HumanTruth truth = s.scripted_humans[0].at(0.0);
   if (!truth.present) return AssertionFailure() << "not there at t = 0";
+  const double clearance = sim::floor_distance_to_path(config, Eigen::Vector2d::Zero());
+  if (hip_at(s.scripted_humans[0], 0.0).norm() < clearance - 1e-9)
+    return AssertionFailure() << "starts inside the robot";
   const int seen = sim::joints_in_view(config, truth);
   return seen >= kJointCount - 1 ? AssertionSuccess()
                                  : AssertionFailure() << seen << " joints in view";
