@@ -69,7 +69,7 @@ TEST(ScenarioSuite, FaultFreeRunsShareOneEmptyCell) {
   const auto config = *config::load_config(test::source_dir() + "/config/sim.toml").config;
   sim::SuiteOptions options;
   options.duration_s = 4.0;
-  options.fault_probability = 0.0;
+  options.faults = false;
   for (const sim::SimCamera camera : {sim::SimCamera::kSkeleton, sim::SimCamera::kDepth}) {
     double shared = -1.0;
     for (int k = 0; k < 4; ++k) {
