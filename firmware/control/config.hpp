@@ -54,6 +54,10 @@ struct CameraConfig {
   // Depth cameras: the skeleton is the body model fitted from the tracker's prediction (false:
   // the first-detection initialisation in every frame; docs/perception.md).
   bool model_fit = true;
+  // Depth cameras: the empty cell's stored background (aca calibrate --background; "": none,
+  // perception learns one) and how long a static change must last to become background.
+  std::array<char, 256> background_file{};
+  double absorb_after_s = 30.0;
 };
 
 // [commissioning] (docs/commissioning.md): the record `aca commission` writes and `aca run` reads,

@@ -20,6 +20,7 @@ perception::PerceptionConfig perception_config(const CameraConfig& camera,
                                                const Eigen::Isometry3d& base_from_kinect) {
   perception::PerceptionConfig c;
   c.model_fit = camera.model_fit;
+  c.absorb_after_s = static_cast<float>(camera.absorb_after_s);
   c.up_kinect = (base_from_kinect.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();
   return c;
 }
@@ -60,6 +61,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   base_from_kinect_ = base_from_kinect(config.camera.mount);
   storage_->tracker.configure(config.tracking, base_from_kinect_);
   storage_->perception.configure(perception_config(config.camera, base_from_kinect_));
+  if (io_.background != nullptr) storage_->perception.restore_background(*io_.background);
   storage_->perception_task.configure(robot_, base_from_kinect_, storage_->perception,
                                       io_.stopwatch);
   new_result_ = nullptr;
@@ -280,7 +282,8 @@ void ControlLoop::read_sensors() {
     // A result per frame (learning or not): a silent task stalls the camera like a silent stream,
     // and so does a stream stuck on one frame.
     if (new_result_ != nullptr &&
-        new_result_->result.verdict != perception::FrameVerdict::kRepeated) {
+        new_result_->result.verdict != perception::FrameVerdict::kRepeated &&
+        new_result_->result.verdict != perception::FrameVerdict::kTruncated) {
       last_input_time_ = new_result_->result.skeleton.time_ns;
     }
   } else {
@@ -383,27 +386,41 @@ void ControlLoop::perceive_depth() {
   if (new_result_ != nullptr) take_perception(new_result_->result);
 }
 
-// The verdict's reaction. Learning: nothing can be detected yet (may_start() holds the start
-// unless the scene was declared empty). A frame without a single reading says nothing about the
-// cell (a covered lens, a dead emitter): a camera fault, the same SAFE_STOP as a stalled
-// stream. A repeated frame (a stuck stream) is nothing new: the stall timer runs on. A processed
-// frame feeds the UKF exactly as a skeleton sensor's measurement (detected or not); the tracked
-// person's nearest depth point is the safety assessment's skeleton-free distance, everyone
-// else's nearest point the untracked one, both until the next frame.
+namespace {
+
+// Verdicts that say the camera no longer sees the cell as it is: no reading at all (a covered
+// lens, a dead emitter), a stored background the live scene refutes, a bumped camera, a view
+// blocked in front of the lens. None of them may pass for "nobody here".
+bool view_lost(perception::FrameVerdict v) {
+  using V = perception::FrameVerdict;
+  return v == V::kNoReadings || v == V::kBackgroundRefused || v == V::kSceneShifted ||
+         v == V::kViewBlocked;
+}
+
+}  // namespace
+
+// The verdict's reaction. Learning, or checking a stored background: nothing can be detected
+// yet (may_start() holds the start unless the scene was declared empty). A lost view is a
+// camera fault, the same SAFE_STOP as a stalled stream (and the start waits for a usable view).
+// A repeated frame (a stuck stream) or a truncated one is nothing new: the last view holds and
+// the stall timer runs on. A processed frame feeds the UKF exactly as a skeleton sensor's
+// measurement (detected or not); the tracked person's nearest depth point is the safety
+// assessment's skeleton-free distance, everyone else's nearest point the untracked one, both
+// until the next frame.
 void ControlLoop::take_perception(const perception::PerceptionResult& r) {
-  if (r.verdict == perception::FrameVerdict::kRepeated) return;
+  using V = perception::FrameVerdict;
+  if (r.verdict == V::kRepeated || r.verdict == V::kTruncated) return;
   DepthView& depth = state_.depth;
   depth.has_point = false;
   state_.untracked.has_point = false;
-  depth.learning = r.verdict == perception::FrameVerdict::kLearning;
-  // The start waits for a frame with readings: a blank view is no view of the cell.
-  view_usable_ = r.verdict != perception::FrameVerdict::kNoReadings;
-  if (r.verdict == perception::FrameVerdict::kNoReadings) {
+  depth.learning = r.verdict == V::kLearning || r.verdict == V::kChecking;
+  view_usable_ = !view_lost(r.verdict);
+  if (!view_usable_) {
     state_.camera_status = hal::CameraStatus::kStalled;
     supervisor_.handle(SupervisorEvent::kCameraStalled, state_.now, cycle_);
     return;
   }
-  if (r.verdict != perception::FrameVerdict::kProcessed) return;
+  if (r.verdict != V::kProcessed) return;
   state_.measurement = r.skeleton;
   state_.new_measurement = true;
   last_skeleton_seq_ = r.skeleton.sequence;

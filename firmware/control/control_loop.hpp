@@ -48,6 +48,9 @@ struct ControlIo {
   // The enabling device and the e-stop (config [inputs]); nullptr: not wired.
   hal::DigitalInput* enabling = nullptr;
   hal::DigitalInput* estop = nullptr;
+  // The empty cell's stored background (camera.background_file, loaded by the platform);
+  // nullptr: perception learns one (docs/perception.md).
+  const perception::StoredBackground* background = nullptr;
 };
 
 // Big, long-lived state of the loop; the platform declares one static instance.

@@ -11,6 +11,7 @@
 
 #include "firmware/perception/perception_config.hpp"
 #include "firmware/perception/perception_grid.hpp"
+#include "firmware/perception/stored_background.hpp"
 
 namespace aca::perception {
 
@@ -30,19 +31,40 @@ class BackgroundModel {
   void learn(const std::array<std::uint16_t, kGridCells>& depth_mm);
   // Ends learning: from here on is_foreground() and update() may be used.
   void finish_learning();
+  // The learned statistics, to store (commissioning), and back (boot; after
+  // check_stored_background() passed): learning is then done.
+  void save(StoredBackground& out) const;
+  void restore(const StoredBackground& in);
+  // How a frame agrees with the background: cells with a background and a reading, and of those
+  // the ones that read farther than the background beyond its noise. Nothing in front of the
+  // background makes a cell farther: only a moved camera or a changed cell does (an object taken
+  // away, the arm moved off its learned pose).
+  struct Agreement {
+    int compared = 0;
+    int farther = 0;
+  };
+  Agreement agreement(const std::array<std::uint16_t, kGridCells>& depth_mm,
+                      const PerceptionConfig& config) const;
   // True when the reading z_mm of a cell is in front of its background: valid and nearer than
   // the background by the largest of the configured margins, or valid where the background
   // (almost) never had a reading.
   bool is_foreground(int cell, std::uint16_t z_mm, const PerceptionConfig& config) const {
     if (z_mm == hal::kNoDepth) return false;
-    if (valid_[cell] < kMinValidFraction * std::min<int>(frames_, kValidCap)) return true;
-    // Nearer than every margin: the cheap fixed one first (most cells are background), the
-    // square root only for the cells that pass it.
+    if (!has_background(cell)) return true;
+    return beyond_noise(cell, mean_mm_[cell] - z_mm, config);
+  }
+  // The cell's background had a reading in at least kMinValidFraction of the frames.
+  bool has_background(int cell) const {
+    return valid_[cell] > 0 &&
+           valid_[cell] >= kMinValidFraction * std::min<int>(frames_, kValidCap);
+  }
+  // A difference from the background (mm) larger than every margin: the cheap fixed one first
+  // (most cells are background), the square root only for the cells that pass it.
+  bool beyond_noise(int cell, float difference_mm, const PerceptionConfig& config) const {
     const float mean = mean_mm_[cell];
-    const float nearer = mean - z_mm;
-    return nearer > config.min_margin_mm &&
-           nearer > config.quantisation_factor * disparity_step_mm(mean) &&
-           nearer > config.sigma_factor * std::sqrt(var_mm2_[cell]);
+    return difference_mm > config.min_margin_mm &&
+           difference_mm > config.quantisation_factor * disparity_step_mm(mean) &&
+           difference_mm > config.sigma_factor * std::sqrt(var_mm2_[cell]);
   }
   // The cells [cell, cell + kBlock) at once when every one is plain background: a reading, a
   // learned background (enough valid readings) and not nearer than min_margin_mm, so that
@@ -86,21 +108,42 @@ class BackgroundModel {
     var_mm2_[cell] = std::max((1.0f - alpha) * (var_mm2_[cell] + alpha * delta * delta),
                               kMinSigmaMm * kMinSigmaMm);
   }
-  // Slow absorption of a foreground cell that is not a person (an object put down): the mean
-  // only, so the variance, and with it the foreground margin, is not inflated by the jump.
-  void absorb(int cell, std::uint16_t z_mm, float alpha) {
-    if (z_mm == hal::kNoDepth) return;
-    if (valid_[cell] == 0) mean_mm_[cell] = z_mm;
-    if (valid_[cell] < kValidCap) ++valid_[cell];
-    mean_mm_[cell] += alpha * (z_mm - mean_mm_[cell]);
+  // A lasting static change (an object put down, a chair moved; never a person: the caller
+  // passes only foreground that is no person candidate): the cell's reading is taken as its
+  // background once it has stayed within noise of itself for `frames_needed` frames. Until then
+  // it is foreground (an obstacle). A reading that moves restarts the count.
+  void absorb_if_lasting(int cell, std::uint16_t z_mm, int frames_needed,
+                         const PerceptionConfig& config) {
+    const float pending = pending_mm_[cell];
+    const float step = std::fabs(z_mm - pending);
+    const bool same = pending_frames_[cell] > 0 &&
+                      step <= std::max(config.min_margin_mm,
+                                       config.quantisation_factor * disparity_step_mm(pending));
+    if (!same) {
+      pending_mm_[cell] = z_mm;
+      pending_frames_[cell] = 1;
+      return;
+    }
+    if (pending_frames_[cell] < kValidCap) ++pending_frames_[cell];
+    if (pending_frames_[cell] < frames_needed) return;
+    mean_mm_[cell] = pending;
+    var_mm2_[cell] = std::max(var_mm2_[cell], kMinSigmaMm * kMinSigmaMm);
+    valid_[cell] = static_cast<std::uint16_t>(std::min<int>(frames_, kValidCap));
+    pending_frames_[cell] = 0;
   }
+  // The cell is background or a person's: a pending change starts again from nothing.
+  void forget_pending(int cell) { pending_frames_[cell] = 0; }
+  int pending_frames(int cell) const { return pending_frames_[cell]; }
   int frames_learned() const { return frames_; }
   float mean_mm(int cell) const { return mean_mm_[cell]; }
+  float var_mm2(int cell) const { return var_mm2_[cell]; }
 
  private:
   std::array<float, kGridCells> mean_mm_;
   std::array<float, kGridCells> var_mm2_;
   std::array<std::uint16_t, kGridCells> valid_;  // valid readings seen (saturating)
+  std::array<float, kGridCells> pending_mm_;     // a lasting change's reading (absorb_if_lasting)
+  std::array<std::uint16_t, kGridCells> pending_frames_;  // ... for this many frames
   int frames_;
 };
 

@@ -1,6 +1,7 @@
 #include "firmware/perception/perception.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace aca::perception {
 
@@ -21,7 +22,69 @@ void Perception::reset() {
   has_track_ = false;
   sequence_ = 0;
   has_grid_ = false;
+  stored_ = false;
+  check_left_ = 0;
+  check_sum_ = {};
+  latched_ = FrameVerdict::kProcessed;
   result_ = PerceptionResult{};
+}
+
+bool Perception::restore_background(const StoredBackground& stored) {
+  reset();
+  stored_ = true;
+  if (check_stored_background(stored) != nullptr) {
+    latched_ = FrameVerdict::kBackgroundRefused;  // never learn instead: the boot asked for it
+    return false;
+  }
+  background_.restore(stored);
+  stored_ = true;
+  check_left_ = config_.check_frames;
+  return true;
+}
+
+const char* to_string(FrameVerdict v) {
+  static constexpr const char* kNames[kFrameVerdictCount] = {
+      "learning", "no_readings",        "repeated",      "processed",   "truncated",
+      "checking", "background_refused", "scene_shifted", "view_blocked"};
+  const auto i = static_cast<std::size_t>(v);
+  return i < static_cast<std::size_t>(kFrameVerdictCount) && kNames[i] != nullptr ? kNames[i]
+                                                                                  : "unknown";
+}
+
+const PerceptionResult& Perception::finish(FrameVerdict verdict) {
+  result_.verdict = verdict;
+  ++result_.verdict_counts[static_cast<std::size_t>(verdict)];
+  return result_;
+}
+
+// Nothing in front of the background makes a cell read farther than it: a share of such cells
+// is the camera looking elsewhere (bumped, or a stored background of another pose or cell).
+bool Perception::scene_agrees() {
+  if (latched_ != FrameVerdict::kProcessed) {
+    finish(latched_);
+    return false;
+  }
+  const BackgroundModel::Agreement a = background_.agreement(depth_mm_, config_);
+  result_.farther_share = a.compared > 0 ? static_cast<float>(a.farther) / a.compared : 0.0f;
+  if (check_left_ > 0) {
+    check_sum_.compared += a.compared;
+    check_sum_.farther += a.farther;
+    if (--check_left_ == 0 &&
+        check_sum_.farther > config_.scene_shift_share * check_sum_.compared) {
+      latched_ = FrameVerdict::kBackgroundRefused;
+    }
+    // A stored background that agrees with almost nothing (nothing compared) is refused too.
+    if (check_left_ == 0 && check_sum_.compared == 0) latched_ = FrameVerdict::kBackgroundRefused;
+    finish(check_left_ == 0 && latched_ != FrameVerdict::kProcessed ? latched_
+                                                                    : FrameVerdict::kChecking);
+    return false;
+  }
+  if (result_.farther_share > config_.scene_shift_share) {
+    latched_ = FrameVerdict::kSceneShifted;
+    finish(latched_);
+    return false;
+  }
+  return true;
 }
 
 // One pass: the grid's cells from the frame, their readings counted, and whether the grid is the
@@ -109,13 +172,18 @@ int Perception::choose_tracked() const {
   return best;
 }
 
-// Foreground that is no person (and not the robot) fades into the background at absorb_alpha;
-// person candidates never change it (background cells were updated by classify_cells).
-void Perception::absorb_noise() {
+// Foreground that is no person (and not the robot) becomes background once it stayed put for
+// absorb_after_s; a person candidate's cells never do, however long the person stands still
+// (background cells were updated by classify_cells).
+void Perception::absorb_lasting_changes() {
   const auto& labels = segmentation_.labels();
+  const int frames_needed =
+      std::max(1, static_cast<int>(std::lround(config_.absorb_after_s * kFrameRateHz)));
   for (int cell = 0; cell < kGridCells; ++cell) {
     if (mask_[cell] == kCellForeground && labels[cell] == Segmentation::kNoise) {
-      background_.absorb(cell, depth_mm_[cell], config_.absorb_alpha);
+      background_.absorb_if_lasting(cell, depth_mm_[cell], frames_needed, config_);
+    } else {
+      background_.forget_pending(cell);
     }
   }
 }
@@ -184,25 +252,25 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   r.has_nearest = false;
   r.tracked_nearest = r.untracked_nearest = NearestPoint{};
   r.foreground_cells = r.robot_cells = 0;
+  r.farther_share = 0.0f;
+  if (frame.pixels < static_cast<std::uint32_t>(hal::kDepthPixels)) {
+    return finish(FrameVerdict::kTruncated);
+  }
   r.valid_cells = subsample(frame);
   const bool repeated = repeated_;
-  if (background_.frames_learned() < config_.learn_frames) {
+  if (!stored_ && background_.frames_learned() < config_.learn_frames) {
     background_.learn(depth_mm_);
     if (background_.frames_learned() == config_.learn_frames) background_.finish_learning();
-    r.verdict = FrameVerdict::kLearning;
-    return r;
+    return finish(FrameVerdict::kLearning);
   }
-  if (r.valid_cells == 0) {
-    r.verdict = FrameVerdict::kNoReadings;
-    return r;
-  }
-  if (repeated) {
-    r.verdict = FrameVerdict::kRepeated;
-    return r;
-  }
-  r.verdict = FrameVerdict::kProcessed;
+  if (r.valid_cells == 0) return finish(FrameVerdict::kNoReadings);
+  if (repeated) return finish(FrameVerdict::kRepeated);
+  if (!scene_agrees()) return r;
   arm_.set(capsules_base, base_from_kinect);
   classify_cells();
+  if (r.foreground_cells + r.robot_cells > config_.view_blocked_share * kGridCells) {
+    return finish(FrameVerdict::kViewBlocked);
+  }
   r.candidates =
       segmentation_.run(depth_mm_, mask_, arm_distance_m_, rays_, intrinsics_, body_, config_);
   r.tracked = choose_tracked();
@@ -214,8 +282,8 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
     fit_skeleton(person, prior);
     r.skeleton.person_detected = true;
   }
-  absorb_noise();
-  return r;
+  absorb_lasting_changes();
+  return finish(FrameVerdict::kProcessed);
 }
 
 }  // namespace aca::perception

@@ -46,7 +46,22 @@ enum class FrameVerdict : std::uint8_t {
   // (live depth noise makes two real frames differ). It says nothing new: not processed.
   kRepeated,
   kProcessed,
+  // Fewer pixels than a whole frame (a short read): its contents say nothing; not processed.
+  kTruncated,
+  // A stored background being compared with the live scene (config.check_frames frames).
+  kChecking,
+  // The stored background disagrees with the live scene (a moved camera, a changed cell): it is
+  // refused, and so is every later frame until reset().
+  kBackgroundRefused,
+  // After the check or learning, the scene moved behind everything (the camera was bumped):
+  // every later frame too until reset() (a new background is needed).
+  kSceneShifted,
+  // Most of the view is suddenly near (something in front of the lens): nothing behind it can
+  // be seen, so "nobody here" cannot be said.
+  kViewBlocked,
 };
+inline constexpr int kFrameVerdictCount = 9;
+const char* to_string(FrameVerdict v);
 
 // A person's nearest point to the arm's surface.
 struct NearestPoint {
@@ -69,6 +84,9 @@ struct PerceptionResult {
   int valid_cells = 0;             // cells with a reading
   int foreground_cells = 0;        // after the self-filter
   int robot_cells = 0;             // removed by the self-filter
+  float farther_share = 0.0f;      // compared cells farther than the background (agreement())
+  // Frames of each verdict since configure() or reset(), this one included.
+  std::array<std::uint32_t, kFrameVerdictCount> verdict_counts{};
 };
 
 class Perception {
@@ -76,6 +94,11 @@ class Perception {
   void configure(const PerceptionConfig& config);
   // Forgets the background and the track (a new scene or a moved camera).
   void reset();
+  // A stored background instead of learning one (after configure(), before the first frame):
+  // false when check_stored_background() refuses it, and then every frame is refused (it never
+  // falls back on learning a person into the background). The first
+  // config.check_frames frames then compare it with the live scene.
+  bool restore_background(const StoredBackground& stored);
   // prior: the tracker's joints at the frame's capture time (or nullptr); with config.model_fit
   // the body model is fitted from it when it matches the tracked candidate.
   const PerceptionResult& process(const hal::DepthFrame& frame,
@@ -95,7 +118,11 @@ class Perception {
   void classify_cell(int cell, int& foreground, int& robot);
   int choose_tracked() const;
   void find_nearest_points(PerceptionResult& r) const;
-  void absorb_noise();
+  void absorb_lasting_changes();
+  const PerceptionResult& finish(FrameVerdict verdict);
+  // After learning: checks the frame against the background; false with the verdict set when the
+  // frame must not be processed (the stored background refused, the scene shifted).
+  bool scene_agrees();
   void fit_skeleton(const Component& person, const SkeletonPrior* prior);
 
   PerceptionConfig config_;
@@ -115,8 +142,12 @@ class Perception {
   bool has_track_;
   Eigen::Vector3f track_centroid_kinect_m_;
   std::uint32_t sequence_;
-  bool has_grid_;  // depth_mm_ holds the previous frame's grid
-  bool repeated_;  // this frame's grid equals the previous one
+  bool has_grid_;   // depth_mm_ holds the previous frame's grid
+  bool repeated_;   // this frame's grid equals the previous one
+  bool stored_;     // the background was restored, not learned
+  int check_left_;  // frames of the stored background's check still to come
+  BackgroundModel::Agreement check_sum_;
+  FrameVerdict latched_;  // kBackgroundRefused or kSceneShifted once decided, else kProcessed
 };
 
 }  // namespace aca::perception

@@ -6,15 +6,28 @@ namespace aca::perception {
 
 // Background learning takes at most this many frames (about 5.5 minutes at 30 Hz).
 inline constexpr int kMaxLearnFrames = 10000;
+// The Kinect's depth stream rate: perception's times are in frames of it.
+inline constexpr float kFrameRateHz = 30.0f;
 
 struct PerceptionConfig {
   // Background: the first learn_frames frames are taken as the empty scene.
-  int learn_frames = 30;             // 1..kMaxLearnFrames
-  float background_alpha = 0.02f;    // per-frame update weight of background cells
-  float absorb_alpha = 0.002f;       // ... of foreground that is no person (fades in ~17 s)
+  int learn_frames = 30;           // 1..kMaxLearnFrames
+  float background_alpha = 0.02f;  // per-frame update weight of background cells
+  // Foreground that is no person and stays put this long (an object put down) becomes
+  // background; until then it is an obstacle. At the Kinect's kFrameRateHz.
+  float absorb_after_s = 30.0f;
   float min_margin_mm = 80.0f;       // a reading this much in front of the background is foreground
   float sigma_factor = 3.0f;         // ... or this many background standard deviations
   float quantisation_factor = 4.0f;  // ... or this many disparity steps, whichever is largest
+  // A stored background (stored_background.hpp) is checked against the first check_frames
+  // frames: a share of the compared cells above scene_shift_share reading farther than it (by
+  // the same margins) is a moved camera or a changed cell, and the background is refused. After
+  // that (or after learning) a frame over the share is a bumped camera: perception stops.
+  int check_frames = 10;
+  float scene_shift_share = 0.1f;
+  // A frame whose cells are nearer than the background in this share of the grid: something in
+  // front of the lens (the view of the cell is blocked).
+  float view_blocked_share = 0.6f;
   // Segmentation: neighbours join a component when their depths differ by less than
   // continuity_mm + continuity_steps disparity steps.
   float continuity_mm = 100.0f;

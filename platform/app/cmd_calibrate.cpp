@@ -18,6 +18,7 @@
 #include "platform/app/camera_steps.hpp"
 #include "platform/app/commands.hpp"
 #include "platform/calibration/kinect_extrinsics.hpp"
+#include "platform/commission/commissioner.hpp"
 #include "platform/config/config_loader.hpp"
 #include "platform/config/toml_section.hpp"
 
@@ -89,21 +90,61 @@ bool kinect_pose_from_views(const std::string& views_path, const Config& config,
   return true;
 }
 
-const char* const kCalibrateUsage = "usage: aca calibrate --views FILE --config FILE\n";
+const char* const kCalibrateUsage =
+    "usage: aca calibrate --views FILE --config FILE\n"
+    "       aca calibrate --background --recording DIR --out FILE [--config FILE]\n"
+    "  --background: the empty cell's background from a fakenect recording of it (its first\n"
+    "  30 frames learned, the rest must show nobody), stored in FILE for camera.background_file\n";
+
+namespace {
+
+// aca calibrate --background: exit 2 on bad input, 1 when the recording is no empty cell.
+int store_background(const std::string& recording, const std::string& out,
+                     const std::string& config_path) {
+  Config config;
+  if (!config_path.empty()) {
+    const config::LoadResult loaded = config::load_config(config_path);
+    if (!loaded.config) {
+      std::fprintf(stderr, "%s\n", loaded.error.c_str());
+      return 2;
+    }
+    config = *loaded.config;
+  }
+  commission::BackgroundSummary s;
+  std::string error;
+  if (!background_from_recording(recording, config, s, error, out)) {
+    std::fprintf(stderr, "aca calibrate: %s\n", error.c_str());
+    return s.frames == 0 ? 2 : 1;  // an unreadable recording, or one that is no empty cell
+  }
+  std::printf("aca calibrate: background of %d frames stored in %s; nobody in the %d after\n",
+              s.learning_frames, out.c_str(), s.frames - s.learning_frames);
+  return 0;
+}
+
+}  // namespace
 
 int cmd_calibrate(int argc, char** argv) {
-  std::string views_path, config_path;
+  std::string views_path, config_path, recording, out;
+  bool background = false, bad = false;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--views") == 0 && i + 1 < argc) {
       views_path = argv[++i];
     } else if (std::strcmp(argv[i], "--config") == 0 && i + 1 < argc) {
       config_path = argv[++i];
+    } else if (std::strcmp(argv[i], "--recording") == 0 && i + 1 < argc) {
+      recording = argv[++i];
+    } else if (std::strcmp(argv[i], "--out") == 0 && i + 1 < argc) {
+      out = argv[++i];
+    } else if (std::strcmp(argv[i], "--background") == 0) {
+      background = true;
     } else {
-      views_path.clear();
-      break;
+      bad = true;
     }
   }
-  if (views_path.empty() || config_path.empty()) {
+  if (!bad && background && views_path.empty() && !recording.empty() && !out.empty()) {
+    return store_background(recording, out, config_path);
+  }
+  if (bad || background || views_path.empty() || config_path.empty()) {
     std::fputs(kCalibrateUsage, stderr);
     return 2;
   }

@@ -86,8 +86,9 @@ commission::CommissionOptions camera_options(const Args& args, const Config& con
   }
   if (args.has("background")) {
     const std::string dir = args.get("background");
+    // Stored where the config names it (camera.background_file), the file boot loads.
     options.learn_background = [dir, &config](commission::BackgroundSummary& s, std::string& e) {
-      return background_from_recording(dir, config, s, e);
+      return background_from_recording(dir, config, s, e, config.camera.background_file.data());
     };
   }
 #else

@@ -24,6 +24,7 @@
 #include "platform/app/camera_steps.hpp"
 #include "platform/app/commands.hpp"
 #include "platform/app/tool_scripts.hpp"
+#include "platform/calibration/background_file.hpp"
 #include "platform/storage/control_storage.hpp"
 
 namespace aca::app {
@@ -139,7 +140,8 @@ std::vector<std::string> depth_files(const std::string& recording) {
 // The frames are read from the files, not through libfreenect's replay: the same perception on
 // the same frames, without fakenect's real-time pacing.
 bool background_from_recording(const std::string& recording, const Config& config,
-                               commission::BackgroundSummary& summary, std::string& error) {
+                               commission::BackgroundSummary& summary, std::string& error,
+                               const std::string& out_file) {
   char reason[512] = {};
   if (!hal::validate_fakenect_recording(recording.c_str(), reason, sizeof(reason))) {
     error = reason;
@@ -166,7 +168,17 @@ bool background_from_recording(const std::string& recording, const Config& confi
     if (r.verdict == perception::FrameVerdict::kNoReadings) ++summary.no_reading_frames;
     if (r.skeleton.person_detected) ++summary.person_frames;
   }
-  return true;
+  if (out_file.empty()) return true;
+  if (!commission::empty_cell_confirmed(summary)) {
+    error = "not stored: the recording does not show the empty cell (" +
+            std::to_string(summary.frames) + " frames, " + std::to_string(summary.learning_frames) +
+            " learning, a person in " + std::to_string(summary.person_frames) +
+            ", no readings in " + std::to_string(summary.no_reading_frames) + ")";
+    return false;
+  }
+  static perception::StoredBackground stored;  // 0.75 MB: not on the stack
+  perceiver.background().save(stored);
+  return calibration::write_background_file(out_file, stored, error);
 }
 
 const char* const kPerceiveUsage = kUsage;

@@ -493,7 +493,7 @@ StepResult Commissioner::background() {
   r.measured.emplace_back("person_frames", std::to_string(s.person_frames));
   r.measured.emplace_back("no_reading_frames", std::to_string(s.no_reading_frames));
   const int after = s.frames - s.learning_frames;
-  r.passed = after > 0 && s.person_frames == 0 && s.no_reading_frames == 0;
+  r.passed = empty_cell_confirmed(s);
   r.message = after <= 0 ? "the recording ends before the background is learned"
               : r.passed ? "the empty cell's background learned; nobody seen in " +
                                std::to_string(after) + " frames after it"

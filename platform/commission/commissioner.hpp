@@ -43,6 +43,12 @@ struct BackgroundSummary {
   int no_reading_frames = 0;  // after learning, frames without readings
 };
 
+// The recording showed the empty cell: frames after learning, none with a person or without
+// readings. Only then is a background stored (aca calibrate --background, the background step).
+inline bool empty_cell_confirmed(const BackgroundSummary& s) {
+  return s.frames > s.learning_frames && s.person_frames == 0 && s.no_reading_frames == 0;
+}
+
 struct CommissionOptions {
   // The Kinect's pose from aca calibrate's views (false with why); unset: no views given.
   std::function<bool(Eigen::Isometry3d& base_from_kinect, std::string& error)> calibrate;

@@ -6,6 +6,7 @@
 #include "firmware/drives/bus_load.hpp"
 #include "platform/config/avoidance_config_reader.hpp"
 #include "platform/config/drive_config_reader.hpp"
+#include "platform/config/fixed_text.hpp"
 #include "platform/config/operator_config_reader.hpp"
 #include "platform/config/robot_config_reader.hpp"
 #include "platform/config/toml_section.hpp"
@@ -57,6 +58,14 @@ void read_camera(Section& s, CameraConfig& out) {
        "depth cameras: the skeleton is the body model fitted from the tracker's prediction; false: "
        "a fresh detection every frame")
       .boolean("model_fit", out.model_fit);
+  s.doc(
+      "depth cameras: the empty cell's stored background (`aca calibrate --background`), "
+      "checked against the live scene at boot; \"\": none, the background is learned");
+  read_fixed_text(s, "background_file", out.background_file);
+  s.doc(
+       "depth cameras: a static change that is no person (a box put down) becomes background "
+       "after this long; an obstacle until then")
+      .real("absorb_after_s", out.absorb_after_s, 1.0, 3600.0);
   double latency_ms = out.perception_latency_s * 1e3;
   s.doc(
        "lockstep sim only: a depth frame's perception result reaches the loop this long after the "

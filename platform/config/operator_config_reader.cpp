@@ -3,23 +3,9 @@
 #include <cstring>
 #include <string>
 
+#include "platform/config/fixed_text.hpp"
+
 namespace aca::config {
-namespace {
-
-// A string key into a fixed, zero-terminated array (the firmware's config holds no heap).
-template <std::size_t N>
-void read_fixed_text(Section& s, std::string_view key, std::array<char, N>& out) {
-  std::string value(out.data());
-  s.text(key, value);
-  if (value.size() >= N) {
-    s.error_at(key, "must be at most " + std::to_string(N - 1) + " characters");
-    return;
-  }
-  out.fill('\0');
-  std::memcpy(out.data(), value.data(), value.size());
-}
-
-}  // namespace
 
 void read_operator_config(Section& s, OperatorConfig& out) {
   s.doc("Unix domain socket of `aca ctl` (created with permissions 0660); \"\": no socket");

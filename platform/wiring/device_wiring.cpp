@@ -4,6 +4,7 @@
 
 #include "hal/socketcan/can_relay_inputs.hpp"
 #include "hal/socketcan/socketcan_port.hpp"
+#include "platform/calibration/background_file.hpp"
 #if ACA_WITH_FREENECT
 #include "hal/freenect/freenect_camera.hpp"
 #endif
@@ -18,6 +19,7 @@ std::optional<hal::FreenectCamera> g_freenect;
 #endif
 std::optional<hal::SocketCanPort> g_relay_port;  // the safety relay's message, its own socket
 std::optional<hal::CanRelayInputs> g_relay;
+perception::StoredBackground g_background;  // camera.background_file, ~0.75 MB
 
 // The enabling and e-stop inputs: none, the cell's relay, or a relay's CAN message.
 bool wire_inputs(const Config& config, const CellDevices* cell, Backends backends,
@@ -104,6 +106,20 @@ bool wire_camera(const Config& config, const CellDevices* cell, Backends backend
   return true;
 }
 
+// The stored background the config names, for a depth camera; a file that cannot be used stops
+// the boot (it never falls back on learning, which could take a person in).
+bool wire_background(const Config& config, ControlIo& io, std::string& error) {
+  io.background = nullptr;
+  if (config.camera.background_file[0] == '\0' || io.camera == nullptr) return true;
+  if (!calibration::read_background_file(config.camera.background_file.data(), g_background,
+                                         error)) {
+    error = "camera.background_file: " + error;
+    return false;
+  }
+  io.background = &g_background;
+  return true;
+}
+
 }  // namespace
 
 bool wire_devices(const Config& config, const CellDevices* cell, Backends backends,
@@ -115,6 +131,7 @@ bool wire_devices(const Config& config, const CellDevices* cell, Backends backen
   io.estop = nullptr;
   return wire_can(config, cell, backends, clock, io, error) &&
          wire_camera(config, cell, backends, clock, io, error) &&
+         wire_background(config, io, error) &&
          wire_inputs(config, cell, backends, clock, io, error);
 }
 
