@@ -17,9 +17,9 @@ inline constexpr std::uint16_t kNoDepth = 0;  // depth_mm value of a pixel witho
 struct DepthFrame {
   TimeNs capture_time = 0;
   std::uint32_t sequence = 0;  // increments by one per frame the camera produced
-  // Pixels the backend filled: fewer than kDepthPixels is a truncated frame (a short read), which
-  // perception refuses (FrameVerdict::kTruncated).
-  std::uint32_t pixels = kDepthPixels;
+  // Pixels the backend could not fill (a short read): non-zero is a truncated frame, which
+  // perception refuses (FrameVerdict::kTruncated). Zero by default, so frames can live in .bss.
+  std::uint32_t missing_pixels = 0;
   std::array<std::uint16_t, kDepthPixels> depth_mm{};  // row-major, kNoDepth = no reading
 };
 

@@ -15,10 +15,14 @@ namespace aca {
 namespace {
 
 // Perception's tunables are its defaults (docs/perception.md) but for the up direction, which
-// comes from the Kinect's mount: base +z seen in the Kinect frame.
-perception::PerceptionConfig perception_config(const CameraConfig& camera,
+// comes from the Kinect's mount (base +z seen in the Kinect frame), the cell's fence (what may
+// be learned without a stored background) and the camera keys.
+perception::PerceptionConfig perception_config(const Config& config,
                                                const Eigen::Isometry3d& base_from_kinect) {
+  const CameraConfig& camera = config.camera;
   perception::PerceptionConfig c;
+  c.fence_min_base_m = config.commissioning.cell_min_base_m.cast<float>();
+  c.fence_max_base_m = config.commissioning.cell_max_base_m.cast<float>();
   c.model_fit = camera.model_fit;
   c.absorb_after_s = static_cast<float>(camera.absorb_after_s);
   c.up_kinect = (base_from_kinect.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();
@@ -60,7 +64,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_.q_meas_rad = start_q_;
   base_from_kinect_ = base_from_kinect(config.camera.mount);
   storage_->tracker.configure(config.tracking, base_from_kinect_);
-  storage_->perception.configure(perception_config(config.camera, base_from_kinect_));
+  storage_->perception.configure(perception_config(config, base_from_kinect_));
   if (io_.background != nullptr) storage_->perception.restore_background(*io_.background);
   storage_->perception_task.configure(robot_, base_from_kinect_, storage_->perception,
                                       io_.stopwatch);

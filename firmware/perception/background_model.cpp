@@ -33,22 +33,24 @@ void BackgroundModel::restore(const StoredBackground& in) {
 }
 
 BackgroundModel::Agreement BackgroundModel::agreement(
-    const std::array<std::uint16_t, kGridCells>& depth_mm, const PerceptionConfig& config) const {
+    const std::array<std::uint16_t, kGridCells>& depth_mm,
+    const std::array<std::uint8_t, kGridCells>& ignore, const PerceptionConfig& config) const {
   Agreement a;
   for (int cell = 0; cell < kGridCells; ++cell) {
     const std::uint16_t z = depth_mm[cell];
-    if (z == hal::kNoDepth || !has_background(cell)) continue;
+    if (z == hal::kNoDepth || ignore[cell] != 0 || !has_background(cell)) continue;
     ++a.compared;
     if (beyond_noise(cell, z - mean_mm_[cell], config)) ++a.farther;
   }
   return a;
 }
 
-void BackgroundModel::learn(const std::array<std::uint16_t, kGridCells>& depth_mm) {
+void BackgroundModel::learn(const std::array<std::uint16_t, kGridCells>& depth_mm,
+                            const std::array<std::uint8_t, kGridCells>& skip) {
   ++frames_;
   for (int cell = 0; cell < kGridCells; ++cell) {
     const std::uint16_t z = depth_mm[cell];
-    if (z == hal::kNoDepth) continue;
+    if (z == hal::kNoDepth || skip[cell] != 0) continue;
     // Welford's running mean; var_mm2_ holds the sum of squared deviations until
     // finish_learning() normalises it.
     const float n = static_cast<float>(++valid_[cell]);

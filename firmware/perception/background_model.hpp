@@ -27,8 +27,10 @@ class BackgroundModel {
   static constexpr float kMinSigmaMm = 2.0f;
 
   void reset();
-  // Learning phase: one empty-scene frame (cell depths in mm, 0 = no reading).
-  void learn(const std::array<std::uint16_t, kGridCells>& depth_mm);
+  // Learning phase: one frame (cell depths in mm, 0 = no reading); the cells where skip is
+  // non-zero (a person candidate stands there) are not learned.
+  void learn(const std::array<std::uint16_t, kGridCells>& depth_mm,
+             const std::array<std::uint8_t, kGridCells>& skip);
   // Ends learning: from here on is_foreground() and update() may be used.
   void finish_learning();
   // The learned statistics, to store (commissioning), and back (boot; after
@@ -43,7 +45,9 @@ class BackgroundModel {
     int compared = 0;
     int farther = 0;
   };
+  // Cells where ignore is non-zero are left out.
   Agreement agreement(const std::array<std::uint16_t, kGridCells>& depth_mm,
+                      const std::array<std::uint8_t, kGridCells>& ignore,
                       const PerceptionConfig& config) const;
   // True when the reading z_mm of a cell is in front of its background: valid and nearer than
   // the background by the largest of the configured margins, or valid where the background

@@ -26,7 +26,19 @@ void Perception::reset() {
   check_left_ = 0;
   check_sum_ = {};
   latched_ = FrameVerdict::kProcessed;
+  arm_at_boot_.fill(0);
   result_ = PerceptionResult{};
+}
+
+void Perception::mark_arm_at_boot() {
+  for (int cell = 0; cell < kGridCells; ++cell) {
+    const float z_m = background_.mean_mm(cell) * 1e-3f;
+    arm_at_boot_[cell] =
+        arm_.count() > 0 && z_m > 0.0f &&
+                arm_.distance(rays_.point(cell, z_m)) < config_.self_filter_margin_m
+            ? 1
+            : 0;
+  }
 }
 
 bool Perception::restore_background(const StoredBackground& stored) {
@@ -64,7 +76,8 @@ bool Perception::scene_agrees() {
     finish(latched_);
     return false;
   }
-  const BackgroundModel::Agreement a = background_.agreement(depth_mm_, config_);
+  if (stored_ && check_left_ == config_.check_frames) mark_arm_at_boot();
+  const BackgroundModel::Agreement a = background_.agreement(depth_mm_, arm_at_boot_, config_);
   result_.farther_share = a.compared > 0 ? static_cast<float>(a.farther) / a.compared : 0.0f;
   if (check_left_ > 0) {
     check_sum_.compared += a.compared;
@@ -79,7 +92,9 @@ bool Perception::scene_agrees() {
                                                                     : FrameVerdict::kChecking);
     return false;
   }
-  if (result_.farther_share > config_.scene_shift_share) {
+  // A learned background holds whatever moved while it was learned, whose leaving reads farther:
+  // the bump is judged against a stored one only.
+  if (stored_ && result_.farther_share > config_.scene_shift_share) {
     latched_ = FrameVerdict::kSceneShifted;
     finish(latched_);
     return false;
@@ -128,8 +143,52 @@ void Perception::classify_cells() {
   result_.robot_cells = robot;
 }
 
+bool Perception::confirmed_scenery(int cell, std::uint16_t z_mm) const {
+  const Eigen::Vector3f p = base_from_kinect_ * rays_.point(cell, z_mm * 1e-3f);
+  const bool inside = (p.array() >= config_.fence_min_base_m.array()).all() &&
+                      (p.array() <= config_.fence_max_base_m.array()).all();
+  return !inside || p.z() < config_.fence_min_base_m.z() + config_.floor_margin_m;
+}
+
+// Readings inside the fence above its floor are segmented as foreground (the arm's are the
+// robot's, learned: it stands still while the background is learned); where they make a person
+// candidate nothing is learned, so a person in view at boot stays foreground however still.
+void Perception::learn_frame() {
+  for (int cell = 0; cell < kGridCells; ++cell) {
+    const std::uint16_t z = depth_mm_[cell];
+    mask_[cell] = kCellBackground;
+    if (z == hal::kNoDepth || confirmed_scenery(cell, z)) continue;
+    const float d = arm_.count() > 0 ? arm_.distance(rays_.point(cell, z * 1e-3f)) : 1e9f;
+    arm_distance_m_[cell] = d;
+    mask_[cell] = d < config_.self_filter_margin_m ? kCellRobot : kCellForeground;
+  }
+  const int n =
+      segmentation_.run(depth_mm_, mask_, arm_distance_m_, rays_, intrinsics_, body_, config_);
+  if (background_.frames_learned() == 0) arm_at_boot_.fill(0);
+  for (int cell = 0; cell < kGridCells; ++cell) arm_at_boot_[cell] |= mask_[cell] == kCellRobot;
+  std::array<bool, kMaxCandidates + 1> standing{};  // by label
+  for (int i = 0; i < n; ++i) {
+    const Component& c = segmentation_.candidate(i);
+    if (c.label > kMaxCandidates) continue;
+    standing[c.label] = c.up_max_m - c.up_min_m >= config_.learn_person_min_extent_m ||
+                        c.row_min == 0 || c.row_max == kGridHeight - 1;
+  }
+  const auto& labels = segmentation_.labels();
+  for (int cell = 0; cell < kGridCells; ++cell) {
+    const std::uint16_t l = labels[cell];
+    skip_[cell] = l != 0 && l <= kMaxCandidates && standing[l] ? 1 : 0;
+  }
+  background_.learn(depth_mm_, skip_);
+}
+
 void Perception::classify_cell(int cell, int& foreground, int& robot) {
   const std::uint16_t z_mm = depth_mm_[cell];
+  // A cell never learned (a person stood there at boot) learns the scenery once it shows.
+  if (z_mm != hal::kNoDepth && !background_.has_background(cell) && confirmed_scenery(cell, z_mm)) {
+    mask_[cell] = kCellBackground;
+    background_.update(cell, z_mm, config_.background_alpha);
+    return;
+  }
   if (!background_.is_foreground(cell, z_mm, config_)) {
     mask_[cell] = kCellBackground;
     background_.update(cell, z_mm, config_.background_alpha);
@@ -253,20 +312,19 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   r.tracked_nearest = r.untracked_nearest = NearestPoint{};
   r.foreground_cells = r.robot_cells = 0;
   r.farther_share = 0.0f;
-  if (frame.pixels < static_cast<std::uint32_t>(hal::kDepthPixels)) {
-    return finish(FrameVerdict::kTruncated);
-  }
+  if (frame.missing_pixels != 0) return finish(FrameVerdict::kTruncated);
   r.valid_cells = subsample(frame);
   const bool repeated = repeated_;
+  base_from_kinect_ = base_from_kinect.cast<float>();
+  arm_.set(capsules_base, base_from_kinect);
   if (!stored_ && background_.frames_learned() < config_.learn_frames) {
-    background_.learn(depth_mm_);
+    learn_frame();
     if (background_.frames_learned() == config_.learn_frames) background_.finish_learning();
     return finish(FrameVerdict::kLearning);
   }
   if (r.valid_cells == 0) return finish(FrameVerdict::kNoReadings);
   if (repeated) return finish(FrameVerdict::kRepeated);
   if (!scene_agrees()) return r;
-  arm_.set(capsules_base, base_from_kinect);
   classify_cells();
   if (r.foreground_cells + r.robot_cells > config_.view_blocked_share * kGridCells) {
     return finish(FrameVerdict::kViewBlocked);

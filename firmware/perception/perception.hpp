@@ -119,10 +119,18 @@ class Perception {
   int choose_tracked() const;
   void find_nearest_points(PerceptionResult& r) const;
   void absorb_lasting_changes();
+  // A reading outside the fence or on its floor (config.fence_*): scenery, never a person in the
+  // cell. base_from_kinect_ must be this frame's.
+  bool confirmed_scenery(int cell, std::uint16_t z_mm) const;
+  // One learning frame: what stands inside the fence is segmented, and a person candidate's
+  // cells are not learned.
+  void learn_frame();
   const PerceptionResult& finish(FrameVerdict verdict);
   // After learning: checks the frame against the background; false with the verdict set when the
   // frame must not be processed (the stored background refused, the scene shifted).
   bool scene_agrees();
+  // Marks the cells whose background point is within the self-filter margin of the arm now.
+  void mark_arm_at_boot();
   void fit_skeleton(const Component& person, const SkeletonPrior* prior);
 
   PerceptionConfig config_;
@@ -138,6 +146,11 @@ class Perception {
   std::array<float, kGridCells> depth_f_;  // the same readings as floats (classify_cells)
   std::array<std::uint8_t, kGridCells> mask_;
   std::array<float, kGridCells> arm_distance_m_;
+  std::array<std::uint8_t, kGridCells> skip_;  // learn_frame(): a person candidate's cells
+  // The arm's cells at boot (learned, or a stored background's under the arm at rest): the arm
+  // moving off them shows what is behind, farther, which is no bumped camera.
+  std::array<std::uint8_t, kGridCells> arm_at_boot_;
+  Eigen::Isometry3f base_from_kinect_;  // this frame's
   PerceptionResult result_;
   bool has_track_;
   Eigen::Vector3f track_centroid_kinect_m_;

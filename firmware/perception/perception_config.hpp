@@ -24,10 +24,25 @@ struct PerceptionConfig {
   // the same margins) is a moved camera or a changed cell, and the background is refused. After
   // that (or after learning) a frame over the share is a bumped camera: perception stops.
   int check_frames = 10;
-  float scene_shift_share = 0.1f;
+  // Tuned on: the walk-in recording's noise floor against its own empty frames, 0.01 % (0.04 %
+  // at most with the person in view), and the shares of shifted views (real: 0.6 % at 1 degree,
+  // 1.4 % at 2, 6 % at 3; the simulated cell, mostly floor and walls: 2 % at 3 degrees).
+  float scene_shift_share = 0.005f;
   // A frame whose cells are nearer than the background in this share of the grid: something in
   // front of the lens (the view of the cell is blocked).
   float view_blocked_share = 0.6f;
+  // Without a stored background, learning never takes a person in: a reading is confirmed
+  // scenery, learned at once, when it lies outside the cell's fence (a box in the robot's base
+  // frame, [commissioning] cell_min_base_m / cell_max_base_m) or on its floor (within
+  // floor_margin_m of the fence's lower face); other readings are learned during learning only
+  // where no person candidate stands, and afterwards only as lasting changes (absorb_after_s).
+  Eigen::Vector3f fence_min_base_m{-1.5f, -1.5f, 0.0f};
+  Eigen::Vector3f fence_max_base_m{1.5f, 1.5f, 2.0f};
+  float floor_margin_m = 0.05f;
+  // ... where no person candidate stands that is this tall along up, or cut off by the image's
+  // top or bottom: a standing person. A lower one is furniture (a table) or a person sitting or
+  // crouching at boot, which only a stored background tells apart.
+  float learn_person_min_extent_m = 1.0f;
   // Segmentation: neighbours join a component when their depths differ by less than
   // continuity_mm + continuity_steps disparity steps.
   float continuity_mm = 100.0f;

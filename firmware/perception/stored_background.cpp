@@ -14,7 +14,7 @@ const char* check_stored_background(const StoredBackground& b, int* bad_cell) {
     const float var = b.var_mm2[cell];
     // Negated comparisons: a NaN fails them too.
     if (!(mean >= 0.0f && mean <= kMaxBackgroundMm)) return "cell mean not a depth in 0..10 m";
-    if (!(var >= 0.0f && var <= kMaxBackgroundVarMm2)) return "cell variance not in 0..1e6 mm^2";
+    if (!(var >= 0.0f && var <= kMaxBackgroundVarMm2)) return "cell variance not in 0..2.5e7 mm^2";
     if (b.valid[cell] > b.frames) return "cell has more readings than frames";
     if (b.valid[cell] > 0 && mean == 0.0f) return "cell with readings has no mean";
   }

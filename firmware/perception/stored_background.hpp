@@ -13,8 +13,9 @@ namespace aca::perception {
 
 // Readings the Kinect can give (core/kinect_disparity.hpp: raw 0..1083 -> 0.34-10 m, rounded).
 inline constexpr float kMaxBackgroundMm = 10000.0f;
-// A cell's variance above this (a 1 m standard deviation) is no depth statistic but garbage.
-inline constexpr float kMaxBackgroundVarMm2 = 1.0e6f;
+// The largest variance readings within 0..kMaxBackgroundMm can have ((range / 2)^2: a cell at an
+// edge that flickers between near and far); above it a statistic is garbage.
+inline constexpr float kMaxBackgroundVarMm2 = 0.25f * kMaxBackgroundMm * kMaxBackgroundMm;
 
 struct StoredBackground {
   int frames = 0;  // learning frames the statistics are over, 1..kMaxLearnFrames
