@@ -15,11 +15,16 @@ namespace aca {
 namespace {
 
 // Perception's tunables are its defaults (docs/perception.md) but for the up direction, which
-// comes from the Kinect's mount: base +z seen in the Kinect frame.
-perception::PerceptionConfig perception_config(const CameraConfig& camera,
+// comes from the Kinect's mount (base +z seen in the Kinect frame), the cell's fence (what may
+// be learned without a stored background) and the camera keys.
+perception::PerceptionConfig perception_config(const Config& config,
                                                const Eigen::Isometry3d& base_from_kinect) {
+  const CameraConfig& camera = config.camera;
   perception::PerceptionConfig c;
+  c.fence_min_base_m = config.commissioning.cell_min_base_m.cast<float>();
+  c.fence_max_base_m = config.commissioning.cell_max_base_m.cast<float>();
   c.model_fit = camera.model_fit;
+  c.absorb_after_s = static_cast<float>(camera.absorb_after_s);
   c.up_kinect = (base_from_kinect.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();
   return c;
 }
@@ -59,7 +64,8 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_.q_meas_rad = start_q_;
   base_from_kinect_ = base_from_kinect(config.camera.mount);
   storage_->tracker.configure(config.tracking, base_from_kinect_);
-  storage_->perception.configure(perception_config(config.camera, base_from_kinect_));
+  storage_->perception.configure(perception_config(config, base_from_kinect_));
+  if (io_.background != nullptr) storage_->perception.restore_background(*io_.background);
   storage_->perception_task.configure(robot_, base_from_kinect_, storage_->perception,
                                       io_.stopwatch);
   new_result_ = nullptr;
@@ -280,7 +286,8 @@ void ControlLoop::read_sensors() {
     // A result per frame (learning or not): a silent task stalls the camera like a silent stream,
     // and so does a stream stuck on one frame.
     if (new_result_ != nullptr &&
-        new_result_->result.verdict != perception::FrameVerdict::kRepeated) {
+        new_result_->result.verdict != perception::FrameVerdict::kRepeated &&
+        new_result_->result.verdict != perception::FrameVerdict::kTruncated) {
       last_input_time_ = new_result_->result.skeleton.time_ns;
     }
   } else {
@@ -383,27 +390,41 @@ void ControlLoop::perceive_depth() {
   if (new_result_ != nullptr) take_perception(new_result_->result);
 }
 
-// The verdict's reaction. Learning: nothing can be detected yet (may_start() holds the start
-// unless the scene was declared empty). A frame without a single reading says nothing about the
-// cell (a covered lens, a dead emitter): a camera fault, the same SAFE_STOP as a stalled
-// stream. A repeated frame (a stuck stream) is nothing new: the stall timer runs on. A processed
-// frame feeds the UKF exactly as a skeleton sensor's measurement (detected or not); the tracked
-// person's nearest depth point is the safety assessment's skeleton-free distance, everyone
-// else's nearest point the untracked one, both until the next frame.
+namespace {
+
+// Verdicts that say the camera no longer sees the cell as it is: no reading at all (a covered
+// lens, a dead emitter), a stored background the live scene refutes, a bumped camera, a view
+// blocked in front of the lens. None of them may pass for "nobody here".
+bool view_lost(perception::FrameVerdict v) {
+  using V = perception::FrameVerdict;
+  return v == V::kNoReadings || v == V::kBackgroundRefused || v == V::kSceneShifted ||
+         v == V::kViewBlocked;
+}
+
+}  // namespace
+
+// The verdict's reaction. Learning, or checking a stored background: nothing can be detected
+// yet (may_start() holds the start unless the scene was declared empty). A lost view is a
+// camera fault, the same SAFE_STOP as a stalled stream (and the start waits for a usable view).
+// A repeated frame (a stuck stream) or a truncated one is nothing new: the last view holds and
+// the stall timer runs on. A processed frame feeds the UKF exactly as a skeleton sensor's
+// measurement (detected or not); the tracked person's nearest depth point is the safety
+// assessment's skeleton-free distance, everyone else's nearest point the untracked one, both
+// until the next frame.
 void ControlLoop::take_perception(const perception::PerceptionResult& r) {
-  if (r.verdict == perception::FrameVerdict::kRepeated) return;
+  using V = perception::FrameVerdict;
+  if (r.verdict == V::kRepeated || r.verdict == V::kTruncated) return;
   DepthView& depth = state_.depth;
   depth.has_point = false;
   state_.untracked.has_point = false;
-  depth.learning = r.verdict == perception::FrameVerdict::kLearning;
-  // The start waits for a frame with readings: a blank view is no view of the cell.
-  view_usable_ = r.verdict != perception::FrameVerdict::kNoReadings;
-  if (r.verdict == perception::FrameVerdict::kNoReadings) {
+  depth.learning = r.verdict == V::kLearning || r.verdict == V::kChecking;
+  view_usable_ = !view_lost(r.verdict);
+  if (!view_usable_) {
     state_.camera_status = hal::CameraStatus::kStalled;
     supervisor_.handle(SupervisorEvent::kCameraStalled, state_.now, cycle_);
     return;
   }
-  if (r.verdict != perception::FrameVerdict::kProcessed) return;
+  if (r.verdict != V::kProcessed) return;
   state_.measurement = r.skeleton;
   state_.new_measurement = true;
   last_skeleton_seq_ = r.skeleton.sequence;
