@@ -150,7 +150,12 @@ std::string first_frames(const std::string& recording, const std::string& dir, i
 TEST_F(CommissionCommand, TheBackgroundStepOnARealRecording) {
   const std::string walkin = shared_dir() + "/data/kinect/openiss-walkin";
   if (!std::filesystem::exists(walkin + "/INDEX.txt")) GTEST_SKIP() << "no " << walkin;
-  std::ofstream(config_, std::ios::app) << "[camera]\nbackend = \"freenect\"\n";
+  // The office is no cell of ours: its fence is put out of view (still [commissioning]), so
+  // every cell is learned, the empty start the operator vouches for (as the recording tests do:
+  // with the default fence a piece of the office stands where a person would).
+  std::ofstream(config_, std::ios::app)
+      << "cell_min_base_m = [100.0, 100.0, 100.0]\ncell_max_base_m = [101.0, 101.0, 101.0]\n"
+      << "[camera]\nbackend = \"freenect\"\n";
   const std::string step = "commission --config " + config_ + " --step background --background ";
   CommandOutput r = aca(step + first_frames(walkin, dir_ + "/empty", 50));
   EXPECT_EQ(r.exit_code, 0) << r.output;

@@ -3,6 +3,8 @@
 // state, and a run without faults keeps the arm on its path.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include "platform/config/config_loader.hpp"
 #include "platform/sim/scenario_suite.hpp"
 #include "platform/sim/sim_runner.hpp"
@@ -71,8 +73,9 @@ TEST(ScenarioSuite, FaultFreeRunsShareOneEmptyCell) {
   options.duration_s = 4.0;
   options.faults = false;
   for (const sim::SimCamera camera : {sim::SimCamera::kSkeleton, sim::SimCamera::kDepth}) {
-    double shared = -1.0;
-    for (int k = 0; k < 4; ++k) {
+    std::map<double, double> shared_by_duration;  // as the suite memoises them
+    int sharing = 0;                              // runs that met an empty cell already run
+    for (int k = 0; k < 8; ++k) {
       sim::Scenario s = sim::random_scenario(config, 3, k, options);
       s.sensor.camera = camera;
       sim::Scenario own_seed = s;
@@ -82,7 +85,9 @@ TEST(ScenarioSuite, FaultFreeRunsShareOneEmptyCell) {
       ASSERT_GT(progress, 0.5) << s.name << ": " << error;
       EXPECT_NEAR(progress, sim::run_empty_cell(config, own_seed, error), 0.02 * progress)
           << s.name;
-      if (k == 0) shared = progress;
+      const auto [entry, first] = shared_by_duration.emplace(s.duration_s, progress);
+      const double shared = entry->second;
+      if (!first) ++sharing;
       EXPECT_EQ(progress, shared) << s.name;
       if (k == 0) {
         sim::SimOutputs memo;
@@ -95,6 +100,7 @@ TEST(ScenarioSuite, FaultFreeRunsShareOneEmptyCell) {
         EXPECT_EQ(fresh.report.telemetry_hash, memoised.report.telemetry_hash);
       }
     }
+    EXPECT_GE(sharing, 3);  // most situations keep the suite's duration: the check is not empty
   }
 }
 
