@@ -5,31 +5,13 @@
 #include "core/rt_state.hpp"
 #include "firmware/common/section_timer.hpp"
 #include "firmware/control/input_checks.hpp"
+#include "firmware/control/perception_setup.hpp"
 #include "firmware/control/reduced_speed.hpp"
 #include "firmware/control/safety_inputs.hpp"
 #include "firmware/robot/path_check.hpp"
 #include "firmware/safety/untracked_person.hpp"
 
 namespace aca {
-
-namespace {
-
-// Perception's tunables are its defaults (docs/perception.md) but for the up direction, which
-// comes from the Kinect's mount (base +z seen in the Kinect frame), the cell's fence (what may
-// be learned without a stored background) and the camera keys.
-perception::PerceptionConfig perception_config(const Config& config,
-                                               const Eigen::Isometry3d& base_from_kinect) {
-  const CameraConfig& camera = config.camera;
-  perception::PerceptionConfig c;
-  c.fence_min_base_m = config.commissioning.cell_min_base_m.cast<float>();
-  c.fence_max_base_m = config.commissioning.cell_max_base_m.cast<float>();
-  c.model_fit = camera.model_fit;
-  c.absorb_after_s = static_cast<float>(camera.absorb_after_s);
-  c.up_kinect = (base_from_kinect.linear().transpose() * Eigen::Vector3d::UnitZ()).cast<float>();
-  return c;
-}
-
-}  // namespace
 
 JointVector ControlLoop::path_start(const Config& config) {
   const RobotModel robot(config.robot);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/kinect_disparity.hpp"
+#include "firmware/control/perception_setup.hpp"
 #include "firmware/perception/perception.hpp"
 #include "hal/freenect/fakenect_recording.hpp"
 #include "hal/freenect/freenect_camera.hpp"
@@ -148,7 +149,8 @@ bool background_from_recording(const std::string& recording, const Config& confi
     return false;
   }
   perception::Perception& perceiver = platform::control_storage().perception;
-  perceiver.configure(perception::PerceptionConfig{});
+  // The cell's own configuration (its fence decides what may be learned), as the loop's boot.
+  perceiver.configure(perception_config(config, base_from_kinect(config.camera.mount)));
   static hal::DepthFrame frame;  // 600 kB: not on the stack
   std::vector<std::uint16_t> raw(hal::kDepthPixels);
   summary = {};

@@ -154,7 +154,7 @@ TEST_F(CommissionCommand, TheBackgroundStepOnARealRecording) {
   // every cell is learned, the empty start the operator vouches for (as the recording tests do:
   // with the default fence a piece of the office stands where a person would).
   std::ofstream(config_, std::ios::app)
-      << "cell_min_base_m = [100.0, 100.0, 100.0]\ncell_max_base_m = [101.0, 101.0, 101.0]\n"
+      << "cell_min_base_m = [9.0, 9.0, 9.0]\ncell_max_base_m = [10.0, 10.0, 10.0]\n"
       << "[camera]\nbackend = \"freenect\"\n";
   const std::string step = "commission --config " + config_ + " --step background --background ";
   CommandOutput r = aca(step + first_frames(walkin, dir_ + "/empty", 50));
