@@ -55,6 +55,16 @@ void HumanTracker::begin_update(const SkeletonMeasurement& m) {
   tracker_.begin_update(tracker_obs_);
 }
 
+// Out of line on purpose: an inline body here would make every file that includes this header
+// instantiate the whole filter step (a minute of compile time each at -O2).
+void HumanTracker::continue_update() {
+  tracker_.continue_update();
+}
+
+void HumanTracker::finish_update() {
+  tracker_.finish_update();
+}
+
 const HumanEstimate& HumanTracker::predict_to(TimeNs t) {
   tracker_.predict_to(t, prediction_);
   estimate_.tracked = prediction_.tracked;

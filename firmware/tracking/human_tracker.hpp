@@ -49,8 +49,8 @@ class HumanTracker {
   // now, the prior's moments at the next continue_update(), the measurement at the one after
   // (each a no-op when nothing is pending); finish_update() completes what is left.
   void begin_update(const SkeletonMeasurement& m);
-  void continue_update() { tracker_.continue_update(); }
-  void finish_update() { tracker_.finish_update(); }
+  void continue_update();
+  void finish_update();
   // Estimate at time t (at most max_predict_ahead_s past the last measurement); cheap: no
   // filter step, one mean extrapolation.
   const HumanEstimate& predict_to(TimeNs t);
