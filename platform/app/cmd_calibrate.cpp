@@ -102,14 +102,7 @@ namespace {
 int store_background(const std::string& recording, const std::string& out,
                      const std::string& config_path) {
   Config config;
-  if (!config_path.empty()) {
-    const config::LoadResult loaded = config::load_config(config_path);
-    if (!loaded.config) {
-      std::fprintf(stderr, "%s\n", loaded.error.c_str());
-      return 2;
-    }
-    config = *loaded.config;
-  }
+  if (!config_path.empty() && !load_config_or_report(config_path, config)) return 2;
   commission::BackgroundSummary s;
   std::string error;
   if (!background_from_recording(recording, config, s, error, out)) {

@@ -2,7 +2,8 @@
 // fakenect replay (re-executing itself with LD_LIBRARY_PATH and FAKENECT_PATH set when it is not
 // already running on fakenect), runs perception on every frame and writes per frame: index,
 // person_detected, the 15 joints (Kinect frame, m) with confidences, nearest_point_m (null: no
-// arm given, or no person) and time_us (perception's compute time).
+// arm given, or no person), people (person candidates found: every person-sized piece, tracked
+// or not) and time_us (perception's compute time).
 #include <unistd.h>
 
 #include <algorithm>
@@ -32,8 +33,10 @@ namespace aca::app {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: aca perceive --recording DIR [--json OUT] [--png DIR] [--png-every N]\n"
-    "                    [--learn-frames N]\n";
+    "usage: aca perceive --recording DIR [--config FILE] [--json OUT] [--png DIR]\n"
+    "                    [--png-every N] [--learn-frames N]\n"
+    "  --config: perception set up as the cell's boot sets it (its camera mount and fence);\n"
+    "  without, the camera's frame is the base and perception's defaults apply\n";
 // Debian's fakenect replay library, in the target architecture's libdir (pkg-config libfreenect).
 constexpr const char* kFakenectLibDir = ACA_FAKENECT_DIR;
 constexpr double kGiveUpStalledS = 3.0;  // a recording that stops without ending
@@ -78,7 +81,8 @@ bool write_json(const std::string& path, const std::vector<FrameRecord>& frames)
     std::fprintf(out, "  {\"index\": %u, \"learning\": %s, \"person_detected\": %s, ", f.index,
                  r.verdict == perception::FrameVerdict::kLearning ? "true" : "false",
                  r.skeleton.person_detected ? "true" : "false");
-    std::fprintf(out, "\"candidates\": %d, \"joints\": ", r.candidates);
+    std::fprintf(out, "\"people\": %d, \"verdict\": \"%s\", \"joints\": ", r.candidates,
+                 perception::to_string(r.verdict));
     if (r.skeleton.person_detected) {
       write_joints(out, r.skeleton);
     } else {
@@ -186,7 +190,7 @@ bool background_from_recording(const std::string& recording, const Config& confi
 const char* const kPerceiveUsage = kUsage;
 
 int cmd_perceive(int argc, char** argv) {
-  Args args(argc, argv, {"recording", "json", "png", "png-every", "learn-frames"});
+  Args args(argc, argv, {"recording", "config", "json", "png", "png-every", "learn-frames"});
   std::uint64_t png_every = 30, learn_frames = 30;
   if (args.has("png-every")) args.get_u64("png-every", png_every, 1, 1'000'000);
   if (args.has("learn-frames"))
@@ -212,7 +216,12 @@ int cmd_perceive(int argc, char** argv) {
   std::string json_path = args.get("json");
   if (json_path.empty() && !png_dir.empty()) json_path = png_dir + "/perceive.json";
 
-  perception::PerceptionConfig config;
+  Config cell;
+  if (args.has("config") && !load_config_or_report(args.get("config"), cell)) return 2;
+  const Eigen::Isometry3d camera_to_base =
+      args.has("config") ? base_from_kinect(cell.camera.mount) : Eigen::Isometry3d::Identity();
+  perception::PerceptionConfig config =
+      args.has("config") ? perception_config(cell, camera_to_base) : perception::PerceptionConfig{};
   config.learn_frames = static_cast<int>(learn_frames);
   perception::Perception& perceiver = platform::control_storage().perception;
   perceiver.configure(config);
@@ -233,8 +242,7 @@ int cmd_perceive(int argc, char** argv) {
       last_sequence = frame->sequence;
       last_new = std::chrono::steady_clock::now();
       const auto t0 = std::chrono::steady_clock::now();
-      const perception::PerceptionResult& r =
-          perceiver.process(*frame, {}, Eigen::Isometry3d::Identity());
+      const perception::PerceptionResult& r = perceiver.process(*frame, {}, camera_to_base);
       const auto t1 = std::chrono::steady_clock::now();
       FrameRecord record{frame->sequence - 1, r,
                          std::chrono::duration<double, std::micro>(t1 - t0).count()};

@@ -12,6 +12,9 @@
 
 namespace aca::app {
 
+// Loads the config at path into config; false (the reason on stderr) when it cannot be used.
+bool load_config_or_report(const std::string& path, Config& config);
+
 int cmd_check_config(int argc, char** argv);
 int cmd_track_eval(int argc, char** argv);
 int cmd_sim(int argc, char** argv);

@@ -59,6 +59,7 @@ TEST(PerceiveCommand, ShortEmptyRecordingGivesOneJsonRecordPerFrame) {
   EXPECT_EQ(count(s, "\"learning\": true"), 30);
   EXPECT_EQ(count(s, "\"person_detected\": true"), 0);
   EXPECT_EQ(count(s, "\"nearest_point_m\": null"), kFrames);
+  EXPECT_EQ(count(s, "\"people\": 0"), kFrames);
   fs::remove_all(dir);
 }
 
@@ -66,6 +67,13 @@ TEST(PerceiveCommand, RecordingThatDoesNotExistIsBadInput) {
   const CommandRun r = run("--recording /nonexistent/recording");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("INDEX.txt:0: (file): cannot open"), std::string::npos) << r.output;
+}
+
+TEST(PerceiveCommand, ConfigThatCannotBeReadIsBadInput) {
+  const CommandRun r = run("--recording " + test::shared_dir() +
+                           "/data/kinect/openiss-walkin --config /nonexistent/cell.toml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("/nonexistent/cell.toml"), std::string::npos) << r.output;
 }
 
 TEST(PerceiveCommand, MissingRecordingOptionIsBadInput) {

@@ -1,7 +1,7 @@
-// Perception on the real Kinect recording (shared/data/kinect/openiss-walkin), read straight
-// from its PGM files (the fakenect path through libfreenect is tested in tests/hal/freenect and
-// by `aca perceive`). About the first 50 frames show the empty office; then a person walks in
-// close to the camera and stands with the arms out.
+// Perception on the real Kinect recordings (shared/data/kinect/openiss-walkin, openiss-twopeople),
+// read straight from their PGM files (the fakenect path through libfreenect is tested in
+// tests/hal/freenect and by `aca perceive`). In the walk-in, about the first 50 frames show the
+// empty office; then a person walks in close to the camera and stands with the arms out.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -209,6 +209,53 @@ TEST(WalkinRecording, StoredBackgroundOfAnotherCellIsRefused) {
   std::printf("  two-people cell against the office: farther share %.1f %% -> %s\n",
               100.0 * g_perception.result().farther_share, to_string(v));
   EXPECT_EQ(v, FrameVerdict::kBackgroundRefused);
+}
+
+// The two-people recording (openiss-twopeople, labels.txt: both people in all 300 frames, at
+// 0.7-1.4 m, leaning over the table the camera stands on). It has no empty frame, so whatever a
+// background learns from its start, they are in it.
+struct TwoPeopleFigures {
+  int processed = 0;      // frames after learning
+  int nobody = 0;         // processed frames that report no person ("nobody here": wrong)
+  int two = 0;            // ... that find both
+  int more_than_two = 0;  // ... that find a phantom third
+};
+
+TwoPeopleFigures play_two_people(const PerceptionConfig& config) {
+  const std::vector<std::string> files =
+      frame_files(test::shared_dir() + "/data/kinect/openiss-twopeople");
+  EXPECT_EQ(files.size(), 300u);
+  g_perception.configure(config);
+  TwoPeopleFigures f;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const PerceptionResult& r = play(files[i], static_cast<std::uint32_t>(i + 1));
+    if (r.verdict != FrameVerdict::kProcessed) continue;
+    ++f.processed;
+    f.nobody += r.candidates == 0 ? 1 : 0;
+    f.two += r.candidates == 2 ? 1 : 0;
+    f.more_than_two += r.candidates > 2 ? 1 : 0;
+  }
+  std::printf("  %d processed frames: nobody in %d, both people in %d, more than two in %d\n",
+              f.processed, f.nobody, f.two, f.more_than_two);
+  return f;
+}
+
+// As `aca perceive` runs without --config (perception's defaults, the camera's frame as base):
+// the people are cut by the image's edges, so learning leaves them out and someone is reported
+// in every frame. Both are never told apart: at 0.7 m person A, the table and the edge of the
+// image are one piece (docs/perception.md, the recordings' table).
+TEST(TwoPeopleRecording, SomeoneIsSeenInEveryFrameThoughBothAreInViewWhileLearning) {
+  const TwoPeopleFigures f = play_two_people(PerceptionConfig{});
+  EXPECT_EQ(f.processed, 270);
+  EXPECT_EQ(f.nobody, 0);
+  EXPECT_EQ(f.more_than_two, 0);
+}
+
+// The negative control: every cell learned (the empty start an operator would vouch for, wrongly
+// here) takes both people in, which is why learning keeps person candidates out.
+TEST(TwoPeopleRecording, LearningEveryCellTakesBothPeopleIn) {
+  const TwoPeopleFigures f = play_two_people(learn_every_cell());
+  EXPECT_GT(f.nobody, f.processed * 9 / 10);
 }
 
 }  // namespace
