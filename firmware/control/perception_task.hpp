@@ -18,9 +18,9 @@
 #include <cstdint>
 
 #include "core/time.hpp"
+#include "core/triple_buffer.hpp"
 #include "firmware/control/cycle_timing.hpp"
 #include "firmware/control/joint_history.hpp"
-#include "core/triple_buffer.hpp"
 #include "firmware/perception/perception.hpp"
 #include "firmware/robot/kinematics.hpp"
 #include "firmware/tracking/human_tracker.hpp"
@@ -76,6 +76,11 @@ class PerceptionTask {
   const CycleHistogram& frame_time() const { return frame_time_; }
   std::uint64_t frames() const { return frames_; }
   std::uint64_t frames_with_person() const { return frames_with_person_; }
+  // Frames of each verdict (perception::FrameVerdict) since boot; all zero when unconfigured.
+  perception::VerdictCounts verdict_counts() const {
+    return perception_ != nullptr ? perception_->result().verdict_counts
+                                  : perception::VerdictCounts{};
+  }
 
  private:
   void process(const hal::DepthFrame& frame);

@@ -62,6 +62,7 @@ enum class FrameVerdict : std::uint8_t {
 };
 inline constexpr int kFrameVerdictCount = 9;
 const char* to_string(FrameVerdict v);
+using VerdictCounts = std::array<std::uint32_t, kFrameVerdictCount>;  // frames per verdict
 
 // A person's nearest point to the arm's surface.
 struct NearestPoint {
@@ -86,7 +87,7 @@ struct PerceptionResult {
   int robot_cells = 0;             // removed by the self-filter
   float farther_share = 0.0f;      // compared cells farther than the background (agreement())
   // Frames of each verdict since configure() or reset(), this one included.
-  std::array<std::uint32_t, kFrameVerdictCount> verdict_counts{};
+  VerdictCounts verdict_counts{};
 };
 
 class Perception {

@@ -43,6 +43,7 @@ RunReport collect_report(const ControlLoop& loop, const Config& config, TimeNs o
   const double minutes = to_seconds(static_cast<TimeNs>(r.cycles) * config.loop.period_ns) / 60.0;
   r.mode_changes_per_min = minutes > 0.0 ? static_cast<double>(r.mode_changes) / minutes : 0.0;
   r.measurements = loop.statistics().measurements;
+  r.perception_verdicts = loop.perception_task().verdict_counts();
   const RunStatistics& stats = loop.statistics();
   r.avoidance_time_s = stats.avoidance_time_s;
   r.avoidance_number = stats.avoidance_number;
@@ -162,6 +163,12 @@ void write_fields(JsonWriter& json, const RunReport& r) {
       } else {
         json.number(kJointName[j], r.skeleton_error_mm[j]);
       }
+    }
+    json.end_object();
+    json.begin_object("perception_verdicts");
+    for (int v = 0; v < perception::kFrameVerdictCount; ++v) {
+      json.integer(perception::to_string(static_cast<perception::FrameVerdict>(v)),
+                   r.perception_verdicts[static_cast<std::size_t>(v)]);
     }
     json.end_object();
   }

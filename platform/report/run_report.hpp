@@ -81,6 +81,8 @@ struct RunReport {
   std::int64_t person_frames = 0;
   std::int64_t person_frames_detected = 0;
   std::array<double, kJointCount> skeleton_error_mm{};
+  // Depth runs: frames of each perception verdict (truncated, no readings, scene shifted, ...).
+  perception::VerdictCounts perception_verdicts{};
   // Time from the run's origin (the simulation's start; `aca run`: the process start) until all
   // six drives were enabled (-1: never), and whether any drive ever reported operation enabled.
   double drives_enabled_s = -1;

@@ -14,9 +14,9 @@
 #include "platform/config/config_loader.hpp"
 #include "platform/sim/sim_runner.hpp"
 #include "platform/sim/sim_world.hpp"
+#include "tests/platform/sim/sim_test_inputs.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/temp_file.hpp"
-#include "tests/platform/sim/sim_test_inputs.hpp"
 
 namespace aca {
 namespace {
@@ -80,6 +80,21 @@ TEST(SimDepth, PaperScenarioThroughPerceptionAvoidsWithoutHeap) {
   EXPECT_GT(r.measurements, 600u);           // every processed frame is fused (30 Hz)
   EXPECT_GT(r.person_frames_detected, 120);  // he is in view for ~5 s (150 frames) and leaves
   EXPECT_LE(r.person_frames_detected, r.person_frames);
+  // Every frame's verdict is counted in the report: the background's frames, then processed ones.
+  using perception::FrameVerdict;
+  const auto frames_of = [&](FrameVerdict v) {
+    return r.perception_verdicts[static_cast<std::size_t>(v)];
+  };
+  EXPECT_EQ(frames_of(FrameVerdict::kLearning), 30u);
+  EXPECT_GE(frames_of(FrameVerdict::kProcessed), r.measurements);
+  EXPECT_EQ(frames_of(FrameVerdict::kSceneShifted) + frames_of(FrameVerdict::kViewBlocked) +
+                frames_of(FrameVerdict::kNoReadings),
+            0u);
+  report::JsonWriter json;
+  json.begin_object();
+  report::write_fields(json, r);
+  json.end_object();
+  EXPECT_NE(json.str().find("\"perception_verdicts\""), std::string::npos);
   EXPECT_GT(r.avoidance_number, 0);
   EXPECT_GE(r.true_min_separation_m, 0.2);
   // Torso joints are what the body model fits best (docs/perception.md).
@@ -143,6 +158,11 @@ TEST(SimDepth, FrameWithoutReadingsStopsTheArmAtOnce) {
   EXPECT_GE(stop_s, 2.0 + to_seconds(latency.mean_ns - 3 * latency.jitter_ns));
   // The first blank frame (30 Hz), its latency, and a cycle for perception.
   EXPECT_LT(stop_s, 2.0 + 1.0 / 30.0 + to_seconds(latency.max_ns()) + 0.008);
+  // ... and the report counts the blank frames under their verdict.
+  EXPECT_GT(
+      run.report
+          .perception_verdicts[static_cast<std::size_t>(perception::FrameVerdict::kNoReadings)],
+      0u);
 }
 
 double safe_stop_s(const sim::SimRun& run) {
