@@ -3,22 +3,28 @@
 //                                person at 1.2 m from the robot, seen from the paper's pose;
 //   BM_PerceptionFrameCloseUp    the real recording's frame 120: a person 1 m from the camera
 //                                filling half the image (about 33k foreground cells, the worst
-//                                case for the per-point work), with the same 6 capsules;
+//                                case for the per-point work), with the same 6 capsules, in
+//                                the camera's frame as `aca perceive` runs without --config;
 //   BM_PerceptionFrameEmpty      the simulated cell with nobody in it: the per-cell floor;
+//   BM_PerceptionFrameTwoPeople  the simulated cell with the example's two people in view (the
+//                                perception issue's speed case: <= 3 ms with the model fit);
 //   ...ModelFit                  the same frame with a tracker's prediction: the body model fit
 //                                (from the prediction and from the initialisation) on top. The
 //                                prediction is the frame's own initialisation (10-15 cm off).
-// Each learns the background from 30 empty frames first, then processes the same frame.
+// Each learns the background from 30 empty frames first, then processes two frames of the same
+// scene in turn (two noisy renderings; real frames 120 and 121): perception skips a frame that
+// repeats the previous one byte for byte (a stuck stream), so one frame alone measures nothing.
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "firmware/common/camera_pose.hpp"
-#include "core/rt_state.hpp"
 #include "core/kinect_disparity.hpp"
+#include "core/rt_state.hpp"
+#include "firmware/common/camera_pose.hpp"
 #include "firmware/perception/perception.hpp"
 #include "platform/sim/kinect/example_scene.hpp"
 #include "tests/support/paths.hpp"
@@ -29,6 +35,7 @@ using aca::perception::Perception;
 
 ACA_RT_STATE Perception g_perception;
 ACA_RT_STATE aca::hal::DepthFrame g_bench_frame;
+ACA_RT_STATE aca::hal::DepthFrame g_bench_frame_next;  // the same scene, the next frame
 ACA_RT_STATE aca::hal::DepthFrame g_learn_frame;
 
 std::vector<aca::Capsule> arm_capsules(const aca::sim::ExampleScene& scene) {
@@ -50,10 +57,19 @@ void run(benchmark::State& state, const std::vector<aca::Capsule>& arm,
         g_perception.process(g_bench_frame, arm, base_from_kinect).skeleton.joint_kinect_m;
     prior.valid = true;
   }
+  bool next = with_prior;  // the prior's frame was the last one
   for (auto _ : state) {
-    const auto& r =
-        g_perception.process(g_bench_frame, arm, base_from_kinect, with_prior ? &prior : nullptr);
+    const auto& r = g_perception.process(next ? g_bench_frame_next : g_bench_frame, arm,
+                                         base_from_kinect, with_prior ? &prior : nullptr);
     benchmark::DoNotOptimize(&r);
+    next = !next;
+  }
+  if (g_perception.result().verdict != aca::perception::FrameVerdict::kProcessed) {
+    const auto& r = g_perception.result();
+    static char why[96];
+    std::snprintf(why, sizeof(why), "%s (foreground %d, arm %d cells)",
+                  aca::perception::to_string(r.verdict), r.foreground_cells, r.robot_cells);
+    state.SkipWithError(why);
   }
   state.counters["model_fit"] =
       g_perception.result().skeleton_source == aca::perception::SkeletonSource::kModelFit;
@@ -61,13 +77,14 @@ void run(benchmark::State& state, const std::vector<aca::Capsule>& arm,
   state.counters["fg_cells"] = g_perception.result().foreground_cells;
 }
 
-void sim_frames(bool with_person) {
+void sim_frames(int people) {
   const Eigen::Isometry3d pose = aca::base_from_kinect(aca::CameraMount{});
   auto renderer = std::make_unique<aca::sim::KinectRenderer>(
       aca::KinectResolution::k640x480, aca::sim::default_cell_background(), pose, 3);
   const aca::sim::ExampleScene scene = aca::sim::example_scene();
   renderer->render({}, g_learn_frame.depth_mm);
-  renderer->render(with_person ? scene.scene() : aca::sim::KinectScene{}, g_bench_frame.depth_mm);
+  renderer->render(scene.scene(people), g_bench_frame.depth_mm);
+  renderer->render(scene.scene(people), g_bench_frame_next.depth_mm);
 }
 
 aca::perception::PerceptionConfig sim_config() {
@@ -78,19 +95,31 @@ aca::perception::PerceptionConfig sim_config() {
 }
 
 void BM_PerceptionFrame(benchmark::State& state) {
-  sim_frames(true);
+  sim_frames(1);
   run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
       sim_config());
 }
 
 void BM_PerceptionFrameModelFit(benchmark::State& state) {
-  sim_frames(true);
+  sim_frames(1);
+  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+      sim_config(), true);
+}
+
+void BM_PerceptionFrameTwoPeople(benchmark::State& state) {
+  sim_frames(2);
+  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+      sim_config());
+}
+
+void BM_PerceptionFrameTwoPeopleModelFit(benchmark::State& state) {
+  sim_frames(2);
   run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
       sim_config(), true);
 }
 
 void BM_PerceptionFrameEmpty(benchmark::State& state) {
-  sim_frames(false);
+  sim_frames(0);
   run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
       sim_config());
 }
@@ -113,25 +142,29 @@ bool load_recording_frame(int n, aca::hal::DepthFrame& frame) {
 }
 
 void BM_PerceptionFrameCloseUp(benchmark::State& state) {
-  if (!load_recording_frame(0, g_learn_frame) || !load_recording_frame(120, g_bench_frame)) {
+  if (!load_recording_frame(0, g_learn_frame) || !load_recording_frame(120, g_bench_frame) ||
+      !load_recording_frame(121, g_bench_frame_next)) {
     state.SkipWithError("shared/data/kinect/openiss-walkin not found");
     return;
   }
-  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+  run(state, arm_capsules(aca::sim::example_scene()), Eigen::Isometry3d::Identity(),
       aca::perception::PerceptionConfig{});
 }
 
 void BM_PerceptionFrameCloseUpModelFit(benchmark::State& state) {
-  if (!load_recording_frame(0, g_learn_frame) || !load_recording_frame(120, g_bench_frame)) {
+  if (!load_recording_frame(0, g_learn_frame) || !load_recording_frame(120, g_bench_frame) ||
+      !load_recording_frame(121, g_bench_frame_next)) {
     state.SkipWithError("shared/data/kinect/openiss-walkin not found");
     return;
   }
-  run(state, arm_capsules(aca::sim::example_scene()), aca::base_from_kinect(aca::CameraMount{}),
+  run(state, arm_capsules(aca::sim::example_scene()), Eigen::Isometry3d::Identity(),
       aca::perception::PerceptionConfig{}, true);
 }
 
 BENCHMARK(BM_PerceptionFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PerceptionFrameModelFit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerceptionFrameTwoPeople)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PerceptionFrameTwoPeopleModelFit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PerceptionFrameCloseUp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PerceptionFrameCloseUpModelFit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PerceptionFrameEmpty)->Unit(benchmark::kMillisecond);

@@ -12,7 +12,8 @@ namespace aca::sim {
 struct ExampleScene {
   std::array<Capsule, 6> arm;
   std::array<Cylinder, 14> human;
-  // human, then the same body again 1.3 m nearer the camera's side of the cell (both in view).
+  // human, then the same body again 1.56 m along the cell, beside the robot (both in view: at
+  // its earlier place, (0.8, -1.3), the second body was almost out of the paper camera's view).
   std::array<Cylinder, 28> two_humans;
   KinectScene scene() const { return KinectScene{arm, human}; }
   // The arm and 0, 1 or 2 people.
@@ -46,7 +47,7 @@ inline ExampleScene example_scene() {
       Cylinder{l_el, l_ha, 0.04},   Cylinder{r_el, r_ha, 0.04},  Cylinder{torso, l_hip, 0.14},
       Cylinder{torso, r_hip, 0.14}, Cylinder{l_hip, l_kn, 0.08}, Cylinder{r_hip, r_kn, 0.08},
       Cylinder{l_kn, l_ft, 0.06},   Cylinder{r_kn, r_ft, 0.06}};
-  const V second(-0.4, -0.9, 0.0);  // the other person stands at (0.8, -1.3)
+  const V second(-1.0, 1.2, 0.0);  // the other person stands at (0.2, 0.8)
   for (std::size_t i = 0; i < s.human.size(); ++i) {
     const Cylinder& c = s.human[i];
     s.two_humans[i] = c;

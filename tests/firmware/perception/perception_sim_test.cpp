@@ -227,10 +227,7 @@ TEST_F(PerceptionSim, NearestPointOfAPersonNextToTheArm) {
 
 TEST_F(PerceptionSim, TwoPeopleAreTwoCandidatesAndTheNearestCounts) {
   learn_empty();
-  std::vector<sim::Cylinder> two(scene_.human.begin(), scene_.human.end());
-  const Eigen::Vector3d shift(-1.0, 1.2, 0.0);  // a second person farther along the cell
-  for (const sim::Cylinder& c : scene_.human)
-    two.push_back({c.a_base_m + shift, c.b_base_m + shift, c.radius_m});
+  const std::vector<sim::Cylinder> two(scene_.two_humans.begin(), scene_.two_humans.end());
   const PerceptionResult& both = process(scene_.arm, two);
   EXPECT_EQ(both.candidates, 2);
   ASSERT_TRUE(both.has_nearest);
