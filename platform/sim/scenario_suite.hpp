@@ -19,6 +19,10 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <vector>
+
+#include "firmware/robot/capsule.hpp"
 
 #include "firmware/control/config.hpp"
 #include "platform/sim/scenario.hpp"
@@ -73,5 +77,50 @@ PathFootprint path_footprint(const Config& config);
 double floor_distance_to_path(const Config& config, const Eigen::Vector2d& p_base_m);
 // How many of a person's joints are inside the Kinect's view (the config's mount).
 int joints_in_view(const Config& config, const HumanTruth& truth);
+
+// Walking in (docs/suites.md, "Walking in"): nobody appears next to the arm. Every scripted
+// person but the in-view one appears where the camera cannot see him yet (fewer joints in its
+// view than the skeleton sensor needs to detect a person) or at the cell's fence, at least
+// entry_m from anywhere the arm goes on its working path, and the first frame that can detect
+// him finds him at least entry_m away too; he walks along his situation's path from there. The
+// in-view person (in_view_at_start) is seen at t = 0, when the arm has not moved yet: he stands
+// at least at_start_m from it. Nobody's walk comes within kCameraClearanceM of the Kinect.
+//
+// entry_m = D_HR_min + S_p + v_h T_frame: ISO/TS 15066 5.5.4.2's protective separation with the
+// config's own terms ([safety.separation]: T_r, C, Z_d's floor, Z_r), v_h = ISO 13855's K (the
+// config's human_speed_mps, 1.6 m/s: an unseen person has no track to trust), the arm's speed
+// v_r and stopping time T_s the fastest of its working path (its fastest capsule end point, its
+// longest stop at the drives' quick-stop deceleration), plus one frame period at K (a person who
+// steps into view just after a capture is first seen a frame later: the sensor's sampling, part
+// of ISO 13855's response time t1). at_start_m: the same with the arm at rest (v_r = 0, T_s = 0).
+inline constexpr double kCameraClearanceM = 1.5;  // the Kinect's floor point to anyone's hips
+struct WalkInRule {
+  std::vector<Capsule> arm;  // the cell's true arm along one lap of its path (every 80 ms)
+  Eigen::Vector3d arm_centre_m = Eigen::Vector3d::Zero();  // a sphere that holds it
+  double arm_radius_m = 0.0;
+  double arm_speed_mps = 0.0;
+  double arm_stop_s = 0.0;
+  double entry_m = 0.0;
+  double at_start_m = 0.0;
+  Eigen::Vector2d camera_floor_m = Eigen::Vector2d::Zero();
+};
+WalkInRule walk_in_rule(const Config& config);
+// The person's true body (his build) to the nearest point of rule.arm.
+double separation_to_arm_path(const WalkInRule& rule, const HumanTruth& truth);
+// Whether the skeleton sensor could detect him (kMinVisibleJoints of his joints in view).
+bool detectable(const Config& config, const HumanTruth& truth);
+// On or outside the cell's fence ([commissioning] cell_min/max_base_m), floor x and y.
+bool at_fence(const Config& config, const Eigen::Vector2d& p_base_m);
+
+struct WalkInCheck {
+  bool ok = true;
+  std::string why;        // what breaks the rule
+  double appear_m = 0.0;  // separation where he appears
+  double seen_m = -1.0;   // where a frame first could detect him (-1: never in the run)
+  double seen_s = -1.0;
+};
+// The rule for person `person` of the scenario (in_view: the in_view_at_start person).
+WalkInCheck check_walk_in(const Config& config, const WalkInRule& rule, const Scenario& s,
+                          int person, bool in_view);
 
 }  // namespace aca::sim

@@ -8,8 +8,11 @@
 #include <map>
 #include <set>
 
+#include "firmware/safety/separation_guard.hpp"
 #include "platform/config/config_loader.hpp"
 #include "platform/sim/scenario_suite.hpp"
+#include "platform/sim/sim_runner.hpp"
+#include "platform/sim/sim_skeleton_sensor.hpp"
 #include "tests/support/paths.hpp"
 
 namespace aca {
@@ -280,6 +283,133 @@ TEST(Situations, AScenarioFileReadsBackToTheSameScripts) {
         }
       }
     }
+  }
+}
+
+// Walking in (docs/suites.md): over many draws, every situation, 1-3 people, several seeds, each
+// person appears unseen or at the fence, far enough from the arm's path, and is first seen far
+// enough from it; the in-view person stands outside the arm-at-rest separation at t = 0.
+TEST(WalkIn, EveryPersonOfEveryDrawWalksIn) {
+  const Config config = sim_config();
+  const sim::WalkInRule rule = sim::walk_in_rule(config);
+  std::set<std::string> situations;
+  std::set<std::size_t> people;
+  int checked = 0, seen = 0;
+  for (const std::uint64_t seed : {1u, 2u, 3u, 11u}) {
+    for (int k = 0; k < 5 * sim::kSituationCount; ++k) {
+      const sim::Scenario s = sim::random_scenario(config, seed, k);
+      situations.insert(s.situation);
+      people.insert(s.scripted_humans.size());
+      for (std::size_t p = 0; p < s.scripted_humans.size(); ++p) {
+        const bool in_view = s.situation == "in_view_at_start" && p == 0;
+        const sim::WalkInCheck c =
+            sim::check_walk_in(config, rule, s, static_cast<int>(p), in_view);
+        EXPECT_TRUE(c.ok) << s.name << " (" << s.situation << ") person " << p << ": " << c.why;
+        ++checked;
+        seen += c.seen_s >= 0.0;
+      }
+    }
+  }
+  EXPECT_EQ(situations.size(), static_cast<std::size_t>(sim::kSituationCount));
+  EXPECT_EQ(people, (std::set<std::size_t>{1, 2, 3}));
+  EXPECT_GT(seen, checked / 2);  // most people are seen at all: the rule is no empty promise
+}
+
+// The rule can fail: runs 0 and 14 of seed 1 as the suite drew them before it (a random walker
+// 0.27 m from the arm at his entry, a hover person 0.20 m), and run 182 (a person who walked in
+// from the Kinect's own position, which blocks its view: camera_stalled on the depth path).
+TEST(WalkIn, CatchesWhoAppearedByTheArmOrAtTheKinect) {
+  const Config config = sim_config();
+  const sim::WalkInRule rule = sim::walk_in_rule(config);
+  struct Case {
+    int run;
+    int person;
+    const char* why;
+  };
+  for (const Case& c : {Case{0, 0, "appears"}, Case{14, 0, "appears"}, Case{182, 0, "Kinect"}}) {
+    const sim::ScenarioLoad load =
+        sim::load_scenario(test::source_dir() + "/tests/data/suite_spawn/before_walk_in_" +
+                           std::to_string(c.run) + ".toml");
+    ASSERT_TRUE(load.ok) << load.error;
+    const sim::WalkInCheck check = sim::check_walk_in(config, rule, load.scenario, c.person, false);
+    EXPECT_FALSE(check.ok) << "run " << c.run;
+    EXPECT_NE(check.why.find(c.why), std::string::npos) << "run " << c.run << ": " << check.why;
+    if (c.run != 182) {
+      EXPECT_LT(check.appear_m, 0.35) << "run " << c.run;
+    }
+  }
+  // And a hand-made one: a person who appears in view 2 m in front of the base (inside the fence,
+  // outside the arm's reach, seen at once).
+  sim::Scenario s;
+  s.duration_s = 5.0;
+  sim::ScriptedHumanSpec h;
+  h.start_base_m = Eigen::Vector2d(-1.0, -0.6);
+  h.enter_s = 1.0;
+  h.waypoints.push_back({Eigen::Vector2d(-0.9, -0.5), 0.5, 0.0});
+  s.scripted_humans.emplace_back(h);
+  const sim::WalkInCheck check = sim::check_walk_in(config, rule, s, 0, false);
+  EXPECT_FALSE(check.ok);
+  EXPECT_NE(check.why.find("in view inside the fence"), std::string::npos) << check.why;
+}
+
+// The entry distance is the reaction chain's, term by term (ISO/TS 15066 5.5.4.2 with the
+// config's terms, ISO 13855's K, one frame of the sensor's sampling), not a picked number.
+TEST(WalkIn, TheEntryDistanceIsTheReactionChains) {
+  const Config config = sim_config();
+  const sim::WalkInRule rule = sim::walk_in_rule(config);
+  const SafetyConfig safety = safety_config(config);
+  const SeparationConfig& sep = safety.separation;
+  const double k = sep.human_speed_mps;
+  EXPECT_EQ(k, 1.6);
+  const double t_r = reaction_time_s(sep);
+  const double frame = 1.0 / 30.0;
+  const double v_r = rule.arm_speed_mps, t_s = rule.arm_stop_s;
+  // The working path's cruise is 0.5 m/s at the flange; the fastest capsule end is about that.
+  EXPECT_GT(v_r, 0.4);
+  EXPECT_LT(v_r, config.safety.v_r_max_mps);
+  EXPECT_GT(t_s, 0.0);
+  const double fixed = sep.intrusion_c_m + sep.z_d_min_m + sep.z_r_m + config.safety.d_hr_min_m;
+  EXPECT_NEAR(rule.entry_m, k * (t_r + t_s + frame) + v_r * t_r + v_r * t_s / 2.0 + fixed, 1e-9);
+  EXPECT_NEAR(rule.at_start_m, k * (t_r + frame) + fixed, 1e-9);
+  std::printf("entry %.3f m (v_r %.3f m/s, T_r %.3f s, T_s %.3f s), at start %.3f m\n",
+              rule.entry_m, v_r, t_r, t_s, rule.at_start_m);
+  // The arm's path: every pose's true arm, near the path's waypoints.
+  ASSERT_FALSE(rule.arm.empty());
+}
+
+// The three safety-relay faults of the fault situation act under the suite's own config
+// (config/sim.toml, unmodified): each stops the arm with its reason, in its suite run.
+TEST(SuiteFaults, EveryRelayFaultStopsTheArmUnderTheSuitesConfig) {
+  const Config config = sim_config();
+  ASSERT_EQ(config.inputs.backend, InputBackend::kSim);
+  struct Case {
+    sim::FaultKind kind;
+    const char* reason;
+  };
+  for (const Case& c : {Case{sim::FaultKind::kEstopPressed, "emergency_stop"},
+                        Case{sim::FaultKind::kEnablingReleased, "enabling_released"},
+                        Case{sim::FaultKind::kRelaySilent, "safety_input_lost"}}) {
+    // The suite's first run with this fault (seed 1).
+    int run = -1;
+    for (int k = 0; k < 200 && run < 0; ++k) {
+      const sim::Scenario s = sim::random_scenario(config, 1, k);
+      if (!s.faults.empty() && s.faults[0].kind == c.kind) run = k;
+    }
+    ASSERT_GE(run, 0) << sim::to_string(c.kind);
+    sim::Scenario s = sim::random_scenario(config, 1, run);
+    s.faults[0].duration_s = 0.0;  // held to the end: the stop is the run's last word
+    sim::SimOutputs outputs;
+    outputs.empty_cell_reference = false;
+    const sim::SimRun r = sim::run_scenario(config, s, outputs);
+    ASSERT_TRUE(r.ok) << r.error;
+    EXPECT_EQ(r.report.stop_reason, c.reason) << sim::to_string(c.kind) << " run " << run;
+    bool stopped = false;
+    for (const SupervisorTransition& t : r.report.transitions) {
+      stopped =
+          stopped || (to_seconds(t.time) >= s.faults[0].start_s &&
+                      (t.to == SupervisorState::kFault || t.to == SupervisorState::kSafeStop));
+    }
+    EXPECT_TRUE(stopped) << sim::to_string(c.kind) << " run " << run;
   }
 }
 
