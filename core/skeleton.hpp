@@ -59,6 +59,10 @@ inline constexpr std::array<const char*, kJointCount> kJointName = {
     "r_knee",     "r_foot",          "l_hip",      "l_knee",     "l_foot",
 };
 
+// The Kinect v1 SDK reports up to six players (NUI_SKELETON_COUNT), two of them with full
+// skeletons (NUI_SKELETON_MAX_TRACKED_COUNT): the other four come as position-only players.
+inline constexpr int kMaxPositionOnlyPlayers = 4;
+
 // One skeleton observation in the Kinect frame: the camera's optical frame, right-handed, x right,
 // y down, z forward along the optical axis, metres (firmware/common/camera_pose.hpp). Joints with
 // visible[i] == false carry no information and must be ignored.
@@ -74,6 +78,11 @@ struct SkeletonMeasurement {
   bool other_detected = false;
   std::array<Eigen::Vector3d, kJointCount> other_joint_kinect_m{};
   std::array<bool, kJointCount> other_visible{};
+  // Everyone else in view as the SDK reports them beyond its two skeletons: position-only
+  // players (NUI_SKELETON_POSITION_ONLY), one centre position each, no joints. Never tracked:
+  // each counts for safety as a body-sized cylinder around it at the worst-case human speed.
+  int position_only_count = 0;
+  std::array<Eigen::Vector3d, kMaxPositionOnlyPlayers> position_only_kinect_m{};
 };
 
 }  // namespace aca

@@ -1,5 +1,6 @@
 #include "firmware/control/control_loop.hpp"
 
+#include <algorithm>
 #include <limits>
 
 #include "core/rt_state.hpp"
@@ -354,16 +355,32 @@ bool ControlLoop::take_skeleton(const SkeletonMeasurement& m) {
   last_skeleton_seq_ = m.sequence;
   if (m.time_ns <= last_skeleton_time_) return false;
   last_skeleton_time_ = m.time_ns;
-  UntrackedView& u = state_.untracked;
-  u.has_point = false;
-  if (m.other_detected) {
-    ArmCapsules caps;
-    const int n = arm_capsules(robot_, state_.q_meas_rad, caps);
-    u.has_point =
-        untracked_nearest_point(m.other_joint_kinect_m, m.other_visible, base_from_kinect_, caps, n,
-                                capsule_links(robot_.config().capsules), u.point_base_m);
-  }
+  take_untracked_skeletons(m);
   return true;
+}
+
+// The second skeleton's body and each position-only player's body-sized cylinder, each person's
+// nearest point to the arm as it is now: one slot each for safety.
+void ControlLoop::take_untracked_skeletons(const SkeletonMeasurement& m) {
+  UntrackedPoints& points = state_.untracked.points;
+  points.clear();
+  if (!m.other_detected && m.position_only_count <= 0) return;
+  ArmCapsules caps;
+  const int n = arm_capsules(robot_, state_.q_meas_rad, caps);
+  UntrackedPoint u;
+  if (m.other_detected &&
+      untracked_nearest_point(m.other_joint_kinect_m, m.other_visible, base_from_kinect_, caps, n,
+                              capsule_links(robot_.config().capsules), u.p_base_m)) {
+    points.add(u, depth_point_distance(caps, n, u.p_base_m).distance_m);
+  }
+  const int players = std::min(m.position_only_count, kMaxPositionOnlyPlayers);
+  for (int i = 0; i < players; ++i) {
+    double d = 0.0;
+    if (position_only_nearest_point(m.position_only_kinect_m[static_cast<std::size_t>(i)],
+                                    base_from_kinect_, caps, n, u.p_base_m, d)) {
+      points.add(u, d);
+    }
+  }
 }
 
 // The perception task's newest result (its frame processed off the cycle with the arm's pose
@@ -398,7 +415,7 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
   if (r.verdict == V::kRepeated || r.verdict == V::kTruncated) return;
   DepthView& depth = state_.depth;
   depth.has_point = false;
-  state_.untracked.has_point = false;
+  state_.untracked.points.clear();
   depth.learning = r.verdict == V::kLearning || r.verdict == V::kChecking;
   view_usable_ = !view_lost(r.verdict);
   if (!view_usable_) {
@@ -415,9 +432,9 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
     depth.point_base_m = base_from_kinect_ * r.tracked_nearest.p_kinect_m;
     depth.point_distance_m = r.tracked_nearest.distance_m;
   }
-  state_.untracked.has_point = r.untracked_nearest.valid;
-  if (r.untracked_nearest.valid) {
-    state_.untracked.point_base_m = base_from_kinect_ * r.untracked_nearest.p_kinect_m;
+  for (int i = 0; i < r.untracked_nearest.size(); ++i) {
+    const perception::NearestPoint& p = r.untracked_nearest[i];
+    state_.untracked.points.add({base_from_kinect_ * p.p_kinect_m, 0.0}, p.distance_m);
   }
 }
 
@@ -445,7 +462,7 @@ void ControlLoop::estimate_track_human() {
 void ControlLoop::decide_rule_table() {
   AvoidanceController& avoidance = storage_->avoidance;
   avoidance.set_depth_point(state_.depth.has_point, state_.depth.point_base_m);
-  avoidance.set_untracked_point(state_.untracked.has_point, state_.untracked.point_base_m);
+  avoidance.set_untracked_points(state_.untracked.points);
   const RuleDecision& d = avoidance.decide(robot_, path_, path_state_, state_.q_cmd_rad, human_,
                                            to_seconds(state_.now));
   const auto action = static_cast<std::uint8_t>(avoidance.input().action);
@@ -574,7 +591,7 @@ void ControlLoop::publish_status(TimeNs compute_ns) {
   s.has_stop_reason = supervisor_.has_stop_reason();
   s.stop_reason = supervisor_.stop_reason();
   s.separation_m = state_.human.min_separation_m;
-  s.people = (state_.human.tracked ? 1 : 0) + (state_.untracked.has_point ? 1 : 0);
+  s.people = (state_.human.tracked ? 1 : 0) + state_.untracked.points.size();
   for (int j = 0; j < kArmJoints; ++j) {
     s.drive_state[static_cast<std::size_t>(j)] =
         drives_->feedback().joints[static_cast<std::size_t>(j)].state;

@@ -71,11 +71,10 @@ struct DepthView {
   double point_distance_m = 0.0;  // that point to the arm's surface (perception's figure)
 };
 
-// The nearest point of anyone the sensor sees but nobody tracks (other depth candidates, the
-// skeleton sensor's second skeleton), held until the next frame.
+// The nearest point of each person the sensor sees but nobody tracks (other depth candidates,
+// the skeleton sensor's second skeleton and position-only players), held until the next frame.
 struct UntrackedView {
-  bool has_point = false;
-  Eigen::Vector3d point_base_m = Eigen::Vector3d::Zero();
+  UntrackedPoints points;
 };
 
 // What the estimator tells the rest of the cycle about the human.
@@ -191,6 +190,7 @@ class ControlLoop {
   void perceive_depth();
   void take_perception(const perception::PerceptionResult& r);
   bool take_skeleton(const SkeletonMeasurement& m);
+  void take_untracked_skeletons(const SkeletonMeasurement& m);
   bool may_start() const;
   void begin_shutdown();
   void advance_shutdown();

@@ -256,22 +256,35 @@ void keep_nearer(const Component& c, NearestPoint& p) {
   p.p_kinect_m = c.nearest_kinect_m.cast<double>();
 }
 
+void add_untracked(const Component& c, NearestSlots<NearestPoint>& slots) {
+  NearestPoint p;
+  keep_nearer(c, p);
+  slots.add(p, p.distance_m);
+}
+
 }  // namespace
 
 // Every candidate counts for the nearest point (r.nearest_*: a person's). For safety it is split
-// by whom it belongs to, because the tracked person's grows at the tracked speed and everything
-// else at the worst case; the nearest piece that may be part of a person joins the untracked.
+// by whom it belongs to, because the tracked person's grows at the tracked speed and everyone
+// else at the worst case; each other candidate is a person of his own (one slot each: a retreat
+// from one must not close on another), and the nearest piece that may be part of a person
+// joins them.
 void Perception::find_nearest_points(PerceptionResult& r) const {
-  r.tracked_nearest = r.untracked_nearest = NearestPoint{};
+  r.tracked_nearest = NearestPoint{};
+  r.untracked_nearest.clear();
   if (arm_.count() == 0) return;
   NearestPoint all;
   for (int i = 0; i < r.candidates; ++i) {
     const Component& c = segmentation_.candidate(i);
     keep_nearer(c, all);
-    keep_nearer(c, i == r.tracked ? r.tracked_nearest : r.untracked_nearest);
+    if (i == r.tracked) {
+      keep_nearer(c, r.tracked_nearest);
+    } else {
+      add_untracked(c, r.untracked_nearest);
+    }
   }
   if (segmentation_.has_obstacle())
-    keep_nearer(segmentation_.nearest_obstacle(), r.untracked_nearest);
+    add_untracked(segmentation_.nearest_obstacle(), r.untracked_nearest);
   r.has_nearest = all.valid;
   r.nearest_m = all.distance_m;
   r.nearest_kinect_m = all.p_kinect_m;
@@ -309,7 +322,8 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   r.tracked = -1;
   r.skeleton_source = SkeletonSource::kNone;
   r.has_nearest = false;
-  r.tracked_nearest = r.untracked_nearest = NearestPoint{};
+  r.tracked_nearest = NearestPoint{};
+  r.untracked_nearest.clear();
   r.foreground_cells = r.robot_cells = 0;
   r.farther_share = 0.0f;
   if (frame.missing_pixels != 0) return finish(FrameVerdict::kTruncated);

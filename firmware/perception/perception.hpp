@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/nearest_slots.hpp"
 #include "core/skeleton.hpp"
 #include "firmware/perception/arm_distance.hpp"
 #include "firmware/perception/background_model.hpp"
@@ -79,12 +80,14 @@ struct PerceptionResult {
   bool has_nearest = false;  // a person and an arm capsule were both present
   double nearest_m = 0.0;    // min over all candidates' points of the distance to the arm
   Eigen::Vector3d nearest_kinect_m = Eigen::Vector3d::Zero();  // that point
-  NearestPoint tracked_nearest;    // the same, of the tracked candidate alone
-  NearestPoint untracked_nearest;  // ... and of every other candidate or person-sized piece
-  int valid_cells = 0;             // cells with a reading
-  int foreground_cells = 0;        // after the self-filter
-  int robot_cells = 0;             // removed by the self-filter
-  float farther_share = 0.0f;      // compared cells farther than the background (agreement())
+  NearestPoint tracked_nearest;  // the same, of the tracked candidate alone
+  // ... and one each of every other candidate and the nearest person-sized piece (each may be
+  // a person of his own; more of them than slots: the last slot holds the nearest of the rest).
+  NearestSlots<NearestPoint> untracked_nearest;
+  int valid_cells = 0;         // cells with a reading
+  int foreground_cells = 0;    // after the self-filter
+  int robot_cells = 0;         // removed by the self-filter
+  float farther_share = 0.0f;  // compared cells farther than the background (agreement())
   // Frames of each verdict since configure() or reset(), this one included.
   std::array<std::uint32_t, kFrameVerdictCount> verdict_counts{};
 };

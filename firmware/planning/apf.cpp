@@ -203,7 +203,10 @@ JointVector keep_away(const PlanInput& in, const PlannerState& st, const LinkFra
     d = pair.distance_m;
   };
   closer_point(s.depth, in.scene.depth_point_base_m);
-  closer_point(s.untracked, in.scene.untracked_point_base_m);
+  // The nearest untracked person; the guard keeps the step off every other one.
+  if (s.untracked_slot >= 0) {
+    closer_point(s.untracked, s.obstacle.untracked[s.untracked_slot].p_base_m);
+  }
   if (link < 0) return JointVector::Zero();
   const double speed = std::max(0.0, s.approach_speed_mps) +
                        cfg.keep_away_gain_per_s * std::max(0.0, cfg.d_safe_m - d);

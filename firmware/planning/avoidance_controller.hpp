@@ -48,11 +48,9 @@ class AvoidanceController {
     in_.scene.has_depth_point = has;
     in_.scene.depth_point_base_m = p_base_m;
   }
-  // The nearest point of anyone untracked (other depth candidates, a second skeleton).
-  void set_untracked_point(bool has, const Eigen::Vector3d& p_base_m) {
-    in_.scene.has_untracked_point = has;
-    in_.scene.untracked_point_base_m = p_base_m;
-  }
+  // The nearest point of each person nobody tracks (other depth candidates, a second skeleton,
+  // position-only players), held for decide().
+  void set_untracked_points(const UntrackedPoints& points) { in_.scene.untracked = points; }
 
   // Caps the working path's progress rate (the flange's speed along it), m/s; infinity: none.
   // Reduced speed (ISO 10218-1) sets it; the loop caps any other motion itself.

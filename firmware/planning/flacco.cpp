@@ -81,7 +81,7 @@ FlaccoDistance capsule_to_human(const Capsule& cap, const Situation& s, const Sc
     }
   };
   closer_point(scene.has_depth_point, scene.depth_point_base_m);
-  closer_point(scene.has_untracked_point, scene.untracked_point_base_m);
+  for (const UntrackedPoint& u : s.obstacle.untracked) closer_point(true, u.p_base_m);
   return f;
 }
 

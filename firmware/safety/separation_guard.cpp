@@ -42,19 +42,29 @@ double tracked_separation(const ArmCapsules& caps, int n, const HumanObstacle& h
   return d;
 }
 
-double untracked_separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
-  if (!human.has_untracked_point) return std::numeric_limits<double>::infinity();
-  return depth_point_distance(caps, n, human.untracked_point_base_m).distance_m;
+// Each untracked person's separation minus his own S_p part that differs (Z_d); the smallest.
+double untracked_grown(const ArmCapsules& caps, int n, const HumanObstacle& human,
+                       double& plain_m) {
+  double grown = std::numeric_limits<double>::infinity();
+  for (const UntrackedPoint& u : human.untracked) {
+    const double d = depth_point_distance(caps, n, u.p_base_m).distance_m;
+    plain_m = std::min(plain_m, d);
+    grown = std::min(grown, d - u.z_d_m);
+  }
+  return grown;
 }
 
 double separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
-  return std::min(tracked_separation(caps, n, human), untracked_separation(caps, n, human));
+  double d = tracked_separation(caps, n, human);
+  untracked_grown(caps, n, human, d);
+  return d;
 }
 
 struct Margins {
   double plain_m = 0.0;  // separation at q
   double grown_m = 0.0;  // separation minus S_p, the worst person
-  // What a retreat is judged on: the arm there, and each person's S_p.
+  // What a retreat is judged on: the arm there, and each person's S_p (an untracked one's is
+  // sp_untracked_m + his Z_d).
   ArmCapsules caps{};
   int n = 0;
   double sp_tracked_m = 0.0, sp_untracked_m = 0.0;
@@ -65,37 +75,47 @@ double point_to_capsule_m(const Capsule& c, const Eigen::Vector3d& p) {
   return (p - (c.a_base_m + t * (c.b_base_m - c.a_base_m))).norm() - c.radius_m;
 }
 
-// A retreat: no link comes closer to any body part (or point) that is within d_min + S_p of it,
-// not only to the nearest one. The estimate lags the person, so the part the arm seems to
-// retreat from may not be the one it is nearest to in truth; a step that approaches none of the
-// parts in reach approaches none of them.
-bool retreats(const Margins& now, const Margins& next, const HumanObstacle& human, double d_min) {
-  const double zone_t = d_min + now.sp_tracked_m;
-  const double zone_u = d_min + now.sp_untracked_m;
-  bool any_near = false;
+// Whether one link keeps its distance to every body part (or point) within its zone; any_near
+// is set when one is within it.
+bool link_keeps(const Capsule& c0, const Capsule& c1, const Margins& now,
+                const HumanObstacle& human, double d_min, bool& any_near) {
   const auto keeps = [&any_near](double before, double after, double zone) {
     if (before >= zone) return true;
     any_near = true;
     return after >= before - 1e-12;
   };
-  for (int i = 0; i < now.n; ++i) {
-    const Capsule& c0 = now.caps[static_cast<std::size_t>(i)];
-    const Capsule& c1 = next.caps[static_cast<std::size_t>(i)];
-    if (human.cylinders != nullptr) {
-      for (const BodyCylinder& part : *human.cylinders) {
-        if (!keeps(capsule_distance(c0, part).distance_m, capsule_distance(c1, part).distance_m,
-                   zone_t)) {
-          return false;
-        }
+  const double zone_t = d_min + now.sp_tracked_m;
+  if (human.cylinders != nullptr) {
+    for (const BodyCylinder& part : *human.cylinders) {
+      if (!keeps(capsule_distance(c0, part).distance_m, capsule_distance(c1, part).distance_m,
+                 zone_t)) {
+        return false;
       }
     }
-    if (human.has_depth_point && !keeps(point_to_capsule_m(c0, human.depth_point_base_m),
-                                        point_to_capsule_m(c1, human.depth_point_base_m), zone_t)) {
+  }
+  if (human.has_depth_point && !keeps(point_to_capsule_m(c0, human.depth_point_base_m),
+                                      point_to_capsule_m(c1, human.depth_point_base_m), zone_t)) {
+    return false;
+  }
+  // Every untracked person in reach: a retreat from the nearest may close on another.
+  for (const UntrackedPoint& u : human.untracked) {
+    if (!keeps(point_to_capsule_m(c0, u.p_base_m), point_to_capsule_m(c1, u.p_base_m),
+               d_min + now.sp_untracked_m + u.z_d_m)) {
       return false;
     }
-    if (human.has_untracked_point &&
-        !keeps(point_to_capsule_m(c0, human.untracked_point_base_m),
-               point_to_capsule_m(c1, human.untracked_point_base_m), zone_u)) {
+  }
+  return true;
+}
+
+// A retreat: no link comes closer to any body part (or point) that is within d_min + S_p of it,
+// not only to the nearest one. The estimate lags the person, so the part the arm seems to
+// retreat from may not be the one it is nearest to in truth; a step that approaches none of the
+// parts in reach approaches none of them.
+bool retreats(const Margins& now, const Margins& next, const HumanObstacle& human, double d_min) {
+  bool any_near = false;
+  for (int i = 0; i < now.n; ++i) {
+    if (!link_keeps(now.caps[static_cast<std::size_t>(i)], next.caps[static_cast<std::size_t>(i)],
+                    now, human, d_min, any_near)) {
       return false;
     }
   }
@@ -103,7 +123,8 @@ bool retreats(const Margins& now, const Margins& next, const HumanObstacle& huma
 }
 
 // Each person's separation minus its S_p at (q, qd): v_r = the arm's fastest capsule point
-// (every link must stop short of every person), T_s from qd.
+// (every link must stop short of every person), T_s from qd. The untracked share one S_p but
+// their Z_d (added per person).
 Margins margins(const RobotModel& model, const SeparationConfig& config, const JointVector& q,
                 const JointVector& qd, const HumanObstacle& human) {
   Margins m;
@@ -113,12 +134,11 @@ Margins margins(const RobotModel& model, const SeparationConfig& config, const J
   const double t_stop = stopping_time_s(config.stop_decel_radps2, qd);
   const double v_arm = arm_point_speed(model, frames, m.caps, m.n, qd);
   const double tracked = tracked_separation(m.caps, m.n, human);
-  const double untracked = untracked_separation(m.caps, m.n, human);
   m.sp_tracked_m = protective_separation(config, human.v_h_mps, v_arm, t_stop, human.z_d_m).total_m;
   m.sp_untracked_m =
-      protective_separation(config, human.untracked_v_h_mps, v_arm, t_stop, human.untracked_z_d_m)
-          .total_m;
-  m.plain_m = std::min(tracked, untracked);
+      protective_separation(config, human.untracked_v_h_mps, v_arm, t_stop, 0.0).total_m;
+  m.plain_m = tracked;
+  const double untracked = untracked_grown(m.caps, m.n, human, m.plain_m);
   m.grown_m = std::min(tracked - m.sp_tracked_m, untracked - m.sp_untracked_m);
   return m;
 }

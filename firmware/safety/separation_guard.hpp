@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 
+#include "core/nearest_slots.hpp"
 #include "firmware/robot/capsules.hpp"
 #include "firmware/safety/human_robot_geometry.hpp"
 #include "firmware/safety/safety_config.hpp"
@@ -78,9 +79,17 @@ struct ProtectiveSeparation {
 ProtectiveSeparation protective_separation(const SeparationConfig& config, double v_h_mps,
                                            double v_r_mps, double t_stop_s, double z_d_m);
 
+// One person nobody tracks: his nearest point to the arm and how far it may be off the true
+// body (Z_d). No track, so no speed of his own: every one is grown at the ISO 13855 speed.
+struct UntrackedPoint {
+  Eigen::Vector3d p_base_m = Eigen::Vector3d::Zero();
+  double z_d_m = 0.0;
+};
+using UntrackedPoints = NearestSlots<UntrackedPoint>;
+
 // What the guard needs of the people: the tracked person's cylinders and optional depth point
-// with their v_h and Z_d; optionally the nearest point of anyone untracked (v_h = the ISO speed,
-// Z_d = the depth noise).
+// with their v_h and Z_d; the nearest point of each person nobody tracks (v_h = the ISO speed,
+// each with its Z_d), every one in the S_p check and in the retreat check.
 struct HumanObstacle {
   bool present = false;
   const BodyCylinders* cylinders = nullptr;
@@ -88,10 +97,8 @@ struct HumanObstacle {
   double z_d_m = 0.0;    // how far the cylinders may be off the true body
   bool has_depth_point = false;
   Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
-  bool has_untracked_point = false;
-  Eigen::Vector3d untracked_point_base_m = Eigen::Vector3d::Zero();
+  UntrackedPoints untracked;
   double untracked_v_h_mps = 0.0;
-  double untracked_z_d_m = 0.0;
 };
 
 // Smallest surface distance of the arm at q to the people (cylinders and points).

@@ -20,6 +20,26 @@ double path_clearance(const SceneInput& in, const BodyCylinders& body, double ee
   return d;
 }
 
+// Every untracked person into the separation and the guard's obstacle (ISO speed, his Z_d at
+// least the depth noise); the nearest one is the situation's untracked pair.
+void add_untracked(const SeparationConfig& config, const SceneInput& in, const ArmCapsules& caps,
+                   int n, Situation& s) {
+  s.obstacle.untracked.clear();
+  s.obstacle.untracked_v_h_mps = config.human_speed_mps;
+  for (int i = 0; i < in.untracked.size(); ++i) {
+    UntrackedPoint u = in.untracked[i];
+    u.z_d_m = std::max(u.z_d_m, config.z_d_min_m);
+    const DepthPointPair d = depth_point_distance(caps, n, u.p_base_m);
+    if (!d.valid) continue;
+    s.obstacle.untracked.add(u, d.distance_m);
+    if (!s.untracked.valid || d.distance_m < s.untracked.distance_m) {
+      s.untracked = d;
+      s.untracked_slot = s.obstacle.untracked.size() - 1;
+    }
+  }
+  if (s.untracked.valid) s.separation_m = std::min(s.separation_m, s.untracked.distance_m);
+}
+
 }  // namespace
 
 SituationFacts Situation::facts(bool all_blocked, bool on_path) const {
@@ -43,7 +63,7 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
   ArmCapsules caps;
   const int n = arm_capsules(model, frames, caps);
   const bool tracked = in.human != nullptr && in.human->tracked;
-  s.present = tracked || in.has_depth_point || in.has_untracked_point;
+  s.present = tracked || in.has_depth_point || !in.untracked.empty();
   double sigma = 0.0;
   Eigen::Vector3d v_robot = Eigen::Vector3d::Zero();
   if (tracked) {
@@ -83,23 +103,16 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
     s.obstacle.has_depth_point = true;
     s.obstacle.depth_point_base_m = in.depth_point_base_m;
   }
-  if (in.has_untracked_point) {
-    s.untracked = depth_point_distance(caps, n, in.untracked_point_base_m);
-    s.separation_m = std::min(s.separation_m, s.untracked.distance_m);
-    s.obstacle.has_untracked_point = true;
-    s.obstacle.untracked_point_base_m = in.untracked_point_base_m;
-    s.obstacle.untracked_v_h_mps = config.separation.human_speed_mps;
-    s.obstacle.untracked_z_d_m = config.separation.z_d_min_m;
-  }
+  add_untracked(config.separation, in, caps, n, s);
   s.obstacle.present = s.present;
   s.time_to_contact_s = time_to_contact(
       s.separation_m, std::max(0.0, s.approach_speed_mps) + s.robot_speed_towards_mps);
   // S_p of the person who governs the separation (the rule table widens D_obs to it).
-  const bool untracked_governs = in.has_untracked_point && s.untracked.distance_m <= s.separation_m;
+  const bool untracked_governs = s.untracked.valid && s.untracked.distance_m <= s.separation_m;
   s.protective = protective_separation(
       config.separation, untracked_governs ? s.obstacle.untracked_v_h_mps : s.obstacle.v_h_mps,
       s.robot_speed_towards_mps, stopping_time_s(config.separation.stop_decel_radps2, in.qd_radps),
-      untracked_governs ? s.obstacle.untracked_z_d_m : s.obstacle.z_d_m);
+      untracked_governs ? s.obstacle.untracked[s.untracked_slot].z_d_m : s.obstacle.z_d_m);
   return s;
 }
 

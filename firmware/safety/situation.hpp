@@ -23,10 +23,10 @@ struct SceneInput {
   const HumanEstimate* human = nullptr;        // nullptr or !tracked: nobody
   bool has_depth_point = false;                // nearest raw depth point of the person
   Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
-  // The nearest point of anyone not tracked (other depth candidates, the sensor's second
-  // skeleton): kept away from at the worst-case human speed.
-  bool has_untracked_point = false;
-  Eigen::Vector3d untracked_point_base_m = Eigen::Vector3d::Zero();
+  // The nearest point of each person nobody tracks (other depth candidates, the sensor's
+  // second skeleton and position-only players), each kept away from at the worst-case human
+  // speed; a point's z_d_m is raised to at least the depth noise (z_d_min_m).
+  UntrackedPoints untracked;
   // The working path's flange positions over the next second or so, the first one the current
   // target (WorkingPath::sample at increasing progress); the "impedes" test sweeps them.
   std::array<Eigen::Vector3d, kPathAheadPoints> path_ahead_base_m{};
@@ -40,8 +40,9 @@ struct Situation {
   bool present = false;
   HumanRobotPair pair;              // skeleton closest pair (valid when tracked)
   DepthPointPair depth;             // depth-point distance (valid when given)
-  DepthPointPair untracked;         // untracked person's point distance (valid when given)
-  double separation_m = 1e9;        // governing: min(pair, depth, untracked)
+  DepthPointPair untracked;         // the nearest untracked person's point (valid when any)
+  int untracked_slot = -1;          // his slot in obstacle.untracked
+  double separation_m = 1e9;        // governing: min(pair, depth, every untracked)
   double approach_speed_mps = 0.0;  // raw: closest pair, UKF velocities (worst case)
   double human_speed_mps = 0.0;     // raw: fastest tracked joint (the guard's growth)
   // What the rule table decides on (approach_speed.hpp), from the low-passed velocities: the

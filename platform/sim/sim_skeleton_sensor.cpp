@@ -71,7 +71,34 @@ int SimSkeletonSensor::observe(const HumanTruth& truth,
   return seen;
 }
 
-void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth, const HumanTruth* other) {
+// The same noise as a joint: fit jitter and the Kinect's axial depth noise.
+bool SimSkeletonSensor::observe_position(const Eigen::Vector3d& p_base_m,
+                                         Eigen::Vector3d& p_kinect_m) {
+  const Eigen::Vector3d p = kinect_from_base_ * p_base_m;
+  const Eigen::Vector3d jitter(gaussian(), gaussian(), gaussian());
+  const double axial = gaussian();
+  p_kinect_m = p + spec_.joint_noise_m * jitter;
+  p_kinect_m.z() += depth_sigma_m(p.z()) * axial;
+  return in_kinect_view(p);
+}
+
+// The SDK's position-only players: one centre position each (the hip centre here), no joints.
+// Their noise is drawn only when there are such people, so a run of one or two people keeps its
+// random stream.
+void SimSkeletonSensor::observe_position_only(std::span<const HumanTruth* const> people,
+                                              SkeletonMeasurement& m) {
+  m.position_only_count = 0;
+  for (const HumanTruth* h : people) {
+    if (h == nullptr || !h->present || m.position_only_count >= kMaxPositionOnlyPlayers) continue;
+    const auto hips = static_cast<std::size_t>(index(Joint::kHipCenter));
+    Eigen::Vector3d p;
+    if (!observe_position(h->joint_base_m[hips], p)) continue;
+    m.position_only_kinect_m[static_cast<std::size_t>(m.position_only_count++)] = p;
+  }
+}
+
+void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth, const HumanTruth* other,
+                                std::span<const HumanTruth* const> position_only) {
   if (t >= next_frame_) {
     // A long step (a paced cell stepped late: a slow boot, a stalled host) skips the frames it
     // missed, as a sensor and the simulated depth camera do: it has no truth for their instants,
@@ -81,7 +108,7 @@ void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth, const HumanTr
       next_frame_ += (t - next_frame_) / kFramePeriod * kFramePeriod;
     const TimeNs capture_time = next_frame_;
     next_frame_ += kFramePeriod;
-    capture(capture_time, truth, other);
+    capture(capture_time, truth, other, position_only);
   }
   SkeletonMeasurement arrived;
   while (in_flight_.pop_arrived(t, arrived)) {
@@ -91,7 +118,8 @@ void SimSkeletonSensor::step_to(TimeNs t, const HumanTruth* truth, const HumanTr
 }
 
 void SimSkeletonSensor::capture(TimeNs capture_time, const HumanTruth* truth,
-                                const HumanTruth* other) {
+                                const HumanTruth* other,
+                                std::span<const HumanTruth* const> position_only) {
   const bool lost = uniform() < spec_.frame_dropout_probability;
   if (dropout_ || lost) return;
   SkeletonMeasurement m;
@@ -111,6 +139,7 @@ void SimSkeletonSensor::capture(TimeNs capture_time, const HumanTruth* truth,
       m.other_detected =
           observe(*other, m.other_joint_kinect_m, m.other_visible) >= kMinVisibleJoints;
     }
+    observe_position_only(position_only, m);
   }
   m.time_ns = frozen_ && has_captured_ ? last_captured_.time_ns : capture_time;
   m.sequence = ++sequence_;

@@ -6,11 +6,13 @@
 // an isotropic skeleton-fit jitter, random frame and joint dropouts. Each skeleton reaches the
 // host an end-to-end latency after its capture (sensor_latency.hpp; the SDK's skeleton is
 // slower than the raw depth stream), stamped with its capture time. Tests of tracking and
-// decision use it to take perception out of the loop. Scenario faults: dropout, frozen frames,
-// NaN joint.
+// decision use it to take perception out of the loop. Like the Kinect v1 SDK it reports two
+// skeletons (the tracked person and one more) and everyone else as position-only players.
+// Scenario faults: dropout, frozen frames, NaN joint.
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "hal/skeleton_sensor.hpp"
 #include "platform/sim/human/human_truth.hpp"
@@ -37,8 +39,11 @@ class SimSkeletonSensor final : public hal::SkeletonSensor {
              const Eigen::Isometry3d& kinect_from_base = Eigen::Isometry3d::Identity());
   // Captures a measurement when one is due at time t, and delivers those whose latency has
   // passed by t. truth == nullptr: nobody in the cell; other: a second person, reported as the
-  // measurement's untracked skeleton (as the Kinect SDK tracks two).
-  void step_to(TimeNs t, const HumanTruth* truth, const HumanTruth* other = nullptr);
+  // measurement's untracked skeleton (as the Kinect SDK tracks two); position_only: everyone
+  // else, each reported as a position-only player (his hip centre, with the joints' noise, when
+  // it is in view; as the SDK, at most kMaxPositionOnlyPlayers).
+  void step_to(TimeNs t, const HumanTruth* truth, const HumanTruth* other = nullptr,
+               std::span<const HumanTruth* const> position_only = {});
   bool latest(SkeletonMeasurement& out) override;
 
   void set_dropout(bool on) { dropout_ = on; }
@@ -51,7 +56,11 @@ class SimSkeletonSensor final : public hal::SkeletonSensor {
   // One person's noisy joints in the Kinect frame; returns how many are visible.
   int observe(const HumanTruth& truth, std::array<Eigen::Vector3d, kJointCount>& joint_kinect_m,
               std::array<bool, kJointCount>& visible);
-  void capture(TimeNs capture_time, const HumanTruth* truth, const HumanTruth* other);
+  // One noisy position in the Kinect frame (the joints' noise model); false when out of view.
+  bool observe_position(const Eigen::Vector3d& p_base_m, Eigen::Vector3d& p_kinect_m);
+  void observe_position_only(std::span<const HumanTruth* const> people, SkeletonMeasurement& m);
+  void capture(TimeNs capture_time, const HumanTruth* truth, const HumanTruth* other,
+               std::span<const HumanTruth* const> position_only);
 
   SensorSpec spec_;
   Eigen::Isometry3d kinect_from_base_ = Eigen::Isometry3d::Identity();

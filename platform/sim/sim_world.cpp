@@ -64,7 +64,15 @@ void SimWorld::step_to(TimeNs t) {
   const auto person = [this](int i) {
     return i >= 0 ? &humans_[static_cast<std::size_t>(i)] : nullptr;
   };
-  skeleton_.step_to(t, person(observed_), person(second_));
+  // Everyone else present is a position-only player (the SDK's players beyond two skeletons).
+  std::array<const HumanTruth*, kMaxHumans> others{};
+  std::size_t count = 0;
+  for (int i = 0; i < human_count_; ++i) {
+    const HumanTruth& h = humans_[static_cast<std::size_t>(i)];
+    if (i != observed_ && i != second_ && h.present) others[count++] = &h;
+  }
+  skeleton_.step_to(t, person(observed_), person(second_),
+                    std::span<const HumanTruth* const>(others.data(), count));
   if (depth_) render_depth(t);
 }
 
@@ -100,9 +108,9 @@ const HumanTruth* SimWorld::observed_at_capture(TimeNs capture_ns) const {
 }
 
 // The skeleton sensor tracks one person and reports one more as an untracked second skeleton,
-// as a Kinect SDK tracks two (docs/scenarios.md). Like the SDK's track ids, who is tracked
-// sticks while that person stays in the cell; a new track takes the person nearest the robot
-// base (the one that matters most for safety).
+// as a Kinect SDK tracks two (docs/scenarios.md), and everyone else as position-only players. Like
+// the SDK's track ids, who is tracked sticks while that person stays in the cell; a new track takes
+// the person nearest the robot base (the one that matters most for safety).
 void SimWorld::update_humans(double t_s) {
   int k = 0;
   for (const ScriptedHuman& h : scenario_->scripted_humans) {

@@ -4,6 +4,8 @@
 // BM_ApfContinue (CLIK through the same guard) is the comparison in the same run.
 #include <benchmark/benchmark.h>
 
+#include <array>
+
 #include "firmware/planning/plan.hpp"
 #include "firmware/robot/capsules.hpp"
 #include "firmware/safety/human_robot_geometry.hpp"
@@ -127,6 +129,27 @@ void BM_ApfContinue(benchmark::State& st) {
   plan(st, Strategy::kExpert, AvoidAction::kContinue);
 }
 BENCHMARK(BM_ApfContinue);
+// The guard's cost per person nobody tracks: the CONTINUE step (CLIK + guard) with 0, 1 (the
+// single point of before) and 4 (every slot) untracked points 0.4-0.7 m around the flange, on
+// top of the tracked person.
+void BM_ApfContinueUntracked(benchmark::State& st) {
+  Scene s;
+  const Eigen::Vector3d f = flange_pose(model(), kQ).translation();
+  const std::array<Eigen::Vector3d, 4> around = {
+      Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(-0.6, 0, 0), Eigen::Vector3d(0, 0.7, 0),
+      Eigen::Vector3d(0, -0.4, 0.2)};
+  for (int i = 0; i < st.range(0); ++i) {
+    s.in.scene.untracked.add({f + around[static_cast<std::size_t>(i)], 0.0}, 0.4 + 0.1 * i);
+  }
+  s.in.situation = assess(s.safety, s.in.scene);
+  s.in.action = AvoidAction::kContinue;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(s.in.scene.q_rad);
+    PlanStep p = plan_step(Strategy::kExpert, s.in, s.state);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_ApfContinueUntracked)->Arg(0)->Arg(1)->Arg(4);
 void BM_FlaccoStep(benchmark::State& st) {
   plan(st, Strategy::kFlacco, AvoidAction::kContinue);
 }

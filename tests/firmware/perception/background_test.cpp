@@ -224,12 +224,12 @@ TEST_F(Background, BoxPutDownIsAnObstacleUntilAbsorbAfterThenBackground) {
     const PerceptionResult& r = process_variant(i);
     EXPECT_EQ(r.candidates, 0) << "a box is no person";
 
-    obstacle_frames += r.untracked_nearest.valid ? 1 : 0;
+    obstacle_frames += r.untracked_nearest.empty() ? 0 : 1;
   }
   EXPECT_EQ(obstacle_frames, frames_needed - 1) << "an obstacle until absorbed";
   for (int i = 0; i < 10; ++i) process_variant(i);
   const PerceptionResult& r = process_variant(3);
-  EXPECT_FALSE(r.untracked_nearest.valid);
+  EXPECT_TRUE(r.untracked_nearest.empty());
   EXPECT_LT(r.foreground_cells, kGridCells / 200);
 }
 

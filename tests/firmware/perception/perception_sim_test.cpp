@@ -9,8 +9,8 @@
 #include <random>
 #include <vector>
 
-#include "firmware/common/camera_pose.hpp"
 #include "core/rt_state.hpp"
+#include "firmware/common/camera_pose.hpp"
 #include "firmware/perception/perception.hpp"
 #include "firmware/tracking/body_model.hpp"
 #include "platform/memory/alloc_counter.hpp"
@@ -85,7 +85,7 @@ TEST_F(PerceptionSim, EmptySceneIsNeverAPerson) {
     EXPECT_EQ(r.candidates, 0) << "frame " << i;
     EXPECT_FALSE(r.skeleton.person_detected);
     EXPECT_LT(r.foreground_cells, kGridCells / 200) << "noise must stay in the background";
-    EXPECT_FALSE(r.untracked_nearest.valid) << "frame " << i;
+    EXPECT_TRUE(r.untracked_nearest.empty()) << "frame " << i;
   }
 }
 
@@ -95,7 +95,7 @@ TEST_F(PerceptionSim, TheArmAloneIsRemovedBySelfFilter) {
   EXPECT_GT(r.robot_cells, 500);
   EXPECT_EQ(r.candidates, 0);
   EXPECT_FALSE(r.has_nearest);
-  EXPECT_FALSE(r.untracked_nearest.valid);  // nothing for safety to keep away from
+  EXPECT_TRUE(r.untracked_nearest.empty());  // nothing for safety to keep away from
   // Without the arm's capsules the same frame has the arm as a foreground blob.
   const PerceptionResult& unfiltered =
       g_perception.process(render(scene_.arm, {}), {}, base_from_kinect_);
@@ -238,16 +238,59 @@ TEST_F(PerceptionSim, TwoPeopleAreTwoCandidatesAndTheNearestCounts) {
   // Split by whom it belongs to: the tracked candidate's, and the other's; the minimum of both
   // is the overall nearest.
   ASSERT_TRUE(both.tracked_nearest.valid);
-  ASSERT_TRUE(both.untracked_nearest.valid);
-  EXPECT_DOUBLE_EQ(std::min(both.tracked_nearest.distance_m, both.untracked_nearest.distance_m),
+  ASSERT_EQ(both.untracked_nearest.size(), 1);
+  EXPECT_DOUBLE_EQ(std::min(both.tracked_nearest.distance_m, both.untracked_nearest[0].distance_m),
                    nearest_both);
-  EXPECT_NE(both.tracked_nearest.p_kinect_m, both.untracked_nearest.p_kinect_m);
+  EXPECT_NE(both.tracked_nearest.p_kinect_m, both.untracked_nearest[0].p_kinect_m);
   const PerceptionResult& one = process(scene_.arm, scene_.human);
   ASSERT_TRUE(one.has_nearest);
   EXPECT_LE(nearest_both, one.nearest_m + 1e-6);
   EXPECT_TRUE(one.tracked_nearest.valid);
-  EXPECT_FALSE(one.untracked_nearest.valid);
+  EXPECT_TRUE(one.untracked_nearest.empty());
   EXPECT_DOUBLE_EQ(one.tracked_nearest.distance_m, one.nearest_m);
+}
+
+// Three people: one track and a nearest point for each of the other two (one slot each, so a
+// retreat from one cannot close on the other unseen), each in its own person's place.
+TEST_F(PerceptionSim, ThreePeopleAreOneTrackAndTwoUntrackedPoints) {
+  learn_empty();
+  std::vector<sim::Cylinder> three(scene_.human.begin(), scene_.human.end());
+  // The second as in the two-person test, the third farther along at the view's other edge.
+  const std::array<Eigen::Vector3d, 2> shifts = {Eigen::Vector3d(-1.0, 1.2, 0.0),
+                                                 Eigen::Vector3d(-1.8, 1.3, 0.0)};
+  for (const Eigen::Vector3d& shift : shifts) {
+    for (const sim::Cylinder& c : scene_.human)
+      three.push_back({c.a_base_m + shift, c.b_base_m + shift, c.radius_m});
+  }
+  const PerceptionResult& r = process(scene_.arm, three);
+  EXPECT_EQ(r.candidates, 3);
+  ASSERT_TRUE(r.skeleton.person_detected);
+  ASSERT_TRUE(r.tracked_nearest.valid);
+  ASSERT_EQ(r.untracked_nearest.size(), 2);
+  const auto near_person = [&](const Eigen::Vector3d& p_kinect, const Eigen::Vector3d& shift) {
+    const Eigen::Vector3d p = base_from_kinect_ * p_kinect;
+    double d = 1e9;
+    for (const sim::Cylinder& c : scene_.human) {
+      const Eigen::Vector3d a = c.a_base_m + shift, ab = c.b_base_m - c.a_base_m;
+      const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (p - a - t * ab).norm() - c.radius_m);
+    }
+    return d < 0.1;
+  };
+  // Each untracked point lies on one of the two shifted people, and not on the same one.
+  std::array<int, 2> owner{-1, -1};
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k < 2; ++k) {
+      if (near_person(r.untracked_nearest[i].p_kinect_m, shifts[static_cast<std::size_t>(k)]))
+        owner[static_cast<std::size_t>(i)] = k;
+    }
+  }
+  EXPECT_GE(owner[0], 0);
+  EXPECT_GE(owner[1], 0);
+  EXPECT_NE(owner[0], owner[1]);
+  const double untracked_min =
+      std::min(r.untracked_nearest.distance_m(0), r.untracked_nearest.distance_m(1));
+  EXPECT_DOUBLE_EQ(std::min(r.tracked_nearest.distance_m, untracked_min), r.nearest_m);
 }
 
 // A stuck stream delivers the last frame again under new numbers: perception says so instead of
@@ -284,9 +327,9 @@ TEST_F(PerceptionSim, APieceOfAPersonIsAnObstacleButNoPerson) {
   EXPECT_EQ(r.candidates, 0);
   EXPECT_FALSE(r.skeleton.person_detected);
   EXPECT_FALSE(r.has_nearest);
-  ASSERT_TRUE(r.untracked_nearest.valid);
+  ASSERT_EQ(r.untracked_nearest.size(), 1);
   EXPECT_FALSE(r.tracked_nearest.valid);
-  EXPECT_LT(r.untracked_nearest.distance_m, 1.0);
+  EXPECT_LT(r.untracked_nearest[0].distance_m, 1.0);
 }
 
 TEST_F(PerceptionSim, FrameWithEveryReadingMissingSaysSo) {

@@ -2,7 +2,9 @@
 // the situation assessment.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <initializer_list>
 
 #include "firmware/robot/capsules.hpp"
 #include "firmware/safety/separation_guard.hpp"
@@ -170,6 +172,13 @@ TEST(ProtectiveSeparation, SigmaIsTheGoverningBonesWorstJoint) {
   EXPECT_NEAR(bone_sigma_m(cov, left_shin), 0.5, 1e-12);
 }
 
+// People nobody tracks at these points (the guard's input), each with Z_d = the depth noise.
+UntrackedPoints untracked_at(std::initializer_list<Vector3d> points) {
+  UntrackedPoints u;
+  for (const Vector3d& p : points) u.add({p, 0.02}, 0.0);
+  return u;
+}
+
 // A joint-2 step that swings the flange forward (+x, towards trunk_in_front) at ~0.8 m/s.
 JointVector forward_swing() {
   Jacobian6 j;
@@ -220,8 +229,8 @@ TEST(SeparationGuard, AnUntrackedPersonsPointGrowsAtTheWorstCaseSpeed) {
   ASSERT_LT(d0, 0.7);
   EXPECT_FALSE(guard_step(model(), sep(), q, q + qd * dt, qd, tracked, 0.2).limited);
   HumanObstacle untracked;
-  untracked.present = untracked.has_untracked_point = true;
-  untracked.untracked_point_base_m = point;
+  untracked.present = true;
+  untracked.untracked = untracked_at({point});
   untracked.untracked_v_h_mps = 1.6;
   EXPECT_DOUBLE_EQ(arm_separation(model(), q, untracked), d0);
   const GuardResult g = guard_step(model(), sep(), q, q + qd * dt, qd, untracked, 0.2);
@@ -229,6 +238,77 @@ TEST(SeparationGuard, AnUntrackedPersonsPointGrowsAtTheWorstCaseSpeed) {
   EXPECT_LT(g.scale, 1.0);
   // Moving away from him is still allowed.
   EXPECT_FALSE(guard_step(model(), sep(), q, q - qd * dt, -qd, untracked, 0.2).limited);
+}
+
+// Two people nobody tracks, one on each side of the flange: a step away from the nearer one is
+// a retreat from him alone, but it closes on the one behind, who is within his S_p as well. The
+// far-side one governs: the step is not let through. With the single nearest point of before,
+// the guard never saw him and passed it.
+TEST(SeparationGuard, ARetreatFromOneUntrackedPersonMustNotCloseOnAnother) {
+  const JointVector q = JointVector::Zero();
+  const JointVector qd = forward_swing();
+  const double dt = 0.004;
+  const Vector3d f = flange_pose(model(), q).translation();
+  const JointVector back = -qd;  // swings the flange away from `front`, towards `behind`
+  Jacobian6 j;
+  flange_jacobian(model(), q, j);
+  const Vector3d along = (j.topRows<3>() * back).normalized();
+  const Vector3d front = f + Vector3d(0.07 + 0.40, 0, 0);
+  HumanObstacle one;
+  one.present = true;
+  one.untracked_v_h_mps = 1.6;
+  one.untracked = untracked_at({front});
+  // Where the back swing takes the flange: a point it approaches, farther from the arm than
+  // `front` and within his S_p (about 0.75 m at this speed).
+  Vector3d behind = Vector3d::Zero();
+  bool found = false;
+  const std::array<Vector3d, 5> dirs = {
+      along, (along + Vector3d::UnitZ()).normalized(), (along - Vector3d::UnitZ()).normalized(),
+      (along + Vector3d::UnitY()).normalized(), (along - Vector3d::UnitY()).normalized()};
+  for (double k = 0.45; k < 0.9 && !found; k += 0.05) {
+    for (const Vector3d& dir : dirs) {
+      HumanObstacle h = one;
+      h.untracked = untracked_at({f + k * dir});
+      const double d0 = arm_separation(model(), q, h);
+      const double d1 = arm_separation(model(), q + back * dt, h);
+      if (d0 > arm_separation(model(), q, one) + 0.02 && d0 < 0.7 && d1 < d0) {
+        behind = f + k * dir;
+        found = true;
+        break;
+      }
+    }
+  }
+  ASSERT_TRUE(found);
+  const GuardResult alone = guard_step(model(), sep(), q, q + back * dt, back, one, 0.2);
+  ASSERT_LT(alone.margin_next_m, 0.2);  // inside his S_p: only a retreat passes
+  EXPECT_FALSE(alone.limited);          // and it is one
+  HumanObstacle both = one;
+  both.untracked = untracked_at({front, behind});
+  // He is not the nearest: the one in front governs the separation, the one behind the step.
+  ASSERT_DOUBLE_EQ(arm_separation(model(), q, both), arm_separation(model(), q, one));
+  const GuardResult g = guard_step(model(), sep(), q, q + back * dt, back, both, 0.2);
+  EXPECT_TRUE(g.limited);
+  EXPECT_TRUE(g.protective_stop);  // every scale closes on him
+  // In the order given or the other: the slots are a set.
+  both.untracked = untracked_at({behind, front});
+  EXPECT_TRUE(guard_step(model(), sep(), q, q + back * dt, back, both, 0.2).protective_stop);
+}
+
+// Each untracked person's own Z_d counts: the same point passes with the depth noise and is held
+// back when it may be farther off.
+TEST(SeparationGuard, EachUntrackedPersonKeepsHisOwnPositionUncertainty) {
+  const JointVector q = JointVector::Zero();
+  const JointVector qd = forward_swing();
+  const double dt = 0.004;
+  const Vector3d f = flange_pose(model(), q).translation();
+  HumanObstacle h;
+  h.present = true;
+  h.untracked_v_h_mps = 1.6;
+  h.untracked = untracked_at({f + Vector3d(0.07 + 1.2, 0, 0)});
+  const GuardResult plain = guard_step(model(), sep(), q, q + qd * dt, qd, h, 0.2);
+  ASSERT_FALSE(plain.limited);
+  h.untracked[0].z_d_m = plain.margin_next_m;  // more uncertain than the margin left
+  EXPECT_TRUE(guard_step(model(), sep(), q, q + qd * dt, qd, h, 0.2).limited);
 }
 
 // The tracked cylinders may be off the true body by Z_d: the guard keeps that much more.
@@ -295,15 +375,50 @@ TEST(SeparationGuard, ScalesFirstThenStopsProtectively) {
   EXPECT_FALSE(scaled.protective_stop);
   EXPECT_GE(scaled.margin_next_m, 0.2);
   // An untracked person right there at the ISO speed: nothing passes, the arm brakes.
-  h.has_untracked_point = true;
-  h.untracked_point_base_m = flange_pose(model(), q).translation() + Vector3d(0.07 + 0.45, 0, 0);
+  h.untracked = untracked_at({flange_pose(model(), q).translation() + Vector3d(0.07 + 0.45, 0, 0)});
   h.untracked_v_h_mps = 1.6;
-  h.untracked_z_d_m = 0.02;
   const GuardResult stop = guard_reachable_step(model(), sep(), q, qd, qd, dt, h, 0.2);
   EXPECT_TRUE(stop.protective_stop);
   EXPECT_DOUBLE_EQ(stop.scale, 0.0);
   const JointVector qd_out = (stop.q_next_rad - q) / dt;
   EXPECT_TRUE(braking_at_limits(model().limits(), qd, qd_out, dt));
+}
+
+// More untracked people than slots: the situation's governing separation is still the nearest
+// of them all, and the guard's slots hold him (the last slot keeps the nearest of the rest).
+TEST(Situation, MoreUntrackedPeopleThanSlotsAreAllCovered) {
+  const JointVector q = JointVector::Zero();
+  const Vector3d f = flange_pose(model(), q).translation();
+  // Six people at 1.2, 1.0, 0.8, 0.6, 0.4 and 0.3 m beyond the flange capsule's surface, in
+  // order of arrival: the nearest come last, when the slots are full.
+  const std::array<double, 6> gaps = {1.2, 1.0, 0.8, 0.6, 0.4, 0.3};
+  UntrackedPoints all;
+  ArmCapsules caps;
+  const int n = arm_capsules(model(), q, caps);
+  for (double gap : gaps) {
+    const Vector3d p = f + Vector3d(0.07 + gap, 0, 0);
+    all.add({p, 0.0}, depth_point_distance(caps, n, p).distance_m);
+  }
+  ASSERT_EQ(all.size(), kMaxUntrackedPeople);
+  SceneInput in;
+  in.model = &model();
+  in.q_rad = q;
+  in.untracked = all;
+  const Situation s = assess(SafetyConfig{}, in);
+  const double nearest = depth_point_distance(caps, n, f + Vector3d(0.07 + 0.3, 0, 0)).distance_m;
+  EXPECT_NEAR(s.separation_m, nearest, 1e-9);
+  EXPECT_NEAR(s.untracked.distance_m, nearest, 1e-9);
+  ASSERT_EQ(s.obstacle.untracked.size(), kMaxUntrackedPeople);
+  // The guard sees the nearest: a step towards them all is held back as with him alone.
+  HumanObstacle him;
+  him.present = true;
+  him.untracked_v_h_mps = s.obstacle.untracked_v_h_mps;
+  him.untracked = untracked_at({f + Vector3d(0.07 + 0.3, 0, 0)});
+  const JointVector qd = forward_swing();
+  const GuardResult g_all = guard_step(model(), sep(), q, q + qd * 0.004, qd, s.obstacle, 0.2);
+  const GuardResult g_him = guard_step(model(), sep(), q, q + qd * 0.004, qd, him, 0.2);
+  EXPECT_DOUBLE_EQ(g_all.margin_now_m, g_him.margin_now_m);
+  EXPECT_DOUBLE_EQ(g_all.scale, g_him.scale);
 }
 
 // An untracked person alone makes the scene occupied; his point governs when nearest, and the
@@ -314,15 +429,15 @@ TEST(Situation, AnUntrackedPersonCountsAtTheWorstCaseSpeed) {
   SceneInput in;
   in.model = &model();
   in.q_rad = q;
-  in.has_untracked_point = true;
-  in.untracked_point_base_m = f + Vector3d(0, 0, -0.05 - 0.06 - 0.15);  // below the flange
+  in.untracked.add({f + Vector3d(0, 0, -0.05 - 0.06 - 0.15), 0.0}, 0.15);  // below the flange
   SafetyConfig config;
   config.separation.human_speed_mps = 1.7;
   Situation s = assess(config, in);
   EXPECT_TRUE(s.present);
   EXPECT_TRUE(s.untracked.valid);
   EXPECT_NEAR(s.separation_m, 0.15, 1e-6);
-  EXPECT_TRUE(s.obstacle.has_untracked_point);
+  ASSERT_EQ(s.obstacle.untracked.size(), 1);
+  EXPECT_DOUBLE_EQ(s.obstacle.untracked[0].z_d_m, config.separation.z_d_min_m);
   EXPECT_DOUBLE_EQ(s.obstacle.untracked_v_h_mps, 1.7);
   EXPECT_DOUBLE_EQ(s.speed.v_h_mps, 1.7);  // nobody tracked: the ISO speed governs S_p too
   EXPECT_DOUBLE_EQ(s.protective.v_h_mps, 1.7);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "firmware/robot/capsules.hpp"
@@ -120,6 +121,39 @@ TEST(UntrackedPerson, NearestPointIsTheBodysPointNearestTheArm) {
   Visible none{};
   EXPECT_FALSE(
       untracked_nearest_point(standing_kinect_m(), none, base_from_kinect, caps, n, links, p));
+}
+
+// A position-only player (one centre, no joints) is a body-sized vertical cylinder: its nearest
+// point lies on the cylinder's surface, as far from the arm as the cylinder, and a person who
+// stands farther off is farther.
+TEST(UntrackedPerson, APositionOnlyPlayerIsABodySizedCylinder) {
+  const RobotModel model{RobotConfig{}};
+  ArmCapsules caps;
+  const int n = arm_capsules(model, JointVector::Zero(), caps);
+  Eigen::Isometry3d base_from_kinect = Eigen::Isometry3d::Identity();
+  base_from_kinect.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // z forward = base x, y down = -z
+  const Vector3d flange = flange_pose(model, JointVector::Zero()).translation();
+  const Vector3d centre_base(flange.x() + 0.9, flange.y(), flange.z());
+  const Vector3d centre_kinect = base_from_kinect.inverse() * centre_base;
+  Vector3d p;
+  double d = 0.0;
+  ASSERT_TRUE(position_only_nearest_point(centre_kinect, base_from_kinect, caps, n, p, d));
+  EXPECT_NEAR((p - centre_base).head<2>().norm(), kPositionOnlyRadiusM, 1e-9);
+  EXPECT_NEAR(depth_point_distance(caps, n, p).distance_m, d, 1e-9);
+  const BodyCylinder body{centre_base - Vector3d(0, 0, kPositionOnlyBelowM - kPositionOnlyRadiusM),
+                          centre_base + Vector3d(0, 0, kPositionOnlyAboveM - kPositionOnlyRadiusM),
+                          kPositionOnlyRadiusM};
+  double nearest = 1e9;
+  for (int i = 0; i < n; ++i)
+    nearest = std::min(nearest, capsule_distance(caps[i], body).distance_m);
+  EXPECT_NEAR(d, nearest, 1e-9);
+  Vector3d p_far;
+  double d_far = 0.0;
+  const Vector3d farther = base_from_kinect.inverse() * (centre_base + Vector3d(0.5, 0, 0));
+  ASSERT_TRUE(position_only_nearest_point(farther, base_from_kinect, caps, n, p_far, d_far));
+  EXPECT_GT(d_far, d + 0.4);
+  const Vector3d nan(std::numeric_limits<double>::quiet_NaN(), 0, 2);
+  EXPECT_FALSE(position_only_nearest_point(nan, base_from_kinect, caps, n, p, d));
 }
 
 }  // namespace

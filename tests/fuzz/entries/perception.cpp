@@ -37,10 +37,18 @@ void require_in_range(const perception::PerceptionResult& r) {
             "nearest distance finite, in range");
     require(within_reach(r.nearest_kinect_m), "nearest point finite, in range");
   }
-  for (const perception::NearestPoint* p : {&r.tracked_nearest, &r.untracked_nearest}) {
-    if (!p->valid) continue;
-    require(std::isfinite(p->distance_m) && p->distance_m >= 0.0, "nearest distances finite");
-    require(within_reach(p->p_kinect_m), "nearest points in range");
+  const auto check = [&](const perception::NearestPoint& p) {
+    if (!p.valid) return;
+    require(std::isfinite(p.distance_m) && p.distance_m >= 0.0, "nearest distances finite");
+    require(within_reach(p.p_kinect_m), "nearest points in range");
+  };
+  check(r.tracked_nearest);
+  require(r.untracked_nearest.size() >= 0 &&
+              r.untracked_nearest.size() <= r.untracked_nearest.capacity(),
+          "untracked slots in range");
+  for (const perception::NearestPoint& p : r.untracked_nearest) {
+    require(p.valid, "every untracked slot holds a point");
+    check(p);
   }
   if (r.skeleton.person_detected) {
     for (std::size_t i = 0; i < kJointCount; ++i) {

@@ -7,11 +7,12 @@
 #include <sstream>
 #include <string>
 
+#include "firmware/safety/untracked_person.hpp"
 #include "platform/config/config_loader.hpp"
 #include "platform/sim/sim_world.hpp"
+#include "tests/platform/sim/sim_test_inputs.hpp"
 #include "tests/support/paths.hpp"
 #include "tests/support/temp_file.hpp"
-#include "tests/platform/sim/sim_test_inputs.hpp"
 
 namespace aca {
 namespace {
@@ -197,6 +198,65 @@ enter_s = 0.5
   ASSERT_TRUE(world.skeleton_sensor().latest(m));
   EXPECT_TRUE(m.person_detected);
   EXPECT_TRUE(m.other_detected);
+}
+
+// Three people: the third is neither skeleton, so he comes as a position-only player, and the
+// loop hands the guard a point of his (a body-sized cylinder around his position) beside the
+// second skeleton's: two untracked people, two slots. Before, he did not exist for the
+// controller.
+class UntrackedProbe final : public sim::CycleObserver {
+ public:
+  void after_cycle(std::uint64_t, TimeNs, bool loop_ran, const ControlLoop& loop,
+                   const sim::SimWorld& world) override {
+    if (!loop_ran) return;
+    const UntrackedPoints& points = loop.last_cycle().untracked.points;
+    max_points = std::max(max_points, points.size());
+    if (world.human_count() < 3 || !world.human(2).present) return;
+    const Eigen::Vector3d hips =
+        world.human(2).joint_base_m[static_cast<std::size_t>(index(Joint::kHipCenter))];
+    for (const UntrackedPoint& u : points) {
+      // His cylinder's surface: within its radius (and the noise) of his vertical axis.
+      if ((u.p_base_m - hips).head<2>().norm() < kPositionOnlyRadiusM + 0.05) ++third_seen;
+    }
+  }
+  int max_points = 0;
+  int third_seen = 0;
+};
+
+// Three people standing in view, each farther from the base than the one before: the first is
+// tracked, the second the untracked skeleton, the third a position-only player.
+TEST(SimWorld, AThirdPersonIsAPositionOnlyPlayerTheGuardKeepsAwayFrom) {
+  const Config config = sim_config();
+  const auto standing = [](const char* at) {
+    return std::string("[[human]]\nkind = \"scripted\"\nstart_base_m = ") + at +
+           "\n  [[human.waypoint]]\n  to_base_m = " + at +
+           "\n  speed_mps = 0.1\n  pause_s = 10.0\n";
+  };
+  const std::string people =
+      std::string("duration_s = 3.0\n") + standing("[0.3, -1.0]") + standing("[-1.0, 0.7]");
+  const std::string third = standing("[-0.4, -1.3]");
+  const auto scenario = scenario_from("three_sensor.toml", people + third);
+  static sim::SimWorld world;  // megabytes (the depth camera's buffers): never on the stack
+  world.boot(config, scenario, 0, JointVector::Zero());
+  for (TimeNs t = 0; t <= kNsPerS; t += 4 * kNsPerMs) world.step_to(t);
+  SkeletonMeasurement m;
+  ASSERT_TRUE(world.skeleton_sensor().latest(m));
+  EXPECT_EQ(world.observed_human(), 0);
+  EXPECT_TRUE(m.person_detected);
+  EXPECT_TRUE(m.other_detected);
+  ASSERT_EQ(m.position_only_count, 1);
+  UntrackedProbe probe;
+  sim::SimOutputs out;
+  out.observer = &probe;
+  out.empty_cell_reference = false;
+  ASSERT_TRUE(sim::run_scenario(config, scenario, out).ok);
+  EXPECT_EQ(probe.max_points, 2);
+  EXPECT_GT(probe.third_seen, 100);
+  UntrackedProbe two;
+  out.observer = &two;
+  ASSERT_TRUE(sim::run_scenario(config, scenario_from("two_still.toml", people), out).ok);
+  EXPECT_EQ(two.max_points, 1);  // the second skeleton alone
+  EXPECT_EQ(two.third_seen, 0);
 }
 
 TEST(SimRunner, NormalEndIsACommandedStop) {

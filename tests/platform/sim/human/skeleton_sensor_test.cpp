@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "firmware/common/camera_pose.hpp"
@@ -153,6 +154,42 @@ TEST(SimSkeletonSensor, ReportsASecondPersonWithoutChangingTheFirst) {
     if (!b.other_visible[jj]) continue;
     EXPECT_LT((b.other_joint_kinect_m[jj] - camera() * q.joint_base_m[jj]).norm(), 0.1) << j;
   }
+}
+
+// A third person comes as a position-only player (the SDK's players beyond its two skeletons):
+// his hip centre with the joints' noise, in the same measurement (the same latency), and the two
+// skeletons are the same with or without him (his noise is a stream drawn after theirs).
+TEST(SimSkeletonSensor, ReportsAThirdPersonAsAPositionOnlyPlayer) {
+  SimSkeletonSensor two, three;
+  two.reset(5, 0, instant(), camera());
+  three.reset(5, 0, instant(), camera());
+  const HumanTruth p = person_at(2.0), q = person_at(3.0);
+  HumanTruth r = person_at(2.5);
+  for (auto& j : r.joint_base_m) j.y() += 0.5;
+  const std::array<const HumanTruth*, 1> others = {&r};
+  two.step_to(0, &p, &q);
+  three.step_to(0, &p, &q, others);
+  SkeletonMeasurement a, b;
+  ASSERT_TRUE(two.latest(a));
+  ASSERT_TRUE(three.latest(b));
+  EXPECT_EQ(a.position_only_count, 0);
+  ASSERT_EQ(b.position_only_count, 1);
+  const auto hips = static_cast<std::size_t>(index(Joint::kHipCenter));
+  EXPECT_LT((b.position_only_kinect_m[0] - camera() * r.joint_base_m[hips]).norm(), 0.1);
+  EXPECT_TRUE(b.other_detected);
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    EXPECT_EQ(a.joint_kinect_m[j], b.joint_kinect_m[j]) << j;
+    EXPECT_EQ(a.other_joint_kinect_m[j], b.other_joint_kinect_m[j]) << j;
+  }
+  // Out of view: not reported (as the SDK, only who the camera sees).
+  HumanTruth behind = r;
+  for (auto& j : behind.joint_base_m) j.x() = -1.0;
+  const std::array<const HumanTruth*, 1> unseen = {&behind};
+  SimSkeletonSensor s;
+  s.reset(5, 0, instant(), camera());
+  s.step_to(0, &p, &q, unseen);
+  ASSERT_TRUE(s.latest(b));
+  EXPECT_EQ(b.position_only_count, 0);
 }
 
 // Each skeleton arrives its latency after its capture (the SDK skeleton's 146 ms by default),
