@@ -277,17 +277,24 @@ TEST_F(PerceptionSim, ThreePeopleAreOneTrackAndTwoUntrackedPoints) {
     }
     return d < 0.1;
   };
-  // Each untracked point lies on one of the two shifted people, and not on the same one.
-  std::array<int, 2> owner{-1, -1};
-  for (int i = 0; i < 2; ++i) {
-    for (int k = 0; k < 2; ++k) {
-      if (near_person(r.untracked_nearest[i].p_kinect_m, shifts[static_cast<std::size_t>(k)]))
-        owner[static_cast<std::size_t>(i)] = k;
+  // The tracked point and the two untracked ones each lie on a person of their own (which of
+  // the three is tracked depends on the track the earlier frames left).
+  const std::array<Eigen::Vector3d, 3> people = {Eigen::Vector3d::Zero(), shifts[0], shifts[1]};
+  const auto owner = [&](const Eigen::Vector3d& p_kinect) {
+    for (int k = 0; k < 3; ++k) {
+      if (near_person(p_kinect, people[static_cast<std::size_t>(k)])) return k;
     }
-  }
-  EXPECT_GE(owner[0], 0);
-  EXPECT_GE(owner[1], 0);
-  EXPECT_NE(owner[0], owner[1]);
+    return -1;
+  };
+  const int t = owner(r.tracked_nearest.p_kinect_m);
+  const int u0 = owner(r.untracked_nearest[0].p_kinect_m);
+  const int u1 = owner(r.untracked_nearest[1].p_kinect_m);
+  EXPECT_GE(t, 0);
+  EXPECT_GE(u0, 0);
+  EXPECT_GE(u1, 0);
+  EXPECT_NE(u0, u1);
+  EXPECT_NE(t, u0);
+  EXPECT_NE(t, u1);
   const double untracked_min =
       std::min(r.untracked_nearest.distance_m(0), r.untracked_nearest.distance_m(1));
   EXPECT_DOUBLE_EQ(std::min(r.tracked_nearest.distance_m, untracked_min), r.nearest_m);
