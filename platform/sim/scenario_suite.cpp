@@ -220,6 +220,18 @@ ScriptedHumanSpec random_approach(Cell& c, Draw& d) {
   });
 }
 
+// A start drawn by `draw`, redrawn until the straight leg from it to `to` keeps clear of the
+// Kinect (at most kWalkInAttempts draws; the last one stands, and the walk-in rule judges it).
+template <typename DrawStart>
+Eigen::Vector2d start_clear_of_camera(const Cell& c, const Eigen::Vector2d& to, DrawStart draw) {
+  Eigen::Vector2d start = draw();
+  for (int attempt = 1; attempt < kWalkInAttempts; ++attempt) {
+    if (segment_distance(c.rule->camera_floor_m, start, to) >= kCameraClearanceM) break;
+    start = draw();
+  }
+  return start;
+}
+
 // One of the pair: from beyond the path's end on `side` (+1, -1 along its axis) up to just
 // past that end, at `speed`; stands, and goes back.
 ScriptedHumanSpec from_path_end(Cell& c, Draw& d, double side, double speed_mps,
@@ -228,11 +240,10 @@ ScriptedHumanSpec from_path_end(Cell& c, Draw& d, double side, double speed_mps,
   const Eigen::Vector2d end = c.path.centre + side * c.path.half_length_m * c.path.axis;
   const Eigen::Vector2d to = end + side * d.uniform(0.15, 0.35) * c.path.axis;
   ScriptedHumanSpec h = c.new_person();
-  // Off the Kinect (it stands by one end of the path): redrawn until the leg keeps clear of it.
-  for (int attempt = 0; attempt < 64; ++attempt) {
-    h.start_base_m = to + side * start_range_m * c.path.axis + d.uniform(-0.6, 0.6) * normal;
-    if (segment_distance(c.rule->camera_floor_m, h.start_base_m, to) >= kCameraClearanceM) break;
-  }
+  // Off the Kinect (it stands by one end of the path).
+  h.start_base_m = start_clear_of_camera(c, to, [&] {
+    return Eigen::Vector2d(to + side * start_range_m * c.path.axis + d.uniform(-0.6, 0.6) * normal);
+  });
   h.enter_s = d.uniform(0.0, 3.0);
   h.waypoints.push_back({to, speed_mps, d.uniform(1.0, 4.0)});
   h.waypoints.push_back({h.start_base_m, 1.0, 0.0});
@@ -254,11 +265,9 @@ void opposite_sides(Cell& c, Draw& d, std::vector<ScriptedHumanSpec>& people) {
 // Walks in from the front of the path to `to`, the last half metre slowly; the walk's arrival
 // time is returned.
 double walk_up_to(Cell& c, ScriptedHumanSpec& h, const Eigen::Vector2d& to, Draw& d) {
-  // Not through the Kinect (a walk from the front of the path passes it): redrawn until clear.
-  for (int attempt = 0; attempt < 64; ++attempt) {
-    h.start_base_m = start_towards(to, outward(to), d.uniform(1.5, 2.5), d, M_PI / 2.0);
-    if (segment_distance(c.rule->camera_floor_m, h.start_base_m, to) >= kCameraClearanceM) break;
-  }
+  // Not through the Kinect (a walk from the front of the path passes it).
+  h.start_base_m = start_clear_of_camera(
+      c, to, [&] { return start_towards(to, outward(to), d.uniform(1.5, 2.5), d, M_PI / 2.0); });
   h.enter_s = d.uniform(0.0, 2.0);
   const Eigen::Vector2d mid = to + 0.5 * (h.start_base_m - to).normalized();
   const double v_in = d.uniform(0.4, 1.0), v_last = d.uniform(0.1, 0.4);
