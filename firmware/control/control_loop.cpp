@@ -434,7 +434,7 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
   }
   for (int i = 0; i < r.untracked_nearest.size(); ++i) {
     const perception::NearestPoint& p = r.untracked_nearest[i];
-    state_.untracked.points.add({base_from_kinect_ * p.p_kinect_m, 0.0}, p.distance_m);
+    state_.untracked.points.add({base_from_kinect_ * p.p_kinect_m, p.hidden_reach_m}, p.distance_m);
   }
 }
 

@@ -19,6 +19,7 @@ void Perception::configure(const PerceptionConfig& config) {
 
 void Perception::reset() {
   background_.reset();
+  hidden_.reset();
   has_track_ = false;
   sequence_ = 0;
   has_grid_ = false;
@@ -290,6 +291,27 @@ void Perception::find_nearest_points(PerceptionResult& r) const {
   r.nearest_kinect_m = all.p_kinect_m;
 }
 
+// This frame's readings, then the people no longer seen who cannot have left (each in a slot
+// of his own, grown by how far he may have walked since).
+void Perception::hold_hidden_people(PerceptionResult& r, TimeNs now_ns) {
+  if (arm_.count() == 0) return;
+  std::array<Eigen::Vector3f, HiddenPeople::kMaxReadings> seen;
+  std::size_t n = 0;
+  if (r.tracked_nearest.valid) seen[n++] = r.tracked_nearest.p_kinect_m.cast<float>();
+  for (const NearestPoint& p : r.untracked_nearest) seen[n++] = p.p_kinect_m.cast<float>();
+  hidden_.update({seen.data(), n}, now_ns, arm_,
+                 GridView{depth_mm_, mask_, segmentation_.labels(), intrinsics_}, config_.hidden);
+  for (int i = 0; i < hidden_.count(); ++i) {
+    const HeldPerson& h = hidden_.held(i);
+    NearestPoint p;
+    p.valid = true;
+    p.distance_m = arm_.distance(h.p_kinect_m);
+    p.p_kinect_m = h.p_kinect_m.cast<double>();
+    p.hidden_reach_m = config_.hidden.speed_mps * to_seconds(now_ns - h.last_seen_ns);
+    r.untracked_nearest.add(p, p.distance_m);
+  }
+}
+
 // The first-detection initialisation, replaced by the body model's fit when the tracker's
 // prediction is for this person (its joints' mean within the track gate of the candidate's
 // centroid) and the fit (from the prediction or from the initialisation) converges.
@@ -347,6 +369,7 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
       segmentation_.run(depth_mm_, mask_, arm_distance_m_, rays_, intrinsics_, body_, config_);
   r.tracked = choose_tracked();
   find_nearest_points(r);
+  hold_hidden_people(r, frame.capture_time);
   has_track_ = r.tracked >= 0;
   if (has_track_) {
     const Component& person = segmentation_.candidate(r.tracked);

@@ -26,6 +26,7 @@
 #include "firmware/perception/arm_distance.hpp"
 #include "firmware/perception/background_model.hpp"
 #include "firmware/perception/body_model_fit.hpp"
+#include "firmware/perception/hidden_people.hpp"
 #include "firmware/perception/segmentation.hpp"
 #include "firmware/perception/skeleton_fit.hpp"
 #include "firmware/robot/capsule.hpp"
@@ -70,6 +71,9 @@ struct NearestPoint {
   bool valid = false;
   double distance_m = 0.0;
   Eigen::Vector3d p_kinect_m = Eigen::Vector3d::Zero();
+  // A person held where he was last seen (hidden_people.hpp): how far he may have walked since
+  // (the guard's Z_d for him); 0 for a reading of this frame.
+  double hidden_reach_m = 0.0;
 };
 
 struct PerceptionResult {
@@ -122,6 +126,7 @@ class Perception {
   void classify_cell(int cell, int& foreground, int& robot);
   int choose_tracked() const;
   void find_nearest_points(PerceptionResult& r) const;
+  void hold_hidden_people(PerceptionResult& r, TimeNs now_ns);
   void absorb_lasting_changes();
   // A reading outside the fence or on its floor (config.fence_*): scenery, never a person in the
   // cell. base_from_kinect_ must be this frame's.
@@ -146,6 +151,7 @@ class Perception {
   Segmentation segmentation_;
   SkeletonFit skeleton_fit_;
   BodyModelFit model_fit_;
+  HiddenPeople hidden_;
   std::array<std::uint16_t, kGridCells> depth_mm_;
   std::array<float, kGridCells> depth_f_;  // the same readings as floats (classify_cells)
   std::array<std::uint8_t, kGridCells> mask_;

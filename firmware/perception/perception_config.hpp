@@ -9,6 +9,20 @@ inline constexpr int kMaxLearnFrames = 10000;
 // The Kinect's depth stream rate: perception's times are in frames of it.
 inline constexpr float kFrameRateHz = 30.0f;
 
+// People who vanish from the view near the arm (hidden_people.hpp).
+struct HiddenPeopleConfig {
+  // A reading not found again within this distance of the arm is held (the reaction chain's
+  // entry distance, docs/suites.md: D_HR_min + S_p at 1.6 m/s + one frame = 0.893 m).
+  float hold_within_m = 0.9f;
+  // Where a person can be a frame later: the nearest point of his body moves over its surface
+  // (a body cylinder's radius, the position-only player's 0.3 m) plus walking at speed_mps.
+  float body_radius_m = 0.3f;
+  float speed_mps = 1.6f;  // ISO 13855 K, as for every untracked person
+  // A reading this much farther than a held person's point: the camera sees past his place
+  // (twice the disparity step at 4 m, 2 x 0.049 m).
+  float see_past_margin_m = 0.1f;
+};
+
 struct PerceptionConfig {
   // Background: the first learn_frames frames are taken as the empty scene.
   int learn_frames = 30;           // 1..kMaxLearnFrames
@@ -63,6 +77,7 @@ struct PerceptionConfig {
   // Skeleton: fit the body model from the tracker's prediction when one is given
   // (body_model_fit.hpp); false: the first-detection initialisation in every frame.
   bool model_fit = true;
+  HiddenPeopleConfig hidden;
   // Up direction (against gravity) in the Kinect frame; for a mount, R_kinect_base * (0, 0, 1).
   Eigen::Vector3f up_kinect{0.0f, -1.0f, 0.0f};
 };

@@ -68,6 +68,9 @@ struct Margins {
   ArmCapsules caps{};
   int n = 0;
   double sp_tracked_m = 0.0, sp_untracked_m = 0.0;
+  // How far an untracked person may be from his reading: it is a reaction time old and has no
+  // velocity (v_h T_r, plus his own Z_d).
+  double untracked_reach_m = 0.0;
 };
 
 double point_to_capsule_m(const Capsule& c, const Eigen::Vector3d& p) {
@@ -97,10 +100,13 @@ bool link_keeps(const Capsule& c0, const Capsule& c1, const Margins& now,
                                       point_to_capsule_m(c1, human.depth_point_base_m), zone_t)) {
     return false;
   }
-  // Every untracked person in reach: a retreat from the nearest may close on another.
+  // Every untracked person in reach: a retreat from the nearest may close on another. Within
+  // his reach of the link no step is a retreat: he may be on any side of his old reading, and a
+  // step away from it can close on him where he is now (depth suite run 14, Flacco: 3 cycles).
   for (const UntrackedPoint& u : human.untracked) {
-    if (!keeps(point_to_capsule_m(c0, u.p_base_m), point_to_capsule_m(c1, u.p_base_m),
-               d_min + now.sp_untracked_m + u.z_d_m)) {
+    const double before = point_to_capsule_m(c0, u.p_base_m);
+    if (before < now.untracked_reach_m + u.z_d_m) return false;
+    if (!keeps(before, point_to_capsule_m(c1, u.p_base_m), d_min + now.sp_untracked_m + u.z_d_m)) {
       return false;
     }
   }
@@ -137,6 +143,7 @@ Margins margins(const RobotModel& model, const SeparationConfig& config, const J
   m.sp_tracked_m = protective_separation(config, human.v_h_mps, v_arm, t_stop, human.z_d_m).total_m;
   m.sp_untracked_m =
       protective_separation(config, human.untracked_v_h_mps, v_arm, t_stop, 0.0).total_m;
+  m.untracked_reach_m = std::max(human.untracked_v_h_mps, 0.0) * reaction_time_s(config);
   m.plain_m = tracked;
   const double untracked = untracked_grown(m.caps, m.n, human, m.plain_m);
   m.grown_m = std::min(tracked - m.sp_tracked_m, untracked - m.sp_untracked_m);

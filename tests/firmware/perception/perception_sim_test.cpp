@@ -243,7 +243,12 @@ TEST_F(PerceptionSim, TwoPeopleAreTwoCandidatesAndTheNearestCounts) {
   ASSERT_TRUE(one.has_nearest);
   EXPECT_LE(nearest_both, one.nearest_m + 1e-6);
   EXPECT_TRUE(one.tracked_nearest.valid);
-  EXPECT_TRUE(one.untracked_nearest.empty());
+  // No reading of the second person; vanished beside the arm from one frame to the next, he is
+  // held where he was (hidden_people.hpp), and nothing else is untracked.
+  for (const NearestPoint& p : one.untracked_nearest) {
+    EXPECT_GT(p.hidden_reach_m, 0.0);
+    EXPECT_EQ(p.p_kinect_m, both.untracked_nearest[0].p_kinect_m.cast<float>().cast<double>());
+  }
   EXPECT_DOUBLE_EQ(one.tracked_nearest.distance_m, one.nearest_m);
 }
 

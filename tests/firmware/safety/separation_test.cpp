@@ -294,6 +294,30 @@ TEST(SeparationGuard, ARetreatFromOneUntrackedPersonMustNotCloseOnAnother) {
   EXPECT_TRUE(guard_step(model(), sep(), q, q + back * dt, back, both, 0.2).protective_stop);
 }
 
+// An untracked reading is a reaction time old and has no velocity: within v_h T_r + Z_d of it
+// the person may be on any side of it, so a step away from the reading is no retreat there (it
+// may close on him where he is now). Just beyond that reach the same step still is one.
+TEST(SeparationGuard, NoRetreatWithinAnUntrackedPersonsReach) {
+  const JointVector q = JointVector::Zero();
+  const JointVector back = -forward_swing();  // swings the flange away from +x
+  const double dt = 0.004;
+  const Vector3d f = flange_pose(model(), q).translation();
+  const double reach = 1.6 * reaction_time_s(sep()) + 0.02;
+  HumanObstacle h;
+  h.present = true;
+  h.untracked_v_h_mps = 1.6;
+  const auto step_at = [&](double surface_distance_m) {
+    h.untracked = untracked_at({f + Vector3d(0.07 + surface_distance_m, 0, 0)});
+    return guard_step(model(), sep(), q, q + back * dt, back, h, 0.2);
+  };
+  const GuardResult outside = step_at(reach + 0.03);
+  ASSERT_LT(outside.margin_next_m, 0.2);  // inside his S_p: only a retreat passes
+  EXPECT_FALSE(outside.limited);
+  const GuardResult inside = step_at(reach - 0.03);
+  EXPECT_TRUE(inside.limited);
+  EXPECT_TRUE(inside.protective_stop);
+}
+
 // Each untracked person's own Z_d counts: the same point passes with the depth noise and is held
 // back when it may be farther off.
 TEST(SeparationGuard, EachUntrackedPersonKeepsHisOwnPositionUncertainty) {

@@ -1,0 +1,134 @@
+#include "firmware/perception/hidden_people.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "firmware/perception/segmentation.hpp"
+
+namespace aca::perception {
+
+namespace {
+
+// How far a person can have gone from a point in elapsed_s: his body's extent (the nearest
+// point of a body moves over its surface between frames) plus walking at the worst-case speed.
+float reach_m(TimeNs elapsed_ns, const HiddenPeopleConfig& config) {
+  return config.body_radius_m + config.speed_mps * static_cast<float>(to_seconds(elapsed_ns));
+}
+
+bool any_within(std::span<const Eigen::Vector3f> points, const Eigen::Vector3f& p, float radius_m) {
+  return std::any_of(points.begin(), points.end(),
+                     [&](const Eigen::Vector3f& q) { return (q - p).norm() <= radius_m; });
+}
+
+}  // namespace
+
+void HiddenPeople::reset() {
+  held_count_ = 0;
+  previous_count_ = 0;
+  previous_ns_ = 0;
+}
+
+namespace {
+
+// The valid cell nearest to (col, row) within kSearchCells (depth edges and the projector's
+// shadow leave cells without a reading right beside a body's silhouette); -1 when none.
+constexpr int kSearchCells = 3;
+
+int nearest_valid_cell(long col, long row, const GridView& view) {
+  for (int ring = 0; ring <= kSearchCells; ++ring) {
+    for (int dr = -ring; dr <= ring; ++dr) {
+      for (int dc = -ring; dc <= ring; ++dc) {
+        if (std::max(std::abs(dr), std::abs(dc)) != ring) continue;  // this ring's cells only
+        const long c = col + dc, r = row + dr;
+        if (c < 0 || c >= kGridWidth || r < 0 || r >= kGridHeight) continue;
+        const auto cell = static_cast<int>(r * kGridWidth + c);
+        if (view.depth_mm[static_cast<std::size_t>(cell)] != hal::kNoDepth) return cell;
+      }
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+bool sees_past(const Eigen::Vector3f& p_kinect_m, const GridView& view, float margin_m) {
+  if (!(p_kinect_m.z() > 0.0f)) return false;
+  const KinectIntrinsics& k = view.intrinsics;
+  const double u = k.fx * p_kinect_m.x() / p_kinect_m.z() + k.cx;
+  const double v = k.fy * p_kinect_m.y() / p_kinect_m.z() + k.cy;
+  const int found =
+      nearest_valid_cell(std::lround(u / kGridStep), std::lround(v / kGridStep), view);
+  if (found < 0) return false;
+  const auto cell = static_cast<std::size_t>(found);
+  const float z_m = view.depth_mm[cell] * 1e-3f;
+  if (z_m > p_kinect_m.z() + margin_m) return true;
+  if (z_m < p_kinect_m.z() - margin_m || view.mask[cell] == kCellRobot) return false;
+  // A surface at his depth: a person candidate's (he is in its reading again) or the background
+  // (what was there has been absorbed as lasting scenery); a rejected piece keeps him held.
+  const std::uint16_t label = view.labels[cell];
+  return view.mask[cell] == kCellBackground || (label != 0 && label <= kMaxCandidates);
+}
+
+void HiddenPeople::release(int i) {
+  held_[static_cast<std::size_t>(i)] = held_[static_cast<std::size_t>(--held_count_)];
+}
+
+// More held than slots: the one farthest from the arm gives way (the nearer are the danger).
+void HiddenPeople::hold(const Eigen::Vector3f& p_kinect_m, const ArmDistance& arm,
+                        const HiddenPeopleConfig& config) {
+  if (arm.distance(p_kinect_m) >= config.hold_within_m) return;
+  HeldPerson h{p_kinect_m, previous_ns_};
+  if (held_count_ < kMaxHeld) {
+    held_[static_cast<std::size_t>(held_count_++)] = h;
+    return;
+  }
+  int farthest = 0;
+  for (int i = 1; i < held_count_; ++i) {
+    if (arm.distance(held(i).p_kinect_m) > arm.distance(held(farthest).p_kinect_m)) farthest = i;
+  }
+  if (arm.distance(p_kinect_m) < arm.distance(held(farthest).p_kinect_m)) {
+    held_[static_cast<std::size_t>(farthest)] = h;
+  }
+}
+
+// A new reading is one person coming back into view: the nearest held person who can have got
+// there is him (one each: two hidden people need two readings to be released).
+void HiddenPeople::release_reappeared(const Eigen::Vector3f& p_kinect_m, TimeNs now_ns,
+                                      const HiddenPeopleConfig& config) {
+  int best = -1;
+  float best_d = 0.0f;
+  for (int i = 0; i < held_count_; ++i) {
+    const float d = (held(i).p_kinect_m - p_kinect_m).norm();
+    if (d <= reach_m(now_ns - held(i).last_seen_ns, config) && (best < 0 || d < best_d)) {
+      best = i;
+      best_d = d;
+    }
+  }
+  if (best >= 0) release(best);
+}
+
+void HiddenPeople::update(std::span<const Eigen::Vector3f> seen_kinect_m, TimeNs now_ns,
+                          const ArmDistance& arm, const GridView& view,
+                          const HiddenPeopleConfig& config) {
+  const std::span<const Eigen::Vector3f> previous(previous_.data(),
+                                                  static_cast<std::size_t>(previous_count_));
+  const float frame_reach_m = reach_m(now_ns - previous_ns_, config);
+  for (const Eigen::Vector3f& p : previous) {
+    if (!any_within(seen_kinect_m, p, frame_reach_m)) hold(p, arm, config);
+  }
+  for (const Eigen::Vector3f& s : seen_kinect_m) {
+    if (!any_within(previous, s, frame_reach_m)) release_reappeared(s, now_ns, config);
+  }
+  for (int i = held_count_ - 1; i >= 0; --i) {
+    if (sees_past(held(i).p_kinect_m, view, config.see_past_margin_m)) release(i);
+  }
+  previous_count_ = 0;
+  for (const Eigen::Vector3f& s : seen_kinect_m) {
+    if (previous_count_ == kMaxReadings) break;
+    previous_[static_cast<std::size_t>(previous_count_++)] = s;
+  }
+  previous_ns_ = now_ns;
+}
+
+}  // namespace aca::perception
