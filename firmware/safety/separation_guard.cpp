@@ -190,7 +190,7 @@ HumanSpeedSource track_trust(const SeparationConfig& c, const HumanEstimate* h) 
 }
 
 double tracked_speed_towards_mps(const ArmCapsules& caps, int n, const HumanEstimate& h,
-                                 double sigma_k) {
+                                 double sigma_k, double design_speed_mps) {
   double v = 0.0;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const Eigen::Vector3d& p = h.joint_base_m[j];
@@ -208,7 +208,7 @@ double tracked_speed_towards_mps(const ArmCapsules& caps, int n, const HumanEsti
       towards = h.velocity_base_mps[j].norm();
       sd = std::sqrt(std::max(0.0, cov.diagonal().maxCoeff()));
     }
-    v = std::max(v, towards + sigma_k * sd);
+    v = std::max(v, std::max(towards, std::min(towards + sigma_k * sd, design_speed_mps)));
   }
   return v;
 }
@@ -218,7 +218,7 @@ HumanSpeed human_speed(const SeparationConfig& c, const HumanEstimate* h, const 
   HumanSpeed s;
   s.source = track_trust(c, h);
   s.v_h_mps = s.source == HumanSpeedSource::kTracked
-                  ? tracked_speed_towards_mps(caps, n, *h, c.velocity_sigma_k)
+                  ? tracked_speed_towards_mps(caps, n, *h, c.velocity_sigma_k, c.human_speed_mps)
                   : c.human_speed_mps;
   return s;
 }

@@ -20,6 +20,7 @@
 // point) within D_HR_min + S_p of it.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 
 #include "core/nearest_slots.hpp"
 #include "firmware/robot/capsules.hpp"
@@ -55,10 +56,13 @@ struct HumanSpeed {
 HumanSpeedSource track_trust(const SeparationConfig& config, const HumanEstimate* human);
 
 // A tracked joint's speed towards the arm: its velocity along the unit vector to the nearest
-// point of the arm's capsules, plus k sigma of it along the same vector; the fastest joint,
-// never below 0 (base frame).
+// point of the arm's capsules, plus k sigma of it along the same vector, the sigma's share
+// capped at design_speed_mps (the standard's speed: the track may lower v_h below it with
+// confidence, and raise it only by what it measures); the fastest joint, never below 0 (base
+// frame).
 double tracked_speed_towards_mps(const ArmCapsules& caps, int n, const HumanEstimate& human,
-                                 double sigma_k);
+                                 double sigma_k,
+                                 double design_speed_mps = std::numeric_limits<double>::infinity());
 
 // v_h for the person: the tracked figure if the track is trusted, the ISO speed otherwise.
 HumanSpeed human_speed(const SeparationConfig& config, const HumanEstimate* human,

@@ -124,6 +124,22 @@ TEST(HumanSpeed, TheIsoSpeedUnlessTheTrackIsConfirmedCurrentAndConsistent) {
   EXPECT_EQ(track_trust(c, &h), HumanSpeedSource::kInconsistent);
 }
 
+// The sigma's share stops at the standard's speed (ISO 13855's K, the config's human_speed_mps):
+// an uncertain track is no worse than no track. A speed the track measures above it counts.
+TEST(HumanSpeed, TheSigmasShareStopsAtTheStandardsSpeed) {
+  ArmCapsules caps;
+  const int n = arm_capsules(model(), JointVector::Zero(), caps);
+  HumanEstimate h = trusted_track();
+  h.velocity_base_mps[3] = Vector3d(-0.5, 0, 0);                            // 0.5 m/s at the arm
+  h.velocity_cov_base_m2ps2[3] = Eigen::Vector3d(0.25, 0, 0).asDiagonal();  // 0.5 m/s sd
+  EXPECT_NEAR(tracked_speed_towards_mps(caps, n, h, 3.0), 2.0, 0.03);       // uncapped: 0.5 + 1.5
+  EXPECT_NEAR(tracked_speed_towards_mps(caps, n, h, 3.0, 1.6), 1.6, 1e-9);
+  SeparationConfig c;
+  EXPECT_NEAR(human_speed(c, &h, caps, n).v_h_mps, c.human_speed_mps, 1e-9);
+  h.velocity_base_mps[3] = Vector3d(-2.2, 0, 0);  // measured faster than K: the measurement
+  EXPECT_NEAR(tracked_speed_towards_mps(caps, n, h, 3.0, 1.6), 2.2, 0.05);
+}
+
 TEST(HumanSpeed, TrackedSpeedIsTheComponentTowardsTheArmPlusKSigma) {
   ArmCapsules caps;
   const int n = arm_capsules(model(), JointVector::Zero(), caps);
