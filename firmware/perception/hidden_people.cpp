@@ -31,23 +31,27 @@ void HiddenPeople::reset() {
 
 namespace {
 
-// The valid cell nearest to (col, row) within kSearchCells (depth edges and the projector's
-// shadow leave cells without a reading right beside a body's silhouette); -1 when none.
-constexpr int kSearchCells = 3;
+// The cells around a held person's pixel that are looked at: depth edges and the projector's
+// shadow leave cells without a reading right beside a silhouette, so one pixel says too little.
+constexpr int kWindowCells = 3;  // +-3 cells: +-6 px, 2-4 cm at 2-3 m
 
-int nearest_valid_cell(long col, long row, const GridView& view) {
-  for (int ring = 0; ring <= kSearchCells; ++ring) {
-    for (int dr = -ring; dr <= ring; ++dr) {
-      for (int dc = -ring; dc <= ring; ++dc) {
-        if (std::max(std::abs(dr), std::abs(dc)) != ring) continue;  // this ring's cells only
-        const long c = col + dc, r = row + dr;
-        if (c < 0 || c >= kGridWidth || r < 0 || r >= kGridHeight) continue;
-        const auto cell = static_cast<int>(r * kGridWidth + c);
-        if (view.depth_mm[static_cast<std::size_t>(cell)] != hal::kNoDepth) return cell;
-      }
-    }
-  }
-  return -1;
+enum class CellSays : std::uint8_t { kNothing, kPast, kExplained, kMayHide };
+
+// What one cell says of a person who was at depth z_m: a reading beyond him (he is not on this
+// ray), a person candidate's surface or the background at his depth (what is there is known),
+// or anything that may be him or hide him (a nearer surface, the self-filter's cells or a
+// rejected piece at his depth).
+CellSays cell_says(std::size_t cell, float z_m, const GridView& view, float margin_m) {
+  const std::uint16_t z_mm = view.depth_mm[cell];
+  if (z_mm == hal::kNoDepth) return CellSays::kNothing;
+  const float reading_m = z_mm * 1e-3f;
+  if (reading_m > z_m + margin_m) return CellSays::kPast;
+  if (reading_m < z_m - margin_m) return CellSays::kMayHide;
+  const std::uint16_t label = view.labels[cell];
+  const bool candidate =
+      view.mask[cell] == kCellForeground && label != 0 && label <= kMaxCandidates;
+  return candidate || view.mask[cell] == kCellBackground ? CellSays::kExplained
+                                                         : CellSays::kMayHide;
 }
 
 }  // namespace
@@ -55,19 +59,21 @@ int nearest_valid_cell(long col, long row, const GridView& view) {
 bool sees_past(const Eigen::Vector3f& p_kinect_m, const GridView& view, float margin_m) {
   if (!(p_kinect_m.z() > 0.0f)) return false;
   const KinectIntrinsics& k = view.intrinsics;
-  const double u = k.fx * p_kinect_m.x() / p_kinect_m.z() + k.cx;
-  const double v = k.fy * p_kinect_m.y() / p_kinect_m.z() + k.cy;
-  const int found =
-      nearest_valid_cell(std::lround(u / kGridStep), std::lround(v / kGridStep), view);
-  if (found < 0) return false;
-  const auto cell = static_cast<std::size_t>(found);
-  const float z_m = view.depth_mm[cell] * 1e-3f;
-  if (z_m > p_kinect_m.z() + margin_m) return true;
-  if (z_m < p_kinect_m.z() - margin_m || view.mask[cell] == kCellRobot) return false;
-  // A surface at his depth: a person candidate's (he is in its reading again) or the background
-  // (what was there has been absorbed as lasting scenery); a rejected piece keeps him held.
-  const std::uint16_t label = view.labels[cell];
-  return view.mask[cell] == kCellBackground || (label != 0 && label <= kMaxCandidates);
+  const long col = std::lround((k.fx * p_kinect_m.x() / p_kinect_m.z() + k.cx) / kGridStep);
+  const long row = std::lround((k.fy * p_kinect_m.y() / p_kinect_m.z() + k.cy) / kGridStep);
+  if (col < 0 || col >= kGridWidth || row < 0 || row >= kGridHeight) return false;
+  bool any = false;
+  for (long r = std::max(0L, row - kWindowCells);
+       r <= std::min<long>(kGridHeight - 1, row + kWindowCells); ++r) {
+    for (long c = std::max(0L, col - kWindowCells);
+         c <= std::min<long>(kGridWidth - 1, col + kWindowCells); ++c) {
+      const CellSays says =
+          cell_says(static_cast<std::size_t>(r * kGridWidth + c), p_kinect_m.z(), view, margin_m);
+      if (says == CellSays::kMayHide) return false;
+      any = any || says != CellSays::kNothing;
+    }
+  }
+  return any;
 }
 
 void HiddenPeople::release(int i) {

@@ -67,8 +67,10 @@ class HiddenPeople {
   TimeNs previous_ns_ = 0;
 };
 
-// True when the view at p_kinect_m shows that no one hidden is there any more: a reading
-// farther than the point by more than margin_m, or a person candidate's cell at its depth.
+// True when the view around p_kinect_m shows that no one hidden is there any more: every cell
+// with a reading near its pixel reads farther than the point by more than margin_m, or a person
+// candidate's surface or the background at its depth; none nearer, none of the self-filter's or
+// a rejected piece's at its depth.
 bool sees_past(const Eigen::Vector3f& p_kinect_m, const GridView& view, float margin_m);
 
 }  // namespace aca::perception
