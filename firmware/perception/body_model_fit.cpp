@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/packet_sqrt.hpp"
+
 namespace aca::perception {
 namespace {
 
@@ -73,27 +75,75 @@ void BodyModelFit::set_bones() {
 // axis belongs at radius r behind p, along the radial direction that faces the camera (the
 // camera is at the origin: facing it means pointing against p). The move is across the bone
 // only (along its axis a cylinder says nothing) and is shared by the two joints as (1-t, t).
-void BodyModelFit::add_correction(const Eigen::Vector3f& p, int child, float t,
-                                  const Eigen::Vector3f& axis) {
+// A packet of the bone's points at a time, with the scalar form's IEEE operations in its order
+// (Eigen sums a Vector3f as x + (y + z); its branch and normalized()'s as selects), then the
+// double sums point by point in order: the same bits.
+void BodyModelFit::add_corrections(int child, int first, int n) {
+  namespace pk = Eigen::internal;
+  using Packet = pk::packet_traits<float>::type;
+  constexpr int kWidth = pk::packet_traits<float>::size;
   const Bone& b = bone_[child];
-  const Eigen::Vector3f c = b.a + t * b.ab;
-  Eigen::Vector3f radial = p - c;
-  radial -= radial.dot(axis) * axis;
-  if (radial.dot(p) >= 0.0f || radial.squaredNorm() < 1e-8f) {
-    radial = -p;  // the axis is in front of the point: it belongs behind it, seen from the camera
-    radial -= radial.dot(axis) * axis;
-  }
-  Eigen::Vector3f move = p - radial.normalized() * b.radius_m - c;
-  move -= move.dot(axis) * axis;
-  const double wa = 1.0 - t, wb = t;
+  const Eigen::Vector3f& axis = axis_[child];
+  const Packet zero = pk::pset1<Packet>(0.0f);
+  const Packet ux = pk::pset1<Packet>(axis.x()), uy = pk::pset1<Packet>(axis.y()),
+               uz = pk::pset1<Packet>(axis.z());
+  const Packet radius = pk::pset1<Packet>(b.radius_m);
+  const auto dot = [](const Packet& x0, const Packet& y0, const Packet& z0, const Packet& x1,
+                      const Packet& y1, const Packet& z1) {
+    return pk::padd(pk::pmul(x0, x1), pk::padd(pk::pmul(y0, y1), pk::pmul(z0, z1)));
+  };
   BoneSums& sum = sums_[child];
-  sum.aa += wa * wa;
-  sum.ab += wa * wb;
-  sum.bb += wb * wb;
-  sum.ra += wa * move.cast<double>();
-  sum.rb += wb * move.cast<double>();
-  support_[parent_of(child)] += static_cast<float>(wa);
-  support_[child] += static_cast<float>(wb);
+  for (int v = 0; v < n; v += kWidth) {
+    const auto i = static_cast<std::size_t>(first + v);
+    const Packet px = pk::ploadu<Packet>(&corr_.x[i]), py = pk::ploadu<Packet>(&corr_.y[i]),
+                 pz = pk::ploadu<Packet>(&corr_.z[i]), t = pk::ploadu<Packet>(&corr_.t[i]);
+    const Packet cx =
+        pk::padd(pk::pset1<Packet>(b.a.x()), pk::pmul(t, pk::pset1<Packet>(b.ab.x())));
+    const Packet cy =
+        pk::padd(pk::pset1<Packet>(b.a.y()), pk::pmul(t, pk::pset1<Packet>(b.ab.y())));
+    const Packet cz =
+        pk::padd(pk::pset1<Packet>(b.a.z()), pk::pmul(t, pk::pset1<Packet>(b.ab.z())));
+    Packet rx = pk::psub(px, cx), ry = pk::psub(py, cy), rz = pk::psub(pz, cz);
+    const Packet along = dot(rx, ry, rz, ux, uy, uz);
+    rx = pk::psub(rx, pk::pmul(along, ux));
+    ry = pk::psub(ry, pk::pmul(along, uy));
+    rz = pk::psub(rz, pk::pmul(along, uz));
+    // The axis in front of the point: it belongs behind it, seen from the camera.
+    const Packet flip = pk::por(pk::pcmp_le(zero, dot(rx, ry, rz, px, py, pz)),
+                                pk::pcmp_lt(dot(rx, ry, rz, rx, ry, rz), pk::pset1<Packet>(1e-8f)));
+    const Packet nx = pk::pnegate(px), ny = pk::pnegate(py), nz = pk::pnegate(pz);
+    const Packet back = dot(nx, ny, nz, ux, uy, uz);
+    rx = pk::pselect(flip, pk::psub(nx, pk::pmul(back, ux)), rx);
+    ry = pk::pselect(flip, pk::psub(ny, pk::pmul(back, uy)), ry);
+    rz = pk::pselect(flip, pk::psub(nz, pk::pmul(back, uz)), rz);
+    const Packet norm2 = dot(rx, ry, rz, rx, ry, rz);
+    const Packet norm = exact_psqrt(norm2);
+    const Packet nonzero = pk::pcmp_lt(zero, norm2);
+    rx = pk::pselect(nonzero, pk::pdiv(rx, norm), rx);
+    ry = pk::pselect(nonzero, pk::pdiv(ry, norm), ry);
+    rz = pk::pselect(nonzero, pk::pdiv(rz, norm), rz);
+    Packet mx = pk::psub(pk::psub(px, pk::pmul(rx, radius)), cx);
+    Packet my = pk::psub(pk::psub(py, pk::pmul(ry, radius)), cy);
+    Packet mz = pk::psub(pk::psub(pz, pk::pmul(rz, radius)), cz);
+    const Packet across = dot(mx, my, mz, ux, uy, uz);
+    mx = pk::psub(mx, pk::pmul(across, ux));
+    my = pk::psub(my, pk::pmul(across, uy));
+    mz = pk::psub(mz, pk::pmul(across, uz));
+    std::array<float, kWidth> move_x, move_y, move_z;
+    pk::pstoreu(move_x.data(), mx);
+    pk::pstoreu(move_y.data(), my);
+    pk::pstoreu(move_z.data(), mz);
+    const int lanes = std::min(kWidth, n - v);
+    for (int k = 0; k < lanes; ++k) {
+      const double wa = 1.0 - corr_.t[i + k], wb = corr_.t[i + k];
+      const Eigen::Vector3d move(move_x[k], move_y[k], move_z[k]);
+      sum.aa += wa * wa;
+      sum.ab += wa * wb;
+      sum.bb += wb * wb;
+      sum.ra += wa * move;
+      sum.rb += wb * move;
+    }
+  }
 }
 
 // Point residual: P (wa da + wb db) - move, P the projection across the bone (along it a
@@ -176,11 +226,7 @@ void BodyModelFit::assign_block(int first, float gate_m, Assignment& out) const 
       // margin far above float rounding) cannot get nearer, so the exact test below is skipped.
       const Packet reach = pk::padd(pk::pset1<Packet>(b.radius_m), best_s);
       if (!pk::predux_any(pk::pcmp_lt(axis2, pk::pmul(pk::pmul(reach, reach), margin)))) continue;
-      // Eigen's psqrt is an approximation under EIGEN_FAST_MATH: the lanes' roots one by one.
-      std::array<float, kWidth> root;
-      pk::pstoreu(root.data(), axis2);
-      for (float& r : root) r = std::sqrt(r);
-      const Packet norm = pk::ploadu<Packet>(root.data());
+      const Packet norm = exact_psqrt(axis2);
       const Packet s = pk::pabs(pk::psub(norm, pk::pset1<Packet>(b.radius_m)));
       const Packet nearer = pk::pcmp_lt(s, best_s);
       best_s = pk::pselect(nearer, s, best_s);
@@ -198,8 +244,9 @@ float BodyModelFit::iterate(float gate_m, bool rigid) {
   for (BoneSums& sum : sums_)
     sum = BoneSums{0.0, 0.0, 0.0, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   support_.fill(0.0f);
-  int inliers = 0, torso = 0;
+  int inliers = 0, torso = 0, corrections = 0;
   float residual = 0.0f;
+  std::array<int, kJointCount + 1> bone_first{};  // counts, then each bone's first slot
   Assignment block;
   for (int first = 0; first < count_; first += kLanes) {
     assign_block(first, gate_m, block);
@@ -212,8 +259,33 @@ float BodyModelFit::iterate(float gate_m, bool rigid) {
       torso += best == kTrunk ? 1 : 0;
       // Beyond the bone's ends a point lies on a cap (or on a body part the model lacks): it
       // keeps its bone from taking it, but says nothing about where the axis is.
-      if (block.t[k] < 0.0f || block.t[k] > 1.0f) continue;
-      add_correction(points_[static_cast<std::size_t>(first + k)], best, block.t[k], axis_[best]);
+      const float t = block.t[k];
+      if (t < 0.0f || t > 1.0f) continue;
+      // The joints' supports are shared between bones: summed here, in point order.
+      const double wa = 1.0 - t;
+      support_[parent_of(best)] += static_cast<float>(wa);
+      support_[best] += t;
+      corr_.point[corrections] = first + k;
+      corr_.bone[corrections] = best;
+      corr_.point_t[corrections] = t;
+      ++corrections;
+      ++bone_first[best + 1];
+    }
+  }
+  for (int j = 1; j <= kJointCount; ++j) bone_first[j] += bone_first[j - 1];
+  std::array<int, kJointCount> slot;
+  std::copy_n(bone_first.begin(), kJointCount, slot.begin());
+  for (int c = 0; c < corrections; ++c) {
+    const int point = corr_.point[c];
+    const auto s = static_cast<std::size_t>(slot[corr_.bone[c]]++);
+    corr_.x[s] = px_[point];
+    corr_.y[s] = py_[point];
+    corr_.z[s] = pz_[point];
+    corr_.t[s] = corr_.point_t[c];
+  }
+  for (int j = 1; j < kJointCount; ++j) {
+    if (bone_first[j + 1] > bone_first[j]) {
+      add_corrections(j, bone_first[j], bone_first[j + 1] - bone_first[j]);
     }
   }
   report_.inliers = inliers;

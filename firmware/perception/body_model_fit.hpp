@@ -101,8 +101,9 @@ class BodyModelFit {
   // One assignment + correction pass with outlier gate gate_m, moving the whole body as one
   // (rigid) or every joint on its own; returns the largest joint move.
   float iterate(float gate_m, bool rigid);
-  // Adds point p's correction to its bone's sums (the bone ending at child, t along it).
-  void add_correction(const Eigen::Vector3f& p, int child, float t, const Eigen::Vector3f& axis);
+  // Adds the corrections of the points [first, first + n) of corr_ (all on bone `child`, in
+  // point order) to its sums.
+  void add_corrections(int child, int first, int n);
   // The joints' moves: least squares over all bones' sums, each bone's block projected across it
   // (rigid: one move shared by all joints).
   void solve_moves(bool rigid);
@@ -118,6 +119,15 @@ class BodyModelFit {
   std::array<Eigen::Vector3f, kMaxFitPoints> points_;
   std::array<float, kMaxFitPoints> px_, py_, pz_;  // points_ by coordinate
   std::array<Eigen::Vector3f, kJointCount> axis_;  // unit axis of each bone (by child joint)
+  // This iteration's correcting points grouped by bone, in point order within each bone (a
+  // bone's sums see only its own points, so their order is the scalar form's), by coordinate and
+  // t along the bone; padded by a packet for the last one's unused lanes.
+  struct Corrections {
+    std::array<float, kMaxFitPoints + kLanes> x, y, z, t;
+    std::array<int, kMaxFitPoints> point, bone;  // in point order, before grouping
+    std::array<float, kMaxFitPoints> point_t;
+  };
+  Corrections corr_{};
   int count_ = 0;
   std::array<Eigen::Vector3f, kJointCount> joint_;  // current estimate, Kinect frame
   std::array<float, kJointCount> length_m_;         // length of the bone ending at j
