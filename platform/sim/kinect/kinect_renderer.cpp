@@ -222,11 +222,16 @@ void KinectRenderer::raster(const Eigen::Vector3d& a_base, const Eigen::Vector3d
       int col1 = rect.col1;
       hit.narrow_row_span(y, k_.fx, k_.cx, &col0, &col1);
       for_new_columns(col0, col1, done_col0_[row], done_col1_[row], [&](int c0, int c1) {
-        for (int col = c0; col < c1; ++col) {
-          const float t = hit(ray_x_[col], y);
-          if (t < z_row[col]) {  // nearer surface: the background's edge mark no longer applies
-            z_row[col] = t;
-            drop_row[col] = 0;
+        // A packet of pixels at a time; the last packet's lanes past c1 are cast and ignored.
+        for (int col = c0; col < c1; col += kRayLanes) {
+          std::array<float, kRayLanes> t;
+          pk::pstoreu(t.data(), hit(pk::ploadu<RayPacket>(&ray_x_[col]), y));
+          const int lanes = std::min(kRayLanes, c1 - col);
+          for (int k = 0; k < lanes; ++k) {
+            if (t[k] < z_row[col + k]) {  // nearer: the background's edge mark no longer applies
+              z_row[col + k] = t[k];
+              drop_row[col + k] = 0;
+            }
           }
         }
       });

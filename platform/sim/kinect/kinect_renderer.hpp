@@ -15,10 +15,11 @@
 
 #include <Eigen/Geometry>
 
-#include "platform/sim/kinect/background.hpp"
 #include "core/kinect_intrinsics.hpp"
+#include "platform/sim/kinect/background.hpp"
 #include "platform/sim/kinect/noise.hpp"
 #include "platform/sim/kinect/primitives.hpp"
+#include "platform/sim/kinect/ray_cast.hpp"
 
 namespace aca::sim {
 
@@ -102,8 +103,9 @@ class KinectRenderer {
   Xoshiro256 rng_;
   NormalTable normal_;
   std::array<std::uint16_t, 2048> raw_to_mm_lut_{};  // rounded mm of each raw value, 0 = none
-  std::array<float, 640> ray_x_{};                   // (col - cx) / fx
-  std::array<float, 480> ray_y_{};                   // (row - cy) / fy
+  // (col - cx) / fx; padded for the ray casts' last packet of a row
+  std::array<float, 640 + kRayLanes> ray_x_{};
+  std::array<float, 480> ray_y_{};  // (row - cy) / fy
   // The background's true depth, edge mask and sensor-model inputs, once per pose. Each frame
   // works on copies and puts back only the rows' column spans the primitives touched.
   std::array<float, kMaxPixels> background_z_{};
