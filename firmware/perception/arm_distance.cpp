@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/packet_sqrt.hpp"
+
 namespace aca::perception {
 
 void ArmDistance::set(std::span<const Capsule> capsules_base,
@@ -21,24 +23,47 @@ void ArmDistance::set(std::span<const Capsule> capsules_base,
   }
 }
 
-float ArmDistance::distance(const Eigen::Vector3f& p_kinect, int* capsule) const {
-  float best = 1e9f;
-  int best_index = -1;
+float ArmDistance::distance(const Eigen::Vector3f& p_kinect) const {
+  namespace pk = Eigen::internal;
+  return pk::pfirst(distances(pk::pset1<Packet>(p_kinect.x()), pk::pset1<Packet>(p_kinect.y()),
+                              pk::pset1<Packet>(p_kinect.z())));
+}
+
+// The scalar form's operations in its order in every lane (Eigen sums a Vector3f as x + (y + z);
+// std::clamp as two selects; the square root exact).
+ArmDistance::Packet ArmDistance::distances(const Packet& x, const Packet& y,
+                                           const Packet& z) const {
+  namespace pk = Eigen::internal;
+  const Packet zero = pk::pset1<Packet>(0.0f), one = pk::pset1<Packet>(1.0f);
+  Packet best = pk::pset1<Packet>(1e9f);
   for (int i = 0; i < count_; ++i) {
-    const Eigen::Vector3f ap = p_kinect - a_kinect_[i];
-    const float t = std::clamp(ap.dot(axis_kinect_[i]) * inv_length2_[i], 0.0f, 1.0f);
-    const float axis2 = (ap - t * axis_kinect_[i]).squaredNorm();
+    const Eigen::Vector3f& a = a_kinect_[i];
+    const Eigen::Vector3f& axis = axis_kinect_[i];
+    const Packet apx = pk::psub(x, pk::pset1<Packet>(a.x()));
+    const Packet apy = pk::psub(y, pk::pset1<Packet>(a.y()));
+    const Packet apz = pk::psub(z, pk::pset1<Packet>(a.z()));
+    const Packet ux = pk::pset1<Packet>(axis.x()), uy = pk::pset1<Packet>(axis.y()),
+                 uz = pk::pset1<Packet>(axis.z());
+    const Packet along =
+        pk::pmul(pk::padd(pk::pmul(apx, ux), pk::padd(pk::pmul(apy, uy), pk::pmul(apz, uz))),
+                 pk::pset1<Packet>(inv_length2_[i]));
+    const Packet t = pk::pselect(pk::pcmp_lt(along, zero), zero,
+                                 pk::pselect(pk::pcmp_lt(one, along), one, along));
+    const Packet qx = pk::psub(apx, pk::pmul(t, ux));
+    const Packet qy = pk::psub(apy, pk::pmul(t, uy));
+    const Packet qz = pk::psub(apz, pk::pmul(t, uz));
+    const Packet axis2 = pk::padd(pk::pmul(qx, qx), pk::padd(pk::pmul(qy, qy), pk::pmul(qz, qz)));
     // A capsule whose axis lies beyond best + radius (with a margin far above float rounding)
-    // cannot be nearer: its square root is skipped, the result is the same.
-    const float reach = best + radius_[i];
-    if (reach > 0.0f && axis2 > reach * reach * 1.001f) continue;
-    const float d = std::sqrt(axis2) - radius_[i];
-    if (d < best) {
-      best = d;
-      best_index = i;
-    }
+    // cannot be nearer: when no lane's can, its square root is skipped, the result is the same.
+    const Packet radius = pk::pset1<Packet>(radius_[i]);
+    const Packet reach = pk::padd(best, radius);
+    const Packet beyond =
+        pk::pand(pk::pcmp_lt(zero, reach),
+                 pk::pcmp_lt(pk::pmul(pk::pmul(reach, reach), pk::pset1<Packet>(1.001f)), axis2));
+    if (!pk::predux_any(pk::pnot(beyond))) continue;
+    const Packet d = pk::psub(exact_psqrt(axis2), radius);
+    best = pk::pselect(pk::pcmp_lt(d, best), d, best);
   }
-  if (capsule != nullptr) *capsule = best_index;
   return best;
 }
 

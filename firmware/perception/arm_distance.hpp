@@ -19,8 +19,12 @@ class ArmDistance {
   void set(std::span<const Capsule> capsules_base, const Eigen::Isometry3d& base_from_kinect);
   int count() const { return count_; }
   // Signed distance of p_kinect to the nearest capsule surface (m; negative inside); a large
-  // value when there are no capsules. capsule (optional): index of that capsule.
-  float distance(const Eigen::Vector3f& p_kinect, int* capsule = nullptr) const;
+  // value when there are no capsules.
+  float distance(const Eigen::Vector3f& p_kinect) const;
+  // The same for a packet of points (by coordinate), lane by lane distance()'s bits.
+  using Packet = Eigen::internal::packet_traits<float>::type;
+  static constexpr int kLanes = Eigen::internal::packet_traits<float>::size;
+  Packet distances(const Packet& x, const Packet& y, const Packet& z) const;
 
  private:
   std::array<Eigen::Vector3f, kMaxArmCapsulesSeen> a_kinect_;

@@ -137,7 +137,7 @@ void Perception::classify_cells() {
       for (int k = 0; k < BackgroundModel::kBlock; ++k) mask_[cell + k] = kCellBackground;
       continue;
     }
-    for (int k = 0; k < BackgroundModel::kBlock; ++k) classify_cell(cell + k, foreground, robot);
+    classify_block(cell, foreground, robot);
   }
   result_.foreground_cells = foreground;
   result_.robot_cells = robot;
@@ -181,28 +181,51 @@ void Perception::learn_frame() {
   background_.learn(depth_mm_, skip_);
 }
 
-void Perception::classify_cell(int cell, int& foreground, int& robot) {
+// True (and the cell updated as background) unless the cell is foreground.
+bool Perception::classify_background(int cell) {
   const std::uint16_t z_mm = depth_mm_[cell];
   // A cell never learned (a person stood there at boot) learns the scenery once it shows.
-  if (z_mm != hal::kNoDepth && !background_.has_background(cell) && confirmed_scenery(cell, z_mm)) {
-    mask_[cell] = kCellBackground;
-    background_.update(cell, z_mm, config_.background_alpha);
-    return;
+  const bool scenery =
+      z_mm != hal::kNoDepth && !background_.has_background(cell) && confirmed_scenery(cell, z_mm);
+  if (!scenery && background_.is_foreground(cell, z_mm, config_)) return false;
+  mask_[cell] = kCellBackground;
+  background_.update(cell, z_mm, config_.background_alpha);
+  return true;
+}
+
+// The block's foreground cells' arm distances a packet at a time (the block is one row's run
+// of cells); a cell's classification touches only its own statistics, so the order within the
+// block does not matter.
+void Perception::classify_block(int cell, int& foreground, int& robot) {
+  namespace pk = Eigen::internal;
+  static_assert(BackgroundModel::kBlock == ArmDistance::kLanes &&
+                kGridWidth % ArmDistance::kLanes == 0);
+  std::array<bool, ArmDistance::kLanes> front{};
+  bool any = false;
+  for (int k = 0; k < ArmDistance::kLanes; ++k) {
+    front[k] = !classify_background(cell + k);
+    any = any || front[k];
   }
-  if (!background_.is_foreground(cell, z_mm, config_)) {
-    mask_[cell] = kCellBackground;
-    background_.update(cell, z_mm, config_.background_alpha);
-    return;
-  }
-  float d = 1e9f;
-  if (arm_.count() > 0) d = arm_.distance(rays_.point(cell, z_mm * 1e-3f));
-  arm_distance_m_[cell] = d;
-  if (d < config_.self_filter_margin_m) {
-    mask_[cell] = kCellRobot;
-    ++robot;
-  } else {
-    mask_[cell] = kCellForeground;
-    ++foreground;
+  if (!any) return;
+  const auto i = static_cast<std::size_t>(cell);
+  const ArmDistance::Packet z_m = pk::pmul(pk::ploadu<ArmDistance::Packet>(&depth_f_[i]),
+                                           pk::pset1<ArmDistance::Packet>(1e-3f));
+  const ArmDistance::Packet x = pk::pmul(
+      pk::ploadu<ArmDistance::Packet>(&rays_.x[static_cast<std::size_t>(cell % kGridWidth)]), z_m);
+  const ArmDistance::Packet y = pk::pmul(
+      pk::pset1<ArmDistance::Packet>(rays_.y[static_cast<std::size_t>(cell / kGridWidth)]), z_m);
+  std::array<float, ArmDistance::kLanes> d;
+  pk::pstoreu(d.data(), arm_.distances(x, y, z_m));  // 1e9 in every lane without capsules
+  for (int k = 0; k < ArmDistance::kLanes; ++k) {
+    if (!front[k]) continue;
+    arm_distance_m_[cell + k] = d[k];
+    if (d[k] < config_.self_filter_margin_m) {
+      mask_[cell + k] = kCellRobot;
+      ++robot;
+    } else {
+      mask_[cell + k] = kCellForeground;
+      ++foreground;
+    }
   }
 }
 

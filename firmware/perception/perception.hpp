@@ -119,7 +119,8 @@ class Perception {
   // Fills the grid from the frame; sets repeated_ when the grid is the previous one again.
   int subsample(const hal::DepthFrame& frame);
   void classify_cells();
-  void classify_cell(int cell, int& foreground, int& robot);
+  bool classify_background(int cell);
+  void classify_block(int cell, int& foreground, int& robot);
   int choose_tracked() const;
   void find_nearest_points(PerceptionResult& r) const;
   void absorb_lasting_changes();
