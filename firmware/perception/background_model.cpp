@@ -38,12 +38,9 @@ BackgroundModel::Agreement BackgroundModel::agreement(
   Agreement a;
   for (int cell = 0; cell < kGridCells; ++cell) {
     const std::uint16_t z = depth_mm[cell];
-    // Without branches (& for &&: every operand is defined for every cell): whether a cell
-    // counts changes at every silhouette and hole, which a predictor cannot learn.
-    const bool compared = (z != hal::kNoDepth) & (ignore[cell] == 0) & has_background(cell);
-    a.compared += compared ? 1 : 0;
-    const float difference = z - mean_mm_[cell];
-    if (compared && beyond_noise(cell, difference, config)) ++a.farther;
+    if (z == hal::kNoDepth || ignore[cell] != 0 || !has_background(cell)) continue;
+    ++a.compared;
+    if (beyond_noise(cell, z - mean_mm_[cell], config)) ++a.farther;
   }
   return a;
 }

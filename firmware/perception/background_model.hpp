@@ -59,8 +59,8 @@ class BackgroundModel {
   }
   // The cell's background had a reading in at least kMinValidFraction of the frames.
   bool has_background(int cell) const {
-    return (valid_[cell] > 0) &
-           (valid_[cell] >= kMinValidFraction * std::min<int>(frames_, kValidCap));
+    return valid_[cell] > 0 &&
+           valid_[cell] >= kMinValidFraction * std::min<int>(frames_, kValidCap);
   }
   // A difference from the background (mm) larger than every margin: the cheap fixed one first
   // (most cells are background), the square root only for the cells that pass it.

@@ -99,7 +99,7 @@ struct CapsuleRay : AxisRay {
         bz(static_cast<float>(b_kinect.z())) {}
   // The depth of kRayLanes neighbouring pixels of row y (x: each lane's ray x), or kMiss; the
   // branches of a ray at a time as selects.
-  RayPacket operator()(const RayPacket& x, float y) const {
+  EIGEN_ALWAYS_INLINE RayPacket operator()(const RayPacket& x, float y) const {
     const Terms q = terms(x, y);
     const RayPacket zero = pk::pset1<RayPacket>(0.0f);
     const RayPacket across_axis = across(q);
@@ -137,7 +137,7 @@ struct CapsuleRay : AxisRay {
 struct CylinderRay : AxisRay {
   using AxisRay::AxisRay;
   // As CapsuleRay's, with flat caps.
-  RayPacket operator()(const RayPacket& x, float y) const {
+  EIGEN_ALWAYS_INLINE RayPacket operator()(const RayPacket& x, float y) const {
     const Terms q = terms(x, y);
     const RayPacket zero = pk::pset1<RayPacket>(0.0f);
     const RayPacket root = exact_psqrt(q.h);
