@@ -62,6 +62,9 @@ inline constexpr std::array<const char*, kJointCount> kJointName = {
 // The Kinect v1 SDK reports up to six players (NUI_SKELETON_COUNT), two of them with full
 // skeletons (NUI_SKELETON_MAX_TRACKED_COUNT): the other four come as position-only players.
 inline constexpr int kMaxPositionOnlyPlayers = 4;
+// People with a track of their own (a UKF each in the control loop, a track slot each in depth
+// perception), as the SDK's two skeletons. Everyone beyond is an untracked obstacle.
+inline constexpr int kMaxTrackedPeople = 2;
 
 // One skeleton observation in the Kinect frame: the camera's optical frame, right-handed, x right,
 // y down, z forward along the optical axis, metres (firmware/common/camera_pose.hpp). Joints with
@@ -73,8 +76,9 @@ struct SkeletonMeasurement {
   std::array<Eigen::Vector3d, kJointCount> joint_kinect_m{};
   std::array<float, kJointCount> confidence{};  // 0..1
   std::array<bool, kJointCount> visible{};
-  // A second person in view (the Kinect SDK tracks two skeletons). Never tracked, only kept
-  // away from: the nearest point of its body counts for safety at the worst-case human speed.
+  // A second person in view (the Kinect SDK tracks two skeletons, each under its own track id:
+  // this is the second id's). The control loop's second tracker fuses it; while that track is
+  // not up, the nearest point of its body counts for safety at the worst-case human speed.
   bool other_detected = false;
   std::array<Eigen::Vector3d, kJointCount> other_joint_kinect_m{};
   std::array<bool, kJointCount> other_visible{};

@@ -47,6 +47,10 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   state_.q_meas_rad = start_q_;
   base_from_kinect_ = base_from_kinect(config.camera.mount);
   storage_->tracker.configure(config.tracking, base_from_kinect_);
+  storage_->second_tracker.configure(config.tracking, base_from_kinect_);
+  human_ = second_ = nullptr;
+  step_phase_ = 2 * kUpdateParts;
+  second_waiting_ = false;
   storage_->perception.configure(perception_config(config, base_from_kinect_));
   if (io_.background != nullptr) storage_->perception.restore_background(*io_.background);
   storage_->perception_task.configure(robot_, base_from_kinect_, storage_->perception,
@@ -359,11 +363,21 @@ bool ControlLoop::take_skeleton(const SkeletonMeasurement& m) {
   return true;
 }
 
-// The second skeleton's body and each position-only player's body-sized cylinder, each person's
-// nearest point to the arm as it is now: one slot each for safety.
+// The second skeleton is the second tracker's measurement (the SDK's second track id), and the
+// nearest point of its body to the arm as it is now the second person's point (held until the
+// next measurement, as a depth point; at the ISO speed until his track is trusted). Each
+// position-only player's body-sized cylinder: his nearest point, one untracked slot each.
 void ControlLoop::take_untracked_skeletons(const SkeletonMeasurement& m) {
   UntrackedPoints& points = state_.untracked.points;
   points.clear();
+  SkeletonMeasurement& second = state_.second_measurement;
+  second.time_ns = m.time_ns;
+  second.sequence = m.sequence;
+  second.person_detected = m.other_detected;
+  second.joint_kinect_m = m.other_joint_kinect_m;
+  second.visible = m.other_visible;
+  for (std::size_t j = 0; j < kJointCount; ++j) second.confidence[j] = m.other_visible[j] ? 1.0f : 0.0f;
+  state_.depth.has_second_point = false;
   if (!m.other_detected && m.position_only_count <= 0) return;
   ArmCapsules caps;
   const int n = arm_capsules(robot_, state_.q_meas_rad, caps);
@@ -371,7 +385,8 @@ void ControlLoop::take_untracked_skeletons(const SkeletonMeasurement& m) {
   if (m.other_detected &&
       untracked_nearest_point(m.other_joint_kinect_m, m.other_visible, base_from_kinect_, caps, n,
                               capsule_links(robot_.config().capsules), u.p_base_m)) {
-    points.add(u, depth_point_distance(caps, n, u.p_base_m).distance_m);
+    state_.depth.has_second_point = true;
+    state_.depth.second_point_base_m = u.p_base_m;
   }
   const int players = std::min(m.position_only_count, kMaxPositionOnlyPlayers);
   for (int i = 0; i < players; ++i) {
@@ -415,6 +430,7 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
   if (r.verdict == V::kRepeated || r.verdict == V::kTruncated) return;
   DepthView& depth = state_.depth;
   depth.has_point = false;
+  depth.has_second_point = false;
   state_.untracked.points.clear();
   depth.learning = r.verdict == V::kLearning || r.verdict == V::kChecking;
   view_usable_ = !view_lost(r.verdict);
@@ -425,6 +441,7 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
   }
   if (r.verdict != V::kProcessed) return;
   state_.measurement = r.skeleton;
+  state_.second_measurement = r.second_skeleton;
   state_.new_measurement = true;
   last_skeleton_seq_ = r.skeleton.sequence;
   depth.has_point = r.tracked_nearest.valid;
@@ -432,6 +449,8 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
     depth.point_base_m = base_from_kinect_ * r.tracked_nearest.p_kinect_m;
     depth.point_distance_m = r.tracked_nearest.distance_m;
   }
+  depth.has_second_point = r.second_nearest.valid;
+  if (depth.has_second_point) depth.second_point_base_m = base_from_kinect_ * r.second_nearest.p_kinect_m;
   for (int i = 0; i < r.untracked_nearest.size(); ++i) {
     const perception::NearestPoint& p = r.untracked_nearest[i];
     state_.untracked.points.add({base_from_kinect_ * p.p_kinect_m, 0.0}, p.distance_m);
@@ -442,19 +461,43 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
 // extrapolated to the cycle's time. One filter step is spread over three cycles (the sigma
 // points in the frame's cycle, the prior's moments in the next, the measurement in the third)
 // so that no cycle pays for more than a third of a step: the fusion waits two periods (8 ms of
-// the 33 ms between frames; the guard's reaction_cycles count them).
+// the 33 ms between frames; the guard's reaction_cycles count them). The second tracker's step
+// follows in the three cycles after (its fusion waits kUpdateParts more: the guard counts them
+// for him, second_track_config), so two tracks still cost a third of a step per cycle. A frame
+// that comes before the second's step began leaves it out (he misses that frame); one that comes
+// while it runs completes it at once (both counted in RunStatistics).
 void ControlLoop::estimate_track_human() {
   HumanTracker& tracker = storage_->tracker;
+  HumanTracker& second = storage_->second_tracker;
   if (state_.new_measurement) {
+    if (second_waiting_) {
+      ++stats_.second_frames_skipped;
+    } else if (step_phase_ >= kUpdateParts && step_phase_ < 2 * kUpdateParts - 1) {
+      ++stats_.second_steps_completed_early;
+      second.finish_update();
+    }
     tracker.begin_update(state_.measurement);
+    second_pending_ = state_.second_measurement;
+    second_waiting_ = true;
+    step_phase_ = 0;
     ++stats_.measurements;
   } else {
-    tracker.continue_update();
+    if (step_phase_ < 2 * kUpdateParts) ++step_phase_;
+    if (step_phase_ < kUpdateParts) {
+      tracker.continue_update();
+    } else if (step_phase_ == kUpdateParts && second_waiting_) {
+      second.begin_update(second_pending_);
+      second_waiting_ = false;
+    } else if (step_phase_ < 2 * kUpdateParts) {
+      second.continue_update();
+    }
   }
   const HumanEstimate& h = tracker.predict_to(state_.now);
   human_ = h.tracked ? &h : nullptr;
-  // The perception task starts its next frame's body-model fit from this estimate.
-  if (io_.camera != nullptr) storage_->perception_task.publish_track(h);
+  const HumanEstimate& h2 = second.predict_to(state_.now);
+  second_ = h2.tracked ? &h2 : nullptr;
+  // The perception task starts its next frame's body-model fits from these estimates.
+  if (io_.camera != nullptr) storage_->perception_task.publish_tracks(h, &h2);
 }
 
 // The expert system: the scene assessed (closest human-robot pair, approach speed, protective
@@ -462,16 +505,17 @@ void ControlLoop::estimate_track_human() {
 void ControlLoop::decide_rule_table() {
   AvoidanceController& avoidance = storage_->avoidance;
   avoidance.set_depth_point(state_.depth.has_point, state_.depth.point_base_m);
+  avoidance.set_second_depth_point(state_.depth.has_second_point, state_.depth.second_point_base_m);
   avoidance.set_untracked_points(state_.untracked.points);
   const RuleDecision& d = avoidance.decide(robot_, path_, path_state_, state_.q_cmd_rad, human_,
-                                           to_seconds(state_.now));
+                                           second_, to_seconds(state_.now));
   const auto action = static_cast<std::uint8_t>(avoidance.input().action);
   if (action != state_.action) ++stats_.action_changes;
   state_.action = action;
   state_.rule = static_cast<std::uint16_t>(d.rule);
   const Situation& s = avoidance.input().situation;
   state_.human = HumanSummary{};
-  state_.human.tracked = human_ != nullptr;
+  state_.human.tracked = human_ != nullptr || second_ != nullptr;
   if (s.present) {
     state_.human.nearest_base_m = s.pair.p_human_base_m;
     state_.human.min_separation_m = s.separation_m;
@@ -591,7 +635,8 @@ void ControlLoop::publish_status(TimeNs compute_ns) {
   s.has_stop_reason = supervisor_.has_stop_reason();
   s.stop_reason = supervisor_.stop_reason();
   s.separation_m = state_.human.min_separation_m;
-  s.people = (state_.human.tracked ? 1 : 0) + state_.untracked.points.size();
+  s.people = (human_ != nullptr ? 1 : 0) + (second_ != nullptr ? 1 : 0) +
+             state_.untracked.points.size();
   for (int j = 0; j < kArmJoints; ++j) {
     s.drive_state[static_cast<std::size_t>(j)] =
         drives_->feedback().joints[static_cast<std::size_t>(j)].state;
@@ -665,7 +710,11 @@ void ControlLoop::record_telemetry(TimeNs compute_ns,
   r.protective_distance_m = state_.human.protective_distance_m;
   r.replans = state_.replans;
   r.on_path = state_.on_path ? 1 : 0;
-  if (human_ != nullptr) record_body(*human_, r);
+  if (human_ != nullptr) {
+    record_body(*human_, r);
+  } else if (second_ != nullptr) {
+    record_body(*second_, r);
+  }
   r.min_separation_m = state_.human.min_separation_m;
   r.approach_speed_mps = state_.human.approach_speed_mps;
   for (int s = 0; s < kStageCount; ++s) {

@@ -58,6 +58,7 @@ struct ControlStorage {
   CycleTiming timing;
   TelemetryRing telemetry;
   HumanTracker tracker;               // the 90-state UKF and its workspaces (~0.5 MB)
+  HumanTracker second_tracker;        // the second tracked person's (track slot 1)
   AvoidanceController avoidance;      // rule table, APF / Flacco planner, separation guard
   perception::Perception perception;  // depth frame -> skeleton + nearest point (~3.4 MB)
   PerceptionTask perception_task;     // runs `perception` off the cycle, its mailbox and history
@@ -69,6 +70,10 @@ struct DepthView {
   bool has_point = false;  // the tracked person's nearest depth point to the arm, last frame
   Eigen::Vector3d point_base_m = Eigen::Vector3d::Zero();
   double point_distance_m = 0.0;  // that point to the arm's surface (perception's figure)
+  // The second tracked person's (track slot 1): his nearest depth point, or on the skeleton
+  // sensor the nearest point of the second skeleton as measured (both grow at his own v_h).
+  bool has_second_point = false;
+  Eigen::Vector3d second_point_base_m = Eigen::Vector3d::Zero();
 };
 
 // The nearest point of each person the sensor sees but nobody tracks (other depth candidates,
@@ -93,6 +98,7 @@ struct CycleState {
   hal::CameraStatus camera_status = hal::CameraStatus::kNoDevice;
   bool new_measurement = false;
   SkeletonMeasurement measurement;
+  SkeletonMeasurement second_measurement;  // the second track's, same frame (new_measurement)
   JointVector q_meas_rad = JointVector::Zero();
   DepthView depth;
   UntrackedView untracked;
@@ -121,6 +127,11 @@ struct RunStatistics {
   TimeNs drives_enabled_at = -1;     // all six in operation enabled (-1: never)
   double ee_path_error_max_m = 0.0;  // while on the path
   std::uint64_t measurements = 0;
+  // Frames the second tracker could not take because the next frame came before its step's
+  // turn (the steps are interleaved: docs/tracking.md, Two tracks), and second-track steps a
+  // new frame had to complete at once.
+  std::uint64_t second_frames_skipped = 0;
+  std::uint64_t second_steps_completed_early = 0;
   double path_cycles = 0.0;      // working-path cycles completed
   double path_progress_m = 0.0;  // working-path progress (arc length) over the run
   // Changes of the rule table's action (CycleState::action) from one cycle to the next.
@@ -223,6 +234,12 @@ class ControlLoop {
   JointVector q_cmd_sent_rad_ = JointVector::Zero();        // the last command sent
   JointVector q_cmd_velocity_rad_s_ = JointVector::Zero();  // its change over the last period
   const HumanEstimate* human_ = nullptr;  // this cycle's estimate, when a person is tracked
+  const HumanEstimate* second_ = nullptr;  // ... of the second tracked person
+  // The two filter steps of a frame are interleaved (kUpdateParts cycles each): the first
+  // tracker's in the frame's cycle and the next two, the second's in the three after.
+  int step_phase_ = 0;           // cycles since the last new measurement
+  bool second_waiting_ = false;  // second_pending_ waits for its turn
+  SkeletonMeasurement second_pending_;
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;
   CycleState state_;

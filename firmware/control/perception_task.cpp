@@ -57,7 +57,7 @@ void PerceptionTask::process(const hal::DepthFrame& frame) {
   const int n = m.pose == PoseLookup::kEmpty ? 0 : arm_capsules(*robot_, q_rad, capsules);
   m.result = perception_->process(
       frame, std::span<const Capsule>(capsules.data(), static_cast<std::size_t>(n)),
-      base_from_kinect_, prior_at(frame.capture_time));
+      base_from_kinect_, prior_at(frame.capture_time, 0), prior_at(frame.capture_time, 1));
   m.index = published_ + 1;
   ++frames_;
   if (m.result.skeleton.person_detected) ++frames_with_person_;
@@ -65,28 +65,37 @@ void PerceptionTask::process(const hal::DepthFrame& frame) {
   frame_time_.add(m.compute_ns);
 }
 
-const perception::SkeletonPrior* PerceptionTask::prior_at(TimeNs capture_time) {
-  const TrackSnapshot* track = track_.acquire();
-  prior_.valid = false;
-  if (track == nullptr || !track->tracked) return nullptr;
+const perception::SkeletonPrior* PerceptionTask::prior_at(TimeNs capture_time, int slot) {
+  const TrackSnapshots* tracks = track_.acquire();
+  perception::SkeletonPrior& prior = prior_[static_cast<std::size_t>(slot)];
+  prior.valid = false;
+  if (tracks == nullptr) return nullptr;
+  const TrackSnapshot* track = &(*tracks)[static_cast<std::size_t>(slot)];
+  if (!track->tracked) return nullptr;
   const double age_s = to_seconds(capture_time - track->time_ns);
   if (std::abs(age_s) > kMaxTrackAgeS) return nullptr;
   const double dt_s = std::clamp(age_s, -kMaxExtrapolationS, kMaxExtrapolationS);
   const Eigen::Isometry3d kinect_from_base = base_from_kinect_.inverse();
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    prior_.joint_kinect_m[j] =
+    prior.joint_kinect_m[j] =
         kinect_from_base * (track->joint_base_m[j] + dt_s * track->velocity_base_mps[j]);
   }
-  prior_.valid = true;
-  return &prior_;
+  prior.valid = true;
+  return &prior;
 }
 
-void PerceptionTask::publish_track(const HumanEstimate& estimate) {
-  TrackSnapshot& s = track_.back();
-  s.tracked = estimate.tracked;
-  s.time_ns = estimate.time_ns;
-  s.joint_base_m = estimate.joint_base_m;
-  s.velocity_base_mps = estimate.velocity_base_mps;
+void PerceptionTask::publish_tracks(const HumanEstimate& first, const HumanEstimate* second) {
+  TrackSnapshots& tracks = track_.back();
+  const std::array<const HumanEstimate*, kMaxTrackedPeople> estimates = {&first, second};
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    TrackSnapshot& s = tracks[k];
+    const HumanEstimate* e = estimates[k];
+    s.tracked = e != nullptr && e->tracked;
+    if (!s.tracked) continue;
+    s.time_ns = e->time_ns;
+    s.joint_base_m = e->joint_base_m;
+    s.velocity_base_mps = e->velocity_base_mps;
+  }
   track_.publish();
 }
 

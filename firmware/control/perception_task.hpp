@@ -44,6 +44,8 @@ struct TrackSnapshot {
   std::array<Eigen::Vector3d, kJointCount> joint_base_m{};
   std::array<Eigen::Vector3d, kJointCount> velocity_base_mps{};
 };
+// Both tracks' (track slot k = perception's slot k = the loop's tracker k), published together.
+using TrackSnapshots = std::array<TrackSnapshot, kMaxTrackedPeople>;
 
 enum class Publish : std::uint8_t {
   kNow,    // the result is visible to the next take() (a perception thread)
@@ -66,11 +68,13 @@ class PerceptionTask {
   // Consumer side: the newest message when it is newer than the last one taken, else nullptr.
   const PerceptionMessage* take();
   JointHistory& history() { return history_; }
-  // The tracker's newest estimate for the next frames' model fit (latest wins, never waits).
-  void publish_track(const HumanEstimate& estimate);
-  // Producer side (process() calls it per frame): the newest track extrapolated to
+  // The trackers' newest estimates for the next frames' model fit (latest wins, never waits);
+  // publish_track: the first track alone (the second none).
+  void publish_tracks(const HumanEstimate& first, const HumanEstimate* second);
+  void publish_track(const HumanEstimate& estimate) { publish_tracks(estimate, nullptr); }
+  // Producer side (process() calls it per frame): the newest track `slot` extrapolated to
   // capture_time in the Kinect frame; nullptr when there is none.
-  const perception::SkeletonPrior* prior_at(TimeNs capture_time);
+  const perception::SkeletonPrior* prior_at(TimeNs capture_time, int slot = 0);
 
   // Figures of the run (read after the producer stopped, or from the producer's thread).
   const CycleHistogram& frame_time() const { return frame_time_; }
@@ -91,7 +95,7 @@ class PerceptionTask {
   Eigen::Isometry3d base_from_kinect_ = Eigen::Isometry3d::Identity();
   TripleBuffer<PerceptionMessage> mailbox_;
   JointHistory history_;
-  TripleBuffer<TrackSnapshot> track_;  // control thread -> task
+  TripleBuffer<TrackSnapshots> track_;  // control thread -> task
   CycleHistogram frame_time_;
   // Producer-owned.
   bool has_frame_ = false;
@@ -100,7 +104,7 @@ class PerceptionTask {
   std::uint64_t published_ = 0;
   std::uint64_t frames_ = 0;
   std::uint64_t frames_with_person_ = 0;
-  perception::SkeletonPrior prior_;
+  std::array<perception::SkeletonPrior, kMaxTrackedPeople> prior_;
   // Consumer-owned.
   std::uint64_t taken_ = 0;
 };

@@ -19,7 +19,8 @@ void Perception::configure(const PerceptionConfig& config) {
 
 void Perception::reset() {
   background_.reset();
-  has_track_ = false;
+  slots_.fill(TrackSlot{});
+  last_track_id_ = 0;
   sequence_ = 0;
   has_grid_ = false;
   stored_ = false;
@@ -206,29 +207,98 @@ void Perception::classify_cell(int cell, int& foreground, int& robot) {
   }
 }
 
-// The tracked person: the candidate nearest the last tracked centroid within the gate; else
-// (first detection, or the track jumped) the largest candidate by visible area.
-int Perception::choose_tracked() const {
+// The tracked people. Each active track slot is matched to the candidate nearest where its person
+// should be: his last centroid, or that moved on at his last velocity (a walker hidden by the
+// arm or by the other person goes on walking; one who stopped stays), within the gate, which
+// widens the longer he is unseen. The nearest slot-candidate pair is matched first (so in a
+// crossing each person keeps the candidate nearest his own track). A candidate no track claims
+// takes a free slot (the largest first: who is tracked first, as before); a slot whose person
+// stays unseen for track_hold_s is freed.
+void Perception::choose_tracked(TimeNs capture_time,
+                                std::array<int, kMaxTrackedPeople>& chosen) {
+  chosen.fill(-1);
   const int n = segmentation_.candidates();
-  if (n == 0) return -1;
-  int best = -1;
-  if (has_track_) {
-    float best_d = config_.track_gate_m;
-    for (int i = 0; i < n; ++i) {
-      const float d =
-          (segmentation_.candidate(i).centroid_kinect_m - track_centroid_kinect_m_).norm();
-      if (d < best_d) {
-        best_d = d;
-        best = i;
-      }
+  std::array<bool, kMaxCandidates> taken{};
+  for (TrackSlot& slot : slots_) {
+    if (slot.active && static_cast<float>(to_seconds(capture_time - slot.seen_ns)) >
+                           config_.track_hold_s) {
+      slot = TrackSlot{};
     }
   }
-  if (best >= 0) return best;
-  best = 0;
-  for (int i = 1; i < n; ++i) {
-    if (segmentation_.candidate(i).area_m2 > segmentation_.candidate(best).area_m2) best = i;
+  // Greedy on distance: at most kMaxTrackedPeople rounds.
+  for (int round = 0; round < kMaxTrackedPeople; ++round) {
+    int best_slot = -1, best_cand = -1;
+    float best_d = 0.0f;
+    for (int k = 0; k < kMaxTrackedPeople; ++k) {
+      const TrackSlot& slot = slots_[static_cast<std::size_t>(k)];
+      if (!slot.active || chosen[static_cast<std::size_t>(k)] >= 0) continue;
+      const float unseen_s =
+          std::max(0.0f, static_cast<float>(to_seconds(capture_time - slot.seen_ns)));
+      const Eigen::Vector3f moved_on =
+          slot.centroid_kinect_m + std::min(unseen_s, config_.track_hold_s) *
+                                       slot.velocity_kinect_mps;
+      const float gate = config_.track_gate_m +
+                         config_.track_gate_growth_mps * std::max(0.0f, unseen_s - 0.05f);
+      for (int i = 0; i < n && i < kMaxCandidates; ++i) {
+        if (taken[static_cast<std::size_t>(i)]) continue;
+        const Eigen::Vector3f& c = segmentation_.candidate(i).centroid_kinect_m;
+        const float d = std::min((c - slot.centroid_kinect_m).norm(), (c - moved_on).norm());
+        if (d < gate && (best_slot < 0 || d < best_d)) {
+          best_slot = k, best_cand = i, best_d = d;
+        }
+      }
+    }
+    if (best_slot < 0) break;
+    chosen[static_cast<std::size_t>(best_slot)] = best_cand;
+    taken[static_cast<std::size_t>(best_cand)] = true;
   }
-  return best;
+  // One track alone, unseen while someone is seen: the track jumped (a blob merged or split)
+  // and, as with a single track, is started afresh on the largest candidate (a new id). With
+  // two tracks each keeps his slot while hidden.
+  int active = 0, lone = -1;
+  for (int k = 0; k < kMaxTrackedPeople; ++k) {
+    if (slots_[static_cast<std::size_t>(k)].active) ++active, lone = k;
+  }
+  std::array<int, kMaxTrackedPeople> order{};
+  for (int k = 0; k < kMaxTrackedPeople; ++k) order[static_cast<std::size_t>(k)] = k;
+  if (active == 1 && chosen[static_cast<std::size_t>(lone)] < 0 && n > 0) {
+    slots_[static_cast<std::size_t>(lone)].active = false;
+    std::swap(order[0], order[static_cast<std::size_t>(lone)]);  // the jumped track first
+  }
+  // Free slots, in order, take the largest unclaimed candidates.
+  for (const int k : order) {
+    if (slots_[static_cast<std::size_t>(k)].active) continue;
+    int best = -1;
+    for (int i = 0; i < n && i < kMaxCandidates; ++i) {
+      if (taken[static_cast<std::size_t>(i)]) continue;
+      if (best < 0 || segmentation_.candidate(i).area_m2 > segmentation_.candidate(best).area_m2)
+        best = i;
+    }
+    if (best < 0) break;
+    chosen[static_cast<std::size_t>(k)] = best;
+    taken[static_cast<std::size_t>(best)] = true;
+  }
+  // The slots follow their people: the centroid's velocity low-passed over about three frames
+  // (a merged or split blob jumps its centroid), and only between frames close in time.
+  for (int k = 0; k < kMaxTrackedPeople; ++k) {
+    const int i = chosen[static_cast<std::size_t>(k)];
+    if (i < 0) continue;
+    TrackSlot& slot = slots_[static_cast<std::size_t>(k)];
+    const Eigen::Vector3f& c = segmentation_.candidate(i).centroid_kinect_m;
+    const float dt = static_cast<float>(to_seconds(capture_time - slot.seen_ns));
+    if (!slot.active) {
+      slot.velocity_kinect_mps.setZero();
+      slot.id = ++last_track_id_;
+    } else if (dt > 1e-3f && dt < 0.1f) {
+      constexpr float kMaxSpeedMps = 2.5f;  // faster than any walk: the blob jumped
+      Eigen::Vector3f v = (c - slot.centroid_kinect_m) / dt;
+      if (v.norm() > kMaxSpeedMps) v *= kMaxSpeedMps / v.norm();
+      slot.velocity_kinect_mps += 0.35f * (v - slot.velocity_kinect_mps);
+    }
+    slot.active = true;
+    slot.seen_ns = capture_time;
+    slot.centroid_kinect_m = c;
+  }
 }
 
 // Foreground that is no person (and not the robot) becomes background once it stayed put for
@@ -272,6 +342,7 @@ void add_untracked(const Component& c, NearestSlots<NearestPoint>& slots) {
 void Perception::find_nearest_points(PerceptionResult& r) const {
   r.tracked_nearest = NearestPoint{};
   r.untracked_nearest.clear();
+  r.second_nearest = NearestPoint{};
   if (arm_.count() == 0) return;
   NearestPoint all;
   for (int i = 0; i < r.candidates; ++i) {
@@ -279,6 +350,8 @@ void Perception::find_nearest_points(PerceptionResult& r) const {
     keep_nearer(c, all);
     if (i == r.tracked) {
       keep_nearer(c, r.tracked_nearest);
+    } else if (i == r.tracked_second) {
+      keep_nearer(c, r.second_nearest);
     } else {
       add_untracked(c, r.untracked_nearest);
     }
@@ -293,17 +366,17 @@ void Perception::find_nearest_points(PerceptionResult& r) const {
 // The first-detection initialisation, replaced by the body model's fit when the tracker's
 // prediction is for this person (its joints' mean within the track gate of the candidate's
 // centroid) and the fit (from the prediction or from the initialisation) converges.
-void Perception::fit_skeleton(const Component& person, const SkeletonPrior* prior) {
-  SkeletonMeasurement& out = result_.skeleton;
+void Perception::fit_skeleton(const Component& person, const SkeletonPrior* prior,
+                              SkeletonMeasurement& out, SkeletonSource& source) {
   skeleton_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, body_, config_, out);
-  result_.skeleton_source = SkeletonSource::kInitialisation;
+  source = SkeletonSource::kInitialisation;
   if (config_.model_fit && prior != nullptr && prior->valid) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& j : prior->joint_kinect_m) mean += j / kJointCount;
     const bool matches =
         (mean.cast<float>() - person.centroid_kinect_m).norm() < config_.track_gate_m;
     if (matches && model_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, *prior, out)) {
-      result_.skeleton_source = SkeletonSource::kModelFit;
+      source = SkeletonSource::kModelFit;
     }
   }
 }
@@ -311,18 +384,23 @@ void Perception::fit_skeleton(const Component& person, const SkeletonPrior* prio
 const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
                                             std::span<const Capsule> capsules_base,
                                             const Eigen::Isometry3d& base_from_kinect,
-                                            const SkeletonPrior* prior) {
+                                            const SkeletonPrior* prior,
+                                            const SkeletonPrior* second_prior) {
   PerceptionResult& r = result_;
-  r.skeleton.time_ns = frame.capture_time;
   r.skeleton.sequence = ++sequence_;
-  r.skeleton.person_detected = false;
-  r.skeleton.visible.fill(false);
-  r.skeleton.confidence.fill(0.0f);
+  for (SkeletonMeasurement* m : {&r.skeleton, &r.second_skeleton}) {
+    m->time_ns = frame.capture_time;
+    m->sequence = r.skeleton.sequence;
+    m->person_detected = false;
+    m->visible.fill(false);
+    m->confidence.fill(0.0f);
+  }
   r.candidates = 0;
-  r.tracked = -1;
-  r.skeleton_source = SkeletonSource::kNone;
+  r.tracked = r.tracked_second = -1;
+  r.skeleton_source = r.second_skeleton_source = SkeletonSource::kNone;
   r.has_nearest = false;
   r.tracked_nearest = NearestPoint{};
+  r.second_nearest = NearestPoint{};
   r.untracked_nearest.clear();
   r.foreground_cells = r.robot_cells = 0;
   r.farther_share = 0.0f;
@@ -345,13 +423,20 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   }
   r.candidates =
       segmentation_.run(depth_mm_, mask_, arm_distance_m_, rays_, intrinsics_, body_, config_);
-  r.tracked = choose_tracked();
+  std::array<int, kMaxTrackedPeople> chosen{};
+  choose_tracked(frame.capture_time, chosen);
+  r.tracked = chosen[0];
+  r.tracked_second = chosen[1];
+  for (std::size_t k = 0; k < slots_.size(); ++k) r.track_id[k] = slots_[k].active ? slots_[k].id : 0;
   find_nearest_points(r);
-  has_track_ = r.tracked >= 0;
-  if (has_track_) {
-    const Component& person = segmentation_.candidate(r.tracked);
-    track_centroid_kinect_m_ = person.centroid_kinect_m;
-    fit_skeleton(person, prior);
+  // The second first, so that model_fit().report() stays the first track's.
+  if (r.tracked_second >= 0) {
+    fit_skeleton(segmentation_.candidate(r.tracked_second), second_prior, r.second_skeleton,
+                 r.second_skeleton_source);
+    r.second_skeleton.person_detected = true;
+  }
+  if (r.tracked >= 0) {
+    fit_skeleton(segmentation_.candidate(r.tracked), prior, r.skeleton, r.skeleton_source);
     r.skeleton.person_detected = true;
   }
   absorb_lasting_changes();

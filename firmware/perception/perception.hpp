@@ -74,14 +74,24 @@ struct NearestPoint {
 
 struct PerceptionResult {
   FrameVerdict verdict = FrameVerdict::kLearning;
+  // Two tracks (track slots 0 and 1, each the same person from frame to frame while seen, and
+  // for track_hold_s while not): skeleton is slot 0's, second_skeleton slot 1's (same time and
+  // sequence; person_detected: the slot's person is seen in this frame).
   SkeletonMeasurement skeleton;  // person_detected: the tracked candidate's skeleton
-  int candidates = 0;            // person candidates in this frame
-  int tracked = -1;              // which candidate got the skeleton (index into candidate())
+  SkeletonMeasurement second_skeleton;
+  int candidates = 0;   // person candidates in this frame
+  int tracked = -1;     // which candidate got the skeleton (index into candidate())
+  int tracked_second = -1;  // ... and second_skeleton
   SkeletonSource skeleton_source = SkeletonSource::kNone;
+  SkeletonSource second_skeleton_source = SkeletonSource::kNone;
+  // Each slot's track id (0: the slot is free): a new one whenever a free slot takes a person,
+  // kept while the slot holds him (seen, or unseen for at most track_hold_s).
+  std::array<std::uint32_t, kMaxTrackedPeople> track_id{};
   bool has_nearest = false;  // a person and an arm capsule were both present
   double nearest_m = 0.0;    // min over all candidates' points of the distance to the arm
   Eigen::Vector3d nearest_kinect_m = Eigen::Vector3d::Zero();  // that point
   NearestPoint tracked_nearest;  // the same, of the tracked candidate alone
+  NearestPoint second_nearest;   // ... of the second tracked candidate alone
   // ... and one each of every other candidate and the nearest person-sized piece (each may be
   // a person of his own; more of them than slots: the last slot holds the nearest of the rest).
   NearestSlots<NearestPoint> untracked_nearest;
@@ -104,11 +114,13 @@ class Perception {
   // config.check_frames frames then compare it with the live scene.
   bool restore_background(const StoredBackground& stored);
   // prior: the tracker's joints at the frame's capture time (or nullptr); with config.model_fit
-  // the body model is fitted from it when it matches the tracked candidate.
+  // the body model is fitted from it when it matches the tracked candidate. second_prior: the
+  // same for the second track (slot 1).
   const PerceptionResult& process(const hal::DepthFrame& frame,
                                   std::span<const Capsule> capsules_base,
                                   const Eigen::Isometry3d& base_from_kinect,
-                                  const SkeletonPrior* prior = nullptr);
+                                  const SkeletonPrior* prior = nullptr,
+                                  const SkeletonPrior* second_prior = nullptr);
   const PerceptionResult& result() const { return result_; }
   const Segmentation& segmentation() const { return segmentation_; }
   const BackgroundModel& background() const { return background_; }
@@ -120,7 +132,8 @@ class Perception {
   int subsample(const hal::DepthFrame& frame);
   void classify_cells();
   void classify_cell(int cell, int& foreground, int& robot);
-  int choose_tracked() const;
+  // Each track slot's candidate this frame (-1: not seen); updates the slots.
+  void choose_tracked(TimeNs capture_time, std::array<int, kMaxTrackedPeople>& chosen);
   void find_nearest_points(PerceptionResult& r) const;
   void absorb_lasting_changes();
   // A reading outside the fence or on its floor (config.fence_*): scenery, never a person in the
@@ -135,7 +148,8 @@ class Perception {
   bool scene_agrees();
   // Marks the cells whose background point is within the self-filter margin of the arm now.
   void mark_arm_at_boot();
-  void fit_skeleton(const Component& person, const SkeletonPrior* prior);
+  void fit_skeleton(const Component& person, const SkeletonPrior* prior, SkeletonMeasurement& out,
+                    SkeletonSource& source);
 
   PerceptionConfig config_;
   KinectIntrinsics intrinsics_;
@@ -156,8 +170,16 @@ class Perception {
   std::array<std::uint8_t, kGridCells> arm_at_boot_;
   Eigen::Isometry3f base_from_kinect_;  // this frame's
   PerceptionResult result_;
-  bool has_track_;
-  Eigen::Vector3f track_centroid_kinect_m_;
+  // One per track slot: where its person was last seen, and his centroid's velocity.
+  struct TrackSlot {
+    bool active = false;
+    std::uint32_t id = 0;
+    TimeNs seen_ns = 0;
+    Eigen::Vector3f centroid_kinect_m = Eigen::Vector3f::Zero();
+    Eigen::Vector3f velocity_kinect_mps = Eigen::Vector3f::Zero();
+  };
+  std::array<TrackSlot, kMaxTrackedPeople> slots_;
+  std::uint32_t last_track_id_;
   std::uint32_t sequence_;
   bool has_grid_;   // depth_mm_ holds the previous frame's grid
   bool repeated_;   // this frame's grid equals the previous one

@@ -56,8 +56,15 @@ struct PerceptionConfig {
   float min_obstacle_area_m2 = 0.01f;
   // Self-filter: points within this distance of the arm's capsules are the robot, not a person.
   float self_filter_margin_m = 0.05f;
-  // Tracked candidate: the one whose centroid is within this of the last tracked centroid.
+  // Tracked candidates (two tracks, kMaxTrackedPeople): each track takes the candidate whose
+  // centroid is within this of the track's centroid (its last one, or that moved on at its last
+  // velocity while unseen); the gate widens by track_gate_growth_mps per second unseen.
   float track_gate_m = 0.6f;
+  float track_gate_growth_mps = 1.0f;
+  // A track whose person is not seen (occluded by the arm or by the other person, or gone)
+  // keeps its slot this long (the tracker's lost_timeout_s): a person who reappears within it is
+  // the same track; one who appears elsewhere takes a free slot.
+  float track_hold_s = 1.0f;
   // Skeleton: stature assumed when the person's top or bottom is outside the image.
   float default_stature_m = 1.70f;
   // Skeleton: fit the body model from the tracker's prediction when one is given

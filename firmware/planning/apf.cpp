@@ -132,17 +132,24 @@ bool avoiding(AvoidAction a) {
          a == AvoidAction::kBypassBody;
 }
 
+// The governing tracked person's body (or his sphere) and the other tracked person's body.
 Obstacles active_obstacles(const PlanInput& in, const PlannerState& st, bool sphere) {
-  const HumanEstimate* h = in.scene.human;
-  if (h == nullptr || !h->tracked) return Obstacles{};
-  if (sphere && in.situation.pair.valid) {
-    const ApfConfig& cfg = st.planning().apf;
-    const SphereReach reach{cfg.sphere_min_speed_mps, st.safety().params.v_h_danger_mps,
-                            cfg.sphere_horizon_s};
-    return sphere_obstacle(human_bounding_sphere(*h, in.situation.pair.bone, reach,
-                                                 in.scene.decision_velocity_base_mps));
+  const HumanEstimate* h = in.situation.human;
+  const HumanEstimate* other = in.situation.other_human;
+  Obstacles o;
+  if (h != nullptr && h->tracked) {
+    if (sphere && in.situation.pair.valid) {
+      const ApfConfig& cfg = st.planning().apf;
+      const SphereReach reach{cfg.sphere_min_speed_mps, st.safety().params.v_h_danger_mps,
+                              cfg.sphere_horizon_s};
+      o = sphere_obstacle(human_bounding_sphere(*h, in.situation.pair.bone, reach,
+                                                in.situation.decision_velocity_base_mps));
+    } else {
+      o = body_obstacles(*h);
+    }
   }
-  return body_obstacles(*h);
+  if (other != nullptr && other->tracked) add_body(*other, o);
+  return o;
 }
 
 // APF towards the target around `obs`, with local-minimum escape; sets step flags.
@@ -202,7 +209,7 @@ JointVector keep_away(const PlanInput& in, const PlannerState& st, const LinkFra
     link = in.scene.model->config().capsules.capsules[static_cast<std::size_t>(pair.capsule)].link;
     d = pair.distance_m;
   };
-  closer_point(s.depth, in.scene.depth_point_base_m);
+  closer_point(s.depth, s.obstacle.depth_point_base_m);
   // The nearest untracked person; the guard keeps the step off every other one.
   if (s.untracked_slot >= 0) {
     closer_point(s.untracked, s.obstacle.untracked[s.untracked_slot].p_base_m);

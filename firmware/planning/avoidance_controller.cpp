@@ -10,6 +10,7 @@ void AvoidanceController::configure(const SafetyConfig& safety, const PlanningCo
   path_speed_limit_mps_ = std::numeric_limits<double>::infinity();
   rules_.configure(safety);
   speed_filter_.configure(safety.speed_filter);
+  second_speed_filter_.configure(safety.speed_filter);
   planner_.configure(safety, planning);
   in_ = PlanInput{};
   last_ = AvoidanceCycle{};
@@ -17,7 +18,8 @@ void AvoidanceController::configure(const SafetyConfig& safety, const PlanningCo
 
 const RuleDecision& AvoidanceController::decide(const RobotModel& model, const WorkingPath& path,
                                                 const PathState& state, const JointVector& q_rad,
-                                                const HumanEstimate* human, double now_s) {
+                                                const HumanEstimate* human,
+                                                const HumanEstimate* second, double now_s) {
   in_.scene.model = &model;
   in_.scene.q_rad = q_rad;
   in_.scene.qd_radps = last_.step.qd_radps;
@@ -25,6 +27,10 @@ const RuleDecision& AvoidanceController::decide(const RobotModel& model, const W
   speed_filter_.update(human, now_s);
   in_.scene.decision_velocity_base_mps =
       speed_filter_.valid() ? &speed_filter_.velocity_base_mps() : nullptr;
+  in_.scene.second = second;
+  second_speed_filter_.update(second, now_s);
+  in_.scene.second_decision_velocity_base_mps =
+      second_speed_filter_.valid() ? &second_speed_filter_.velocity_base_mps() : nullptr;
   // The path ahead: the next 0.4 m of the working path ("does the human impede it?").
   in_.scene.path_ahead_count = kPathAheadPoints;
   for (int i = 0; i < kPathAheadPoints; ++i) {

@@ -27,10 +27,17 @@ class AvoidanceController {
 
   void configure(const SafetyConfig& safety, const PlanningConfig& planning, Strategy strategy);
   // The two halves of a cycle (the loop times them as its decide and plan stages).
-  // human: nullptr or untracked when nobody is seen.
+  // human: nullptr or untracked when nobody is seen; second: the second tracked person's
+  // (nullptr: none; each has a speed filter of his own).
   const RuleDecision& decide(const RobotModel& model, const WorkingPath& path,
                              const PathState& state, const JointVector& q_rad,
-                             const HumanEstimate* human, double now_s);
+                             const HumanEstimate* human, const HumanEstimate* second,
+                             double now_s);
+  const RuleDecision& decide(const RobotModel& model, const WorkingPath& path,
+                             const PathState& state, const JointVector& q_rad,
+                             const HumanEstimate* human, double now_s) {
+    return decide(model, path, state, q_rad, human, nullptr, now_s);
+  }
   const PlanStep& plan(const RobotModel& model, const WorkingPath& path, PathState& state,
                        const JointVector& q_rad, double now_s, double dt_s);
   // Both, in order.
@@ -47,6 +54,11 @@ class AvoidanceController {
   void set_depth_point(bool has, const Eigen::Vector3d& p_base_m) {
     in_.scene.has_depth_point = has;
     in_.scene.depth_point_base_m = p_base_m;
+  }
+  // The same of the second tracked person.
+  void set_second_depth_point(bool has, const Eigen::Vector3d& p_base_m) {
+    in_.scene.has_second_depth_point = has;
+    in_.scene.second_depth_point_base_m = p_base_m;
   }
   // The nearest point of each person nobody tracks (other depth candidates, a second skeleton,
   // position-only players), held for decide().
@@ -71,6 +83,7 @@ class AvoidanceController {
   double path_speed_limit_mps_ = std::numeric_limits<double>::infinity();
   RuleEngine rules_;
   HumanSpeedFilter speed_filter_;  // the rule table's speed signals
+  HumanSpeedFilter second_speed_filter_;  // ... of the second tracked person
   PlannerState planner_;
   PlanInput in_;
   AvoidanceCycle last_;

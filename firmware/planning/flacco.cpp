@@ -52,23 +52,28 @@ struct FlaccoDistance {
 
 // The tracked person's joint velocities for the obstacle-velocity term: the rule table's
 // low-passed ones (the raw UKF velocities jitter by +-1 m/s, docs/avoidance.md section 1).
-const JointPositions* obstacle_velocities(const SceneInput& scene) {
-  if (scene.decision_velocity_base_mps != nullptr) return scene.decision_velocity_base_mps;
-  return scene.human != nullptr && scene.human->tracked ? &scene.human->velocity_base_mps : nullptr;
+const JointPositions* obstacle_velocities(const HumanEstimate* human,
+                                         const JointPositions* decision_velocity_base_mps) {
+  if (decision_velocity_base_mps != nullptr) return decision_velocity_base_mps;
+  return human != nullptr && human->tracked ? &human->velocity_base_mps : nullptr;
 }
 
 // Depth and untracked points carry no velocity: their term is zero (the separation guard grows
 // an untracked person at the ISO walking speed instead).
-FlaccoDistance capsule_to_human(const Capsule& cap, const Situation& s, const SceneInput& scene) {
+// Both tracked people's cylinders (each with his own velocities): the nearer counts.
+FlaccoDistance capsule_to_human(const Capsule& cap, const Situation& s) {
   FlaccoDistance f;
-  if (s.obstacle.cylinders != nullptr) {
-    const HumanRobotPair p = closest_to_capsule(cap, *s.obstacle.cylinders);
-    const JointPositions* v = obstacle_velocities(scene);
-    if (p.valid) {
+  const auto closer_body = [&](const BodyCylinders* cylinders, const JointPositions* v) {
+    if (cylinders == nullptr) return;
+    const HumanRobotPair p = closest_to_capsule(cap, *cylinders);
+    if (p.valid && p.distance_m < f.distance_m) {
       f = {true, p.distance_m, p.p_robot_base_m, p.n_base,
            v != nullptr ? approach_speed(p, human_point_velocity(p, *v)) : 0.0};
     }
-  }
+  };
+  closer_body(s.obstacle.cylinders, obstacle_velocities(s.human, s.decision_velocity_base_mps));
+  closer_body(s.obstacle.second.cylinders,
+              obstacle_velocities(s.other_human, s.other_decision_velocity_base_mps));
   const auto closer_point = [&](bool has, const Eigen::Vector3d& point_base_m) {
     if (!has) return;
     ArmCapsules one{};
@@ -80,7 +85,8 @@ FlaccoDistance capsule_to_human(const Capsule& cap, const Situation& s, const Sc
            v.norm() > 1e-12 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::UnitZ(), 0.0};
     }
   };
-  closer_point(scene.has_depth_point, scene.depth_point_base_m);
+  closer_point(s.obstacle.has_depth_point, s.obstacle.depth_point_base_m);
+  closer_point(s.obstacle.second.has_depth_point, s.obstacle.second.depth_point_base_m);
   for (const UntrackedPoint& u : s.obstacle.untracked) closer_point(true, u.p_base_m);
   return f;
 }
@@ -105,7 +111,7 @@ PlanStep flacco_step(const PlanInput& in, PlannerState& st) {
   if (in.situation.present) {
     for (int i = 0; i < n; ++i) {
       const FlaccoDistance f =
-          capsule_to_human(caps[static_cast<std::size_t>(i)], in.situation, in.scene);
+          capsule_to_human(caps[static_cast<std::size_t>(i)], in.situation);
       if (!f.valid) continue;
       const double v = flacco_repulsive_magnitude(cfg, f.distance_m, f.approach_speed_mps);
       strongest = std::max(strongest, v);

@@ -6,15 +6,20 @@ namespace aca::planning {
 
 Obstacles body_obstacles(const HumanEstimate& h) {
   Obstacles o;
-  o.count = kBoneCount;
-  o.shape = h.cylinders;
+  add_body(h, o);
+  return o;
+}
+
+void add_body(const HumanEstimate& h, Obstacles& o) {
+  if (o.count + kBoneCount > kMaxObstacles) return;
   for (int b = 0; b < kBoneCount; ++b) {
     const auto child = static_cast<std::size_t>(b + 1);
-    o.v_a_base_mps[static_cast<std::size_t>(b)] =
-        h.velocity_base_mps[static_cast<std::size_t>(kJointParent[child])];
-    o.v_b_base_mps[static_cast<std::size_t>(b)] = h.velocity_base_mps[child];
+    const auto k = static_cast<std::size_t>(o.count + b);
+    o.shape[k] = h.cylinders[static_cast<std::size_t>(b)];
+    o.v_a_base_mps[k] = h.velocity_base_mps[static_cast<std::size_t>(kJointParent[child])];
+    o.v_b_base_mps[k] = h.velocity_base_mps[child];
   }
-  return o;
+  o.count += kBoneCount;
 }
 
 Obstacles sphere_obstacle(const BoundingSphere& s) {

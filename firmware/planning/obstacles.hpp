@@ -7,13 +7,18 @@
 
 namespace aca::planning {
 
+// Room for both tracked people's bodies (or one's sphere and the other's body).
+inline constexpr int kMaxObstacles = kMaxTrackedPeople * kBoneCount;
+
 struct Obstacles {
   int count = 0;
-  std::array<BodyCylinder, kBoneCount> shape{};
-  std::array<Eigen::Vector3d, kBoneCount> v_a_base_mps{}, v_b_base_mps{};
+  std::array<BodyCylinder, kMaxObstacles> shape{};
+  std::array<Eigen::Vector3d, kMaxObstacles> v_a_base_mps{}, v_b_base_mps{};
 };
 
 Obstacles body_obstacles(const HumanEstimate& human);
+// Appends the body's cylinders (room permitting: kMaxObstacles holds two bodies).
+void add_body(const HumanEstimate& human, Obstacles& obstacles);
 Obstacles sphere_obstacle(const BoundingSphere& sphere);
 
 // Closest obstacle point to one arm capsule: surface distance, escape normal (obstacle ->

@@ -27,19 +27,29 @@ double arm_point_speed(const RobotModel& model, const LinkFrames& frames, const 
   return v;
 }
 
-// The tracked person alone: cylinders and depth point.
-double tracked_separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
+// One tracked person alone: cylinders and depth point.
+double body_separation(const ArmCapsules& caps, int n, const BodyCylinders* cylinders,
+                       bool has_depth_point, const Eigen::Vector3d& depth_point_base_m) {
   double d = std::numeric_limits<double>::infinity();
-  if (human.cylinders != nullptr) {
+  if (cylinders != nullptr) {
     for (int i = 0; i < n; ++i) {
-      d = std::min(
-          d, closest_to_capsule(caps[static_cast<std::size_t>(i)], *human.cylinders).distance_m);
+      d = std::min(d, closest_to_capsule(caps[static_cast<std::size_t>(i)], *cylinders).distance_m);
     }
   }
-  if (human.has_depth_point) {
-    d = std::min(d, depth_point_distance(caps, n, human.depth_point_base_m).distance_m);
+  if (has_depth_point) {
+    d = std::min(d, depth_point_distance(caps, n, depth_point_base_m).distance_m);
   }
   return d;
+}
+
+double tracked_separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
+  return body_separation(caps, n, human.cylinders, human.has_depth_point,
+                         human.depth_point_base_m);
+}
+
+double second_separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
+  return body_separation(caps, n, human.second.cylinders, human.second.has_depth_point,
+                         human.second.depth_point_base_m);
 }
 
 // Each untracked person's separation minus his own S_p part that differs (Z_d); the smallest.
@@ -55,7 +65,7 @@ double untracked_grown(const ArmCapsules& caps, int n, const HumanObstacle& huma
 }
 
 double separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
-  double d = tracked_separation(caps, n, human);
+  double d = std::min(tracked_separation(caps, n, human), second_separation(caps, n, human));
   untracked_grown(caps, n, human, d);
   return d;
 }
@@ -67,7 +77,7 @@ struct Margins {
   // sp_untracked_m + his Z_d).
   ArmCapsules caps{};
   int n = 0;
-  double sp_tracked_m = 0.0, sp_untracked_m = 0.0;
+  double sp_tracked_m = 0.0, sp_second_m = 0.0, sp_untracked_m = 0.0;
 };
 
 double point_to_capsule_m(const Capsule& c, const Eigen::Vector3d& p) {
@@ -84,17 +94,24 @@ bool link_keeps(const Capsule& c0, const Capsule& c1, const Margins& now,
     any_near = true;
     return after >= before - 1e-12;
   };
-  const double zone_t = d_min + now.sp_tracked_m;
-  if (human.cylinders != nullptr) {
-    for (const BodyCylinder& part : *human.cylinders) {
-      if (!keeps(capsule_distance(c0, part).distance_m, capsule_distance(c1, part).distance_m,
-                 zone_t)) {
-        return false;
+  // Each tracked person (of two) with his own zone.
+  const auto body_keeps = [&](const BodyCylinders* cylinders, bool has_point,
+                              const Eigen::Vector3d& point, double zone) {
+    if (cylinders != nullptr) {
+      for (const BodyCylinder& part : *cylinders) {
+        if (!keeps(capsule_distance(c0, part).distance_m, capsule_distance(c1, part).distance_m,
+                   zone)) {
+          return false;
+        }
       }
     }
-  }
-  if (human.has_depth_point && !keeps(point_to_capsule_m(c0, human.depth_point_base_m),
-                                      point_to_capsule_m(c1, human.depth_point_base_m), zone_t)) {
+    return !has_point ||
+           keeps(point_to_capsule_m(c0, point), point_to_capsule_m(c1, point), zone);
+  };
+  if (!body_keeps(human.cylinders, human.has_depth_point, human.depth_point_base_m,
+                  d_min + now.sp_tracked_m) ||
+      !body_keeps(human.second.cylinders, human.second.has_depth_point,
+                  human.second.depth_point_base_m, d_min + now.sp_second_m)) {
     return false;
   }
   // Every untracked person in reach: a retreat from the nearest may close on another.
@@ -134,16 +151,31 @@ Margins margins(const RobotModel& model, const SeparationConfig& config, const J
   const double t_stop = stopping_time_s(config.stop_decel_radps2, qd);
   const double v_arm = arm_point_speed(model, frames, m.caps, m.n, qd);
   const double tracked = tracked_separation(m.caps, m.n, human);
-  m.sp_tracked_m = protective_separation(config, human.v_h_mps, v_arm, t_stop, human.z_d_m).total_m;
+  const double second = second_separation(m.caps, m.n, human);
+  const SeparationConfig lagged = second_track_config(config);
+  m.sp_tracked_m = protective_separation(human.lagged ? lagged : config, human.v_h_mps, v_arm,
+                                         t_stop, human.z_d_m)
+                       .total_m;
+  m.sp_second_m = protective_separation(human.second.lagged ? lagged : config,
+                                        human.second.v_h_mps, v_arm, t_stop, human.second.z_d_m)
+                      .total_m;
   m.sp_untracked_m =
       protective_separation(config, human.untracked_v_h_mps, v_arm, t_stop, 0.0).total_m;
-  m.plain_m = tracked;
+  m.plain_m = std::min(tracked, second);
   const double untracked = untracked_grown(m.caps, m.n, human, m.plain_m);
-  m.grown_m = std::min(tracked - m.sp_tracked_m, untracked - m.sp_untracked_m);
+  m.grown_m = std::min({tracked - m.sp_tracked_m, second - m.sp_second_m,
+                        untracked - m.sp_untracked_m});
   return m;
 }
 
 }  // namespace
+
+SeparationConfig second_track_config(const SeparationConfig& config) {
+  SeparationConfig c = config;
+  c.reaction_cycles += kUpdateParts;
+  c.dropout_gap_s += kUpdateParts * c.cycle_s;
+  return c;
+}
 
 double reaction_time_s(const SeparationConfig& c) {
   return c.sensor_latency_s + c.perception_s + c.reaction_cycles * c.cycle_s + c.bus_s;

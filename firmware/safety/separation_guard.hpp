@@ -60,6 +60,11 @@ HumanSpeedSource track_trust(const SeparationConfig& config, const HumanEstimate
 double tracked_speed_towards_mps(const ArmCapsules& caps, int n, const HumanEstimate& human,
                                  double sigma_k);
 
+// The second tracked person's chain is longer: his filter step follows the first's (kUpdateParts
+// more cycles until his measurement is fused), so his T_r counts those cycles too and his track
+// is in a dropout that much later (docs/tracking.md, Two tracks).
+SeparationConfig second_track_config(const SeparationConfig& config);
+
 // v_h for the person: the tracked figure if the track is trusted, the ISO speed otherwise.
 HumanSpeed human_speed(const SeparationConfig& config, const HumanEstimate* human,
                        const ArmCapsules& caps, int n);
@@ -87,9 +92,21 @@ struct UntrackedPoint {
 };
 using UntrackedPoints = NearestSlots<UntrackedPoint>;
 
+// The other tracked person (of two): his cylinders and point with his own v_h and Z_d; lagged:
+// his S_p is taken with second_track_config (his track is the loop's second tracker).
+struct TrackedBody {
+  const BodyCylinders* cylinders = nullptr;
+  double v_h_mps = 0.0;
+  double z_d_m = 0.0;
+  bool has_depth_point = false;
+  Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
+  bool lagged = false;
+};
+
 // What the guard needs of the people: the tracked person's cylinders and optional depth point
-// with their v_h and Z_d; the nearest point of each person nobody tracks (v_h = the ISO speed,
-// each with its Z_d), every one in the S_p check and in the retreat check.
+// with their v_h and Z_d (the one of two tracked who governs; the other in `second`); the nearest
+// point of each person nobody tracks (v_h = the ISO speed, each with its Z_d), every one in the
+// S_p check and in the retreat check.
 struct HumanObstacle {
   bool present = false;
   const BodyCylinders* cylinders = nullptr;
@@ -97,6 +114,8 @@ struct HumanObstacle {
   double z_d_m = 0.0;    // how far the cylinders may be off the true body
   bool has_depth_point = false;
   Eigen::Vector3d depth_point_base_m = Eigen::Vector3d::Zero();
+  bool lagged = false;  // the governing tracked person is the second tracker's
+  TrackedBody second;   // the other tracked person (nothing when both pointers are empty)
   UntrackedPoints untracked;
   double untracked_v_h_mps = 0.0;
 };

@@ -34,10 +34,27 @@ struct SceneInput {
   // The tracked joint velocities low-passed (HumanSpeedFilter) for the rule table's speed tests;
   // nullptr: the raw estimate's.
   const JointPositions* decision_velocity_base_mps = nullptr;
+  // The second tracked person (the loop's second tracker): the same three inputs as the first's.
+  // His S_p is taken with second_track_config (his fusion waits kUpdateParts cycles more).
+  const HumanEstimate* second = nullptr;
+  bool has_second_depth_point = false;
+  Eigen::Vector3d second_depth_point_base_m = Eigen::Vector3d::Zero();
+  const JointPositions* second_decision_velocity_base_mps = nullptr;
 };
 
 struct Situation {
   bool present = false;
+  // Of two tracked people the one with the smaller margin (separation minus his own S_p) governs:
+  // pair, speeds, path, speed and protective below are his (the rule table decides on him); the
+  // other is in obstacle.second for the guard and the planners. governing: 0 the first track,
+  // 1 the second; human / decision_velocity_base_mps: his estimate and low-passed velocities
+  // (nullptr: not tracked); other_human: the other one's.
+  int governing = 0;
+  const HumanEstimate* human = nullptr;
+  const JointPositions* decision_velocity_base_mps = nullptr;
+  const HumanEstimate* other_human = nullptr;
+  const JointPositions* other_decision_velocity_base_mps = nullptr;
+  double other_separation_m = 1e9;  // the other tracked person's own separation
   HumanRobotPair pair;              // skeleton closest pair (valid when tracked)
   DepthPointPair depth;             // depth-point distance (valid when given)
   DepthPointPair untracked;         // the nearest untracked person's point (valid when any)

@@ -35,6 +35,11 @@ struct HumanEstimate {
   std::array<BodyCylinder, kBoneCount> cylinders{};
 };
 
+// The loop's filter step in parts, one a cycle (begin_update, then continue_update twice): a
+// track's fusion waits kUpdateParts - 1 cycles, the second track's kUpdateParts more (its parts
+// follow the first's, docs/tracking.md "Two tracks").
+inline constexpr int kUpdateParts = 3;
+
 // Tracker joint k is skeleton joint HipRootedTree::kSkeletonJoint[k] (the filter runs rooted at
 // the hip centre; inputs and outputs stay in skeleton.hpp order).
 using SkeletonTracker15 = tracking::JointTracker<tracking::HipRootedTree>;

@@ -107,10 +107,10 @@ const HumanTruth* SimWorld::observed_at_capture(TimeNs capture_ns) const {
   return nullptr;
 }
 
-// The skeleton sensor tracks one person and reports one more as an untracked second skeleton,
-// as a Kinect SDK tracks two (docs/scenarios.md), and everyone else as position-only players. Like
-// the SDK's track ids, who is tracked sticks while that person stays in the cell; a new track takes
-// the person nearest the robot base (the one that matters most for safety).
+// The skeleton sensor reports two skeletons, as a Kinect SDK tracks two (docs/scenarios.md), and
+// everyone else as position-only players. Like the SDK's track ids, who has a skeleton sticks
+// while that person stays in the cell; a free skeleton takes the person nearest the robot base
+// (the one that matters most for safety).
 void SimWorld::update_humans(double t_s) {
   int k = 0;
   for (const ScriptedHuman& h : scenario_->scripted_humans) {
@@ -142,8 +142,10 @@ void SimWorld::update_humans(double t_s) {
     }
     return best;
   };
-  if (!present(observed_)) observed_ = nearest_except(-1);
-  second_ = nearest_except(observed_);
+  // Both skeletons keep their person while he is present (the SDK's two track ids): a person
+  // who leaves frees his skeleton for the nearest one not already in the other.
+  if (!present(observed_)) observed_ = nearest_except(second_);
+  if (!present(second_) || second_ == observed_) second_ = nearest_except(observed_);
 }
 
 double SimWorld::true_separation(const JointVector& q_rad) const {

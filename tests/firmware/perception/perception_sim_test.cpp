@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -232,24 +233,31 @@ TEST_F(PerceptionSim, TwoPeopleAreTwoCandidatesAndTheNearestCounts) {
   EXPECT_EQ(both.candidates, 2);
   ASSERT_TRUE(both.has_nearest);
   const double nearest_both = both.nearest_m;
-  // Split by whom it belongs to: the tracked candidate's, and the other's; the minimum of both
-  // is the overall nearest.
+  // Two tracks (issue 16 part 2): each has a skeleton and a nearest point of his own; the
+  // minimum of both is the overall nearest, and nobody is left untracked.
   ASSERT_TRUE(both.tracked_nearest.valid);
-  ASSERT_EQ(both.untracked_nearest.size(), 1);
-  EXPECT_DOUBLE_EQ(std::min(both.tracked_nearest.distance_m, both.untracked_nearest[0].distance_m),
+  ASSERT_TRUE(both.second_nearest.valid);
+  EXPECT_TRUE(both.skeleton.person_detected);
+  EXPECT_TRUE(both.second_skeleton.person_detected);
+  EXPECT_NE(both.tracked, both.tracked_second);
+  EXPECT_TRUE(both.untracked_nearest.empty());
+  EXPECT_DOUBLE_EQ(std::min(both.tracked_nearest.distance_m, both.second_nearest.distance_m),
                    nearest_both);
-  EXPECT_NE(both.tracked_nearest.p_kinect_m, both.untracked_nearest[0].p_kinect_m);
+  EXPECT_NE(both.tracked_nearest.p_kinect_m, both.second_nearest.p_kinect_m);
   const PerceptionResult& one = process(scene_.arm, scene_.human);
   ASSERT_TRUE(one.has_nearest);
   EXPECT_LE(nearest_both, one.nearest_m + 1e-6);
-  EXPECT_TRUE(one.tracked_nearest.valid);
+  // The one left keeps his own track, whichever slot it is.
+  EXPECT_NE(one.tracked_nearest.valid, one.second_nearest.valid);
   EXPECT_TRUE(one.untracked_nearest.empty());
-  EXPECT_DOUBLE_EQ(one.tracked_nearest.distance_m, one.nearest_m);
+  EXPECT_DOUBLE_EQ(one.tracked_nearest.valid ? one.tracked_nearest.distance_m
+                                             : one.second_nearest.distance_m,
+                   one.nearest_m);
 }
 
-// Three people: one track and a nearest point for each of the other two (one slot each, so a
-// retreat from one cannot close on the other unseen), each in its own person's place.
-TEST_F(PerceptionSim, ThreePeopleAreOneTrackAndTwoUntrackedPoints) {
+// Three people: two tracks and a nearest point for the third, an untracked point (the worst-case
+// speed), each in its own person's place.
+TEST_F(PerceptionSim, ThreePeopleAreTwoTracksAndOneUntrackedPoint) {
   learn_empty();
   std::vector<sim::Cylinder> three(scene_.human.begin(), scene_.human.end());
   // The second as in the two-person test, the third farther along at the view's other edge.
@@ -262,8 +270,10 @@ TEST_F(PerceptionSim, ThreePeopleAreOneTrackAndTwoUntrackedPoints) {
   const PerceptionResult& r = process(scene_.arm, three);
   EXPECT_EQ(r.candidates, 3);
   ASSERT_TRUE(r.skeleton.person_detected);
+  ASSERT_TRUE(r.second_skeleton.person_detected);
   ASSERT_TRUE(r.tracked_nearest.valid);
-  ASSERT_EQ(r.untracked_nearest.size(), 2);
+  ASSERT_TRUE(r.second_nearest.valid);
+  ASSERT_EQ(r.untracked_nearest.size(), 1);
   const auto near_person = [&](const Eigen::Vector3d& p_kinect, const Eigen::Vector3d& shift) {
     const Eigen::Vector3d p = base_from_kinect_ * p_kinect;
     double d = 1e9;
@@ -274,8 +284,8 @@ TEST_F(PerceptionSim, ThreePeopleAreOneTrackAndTwoUntrackedPoints) {
     }
     return d < 0.1;
   };
-  // The tracked point and the two untracked ones each lie on a person of their own (which of
-  // the three is tracked depends on the track the earlier frames left).
+  // The two tracked points and the untracked one each lie on a person of their own (which two
+  // are tracked depends on the tracks the earlier frames left).
   const std::array<Eigen::Vector3d, 3> people = {Eigen::Vector3d::Zero(), shifts[0], shifts[1]};
   const auto owner = [&](const Eigen::Vector3d& p_kinect) {
     for (int k = 0; k < 3; ++k) {
@@ -283,18 +293,177 @@ TEST_F(PerceptionSim, ThreePeopleAreOneTrackAndTwoUntrackedPoints) {
     }
     return -1;
   };
-  const int t = owner(r.tracked_nearest.p_kinect_m);
-  const int u0 = owner(r.untracked_nearest[0].p_kinect_m);
-  const int u1 = owner(r.untracked_nearest[1].p_kinect_m);
-  EXPECT_GE(t, 0);
-  EXPECT_GE(u0, 0);
-  EXPECT_GE(u1, 0);
-  EXPECT_NE(u0, u1);
-  EXPECT_NE(t, u0);
-  EXPECT_NE(t, u1);
-  const double untracked_min =
-      std::min(r.untracked_nearest.distance_m(0), r.untracked_nearest.distance_m(1));
-  EXPECT_DOUBLE_EQ(std::min(r.tracked_nearest.distance_m, untracked_min), r.nearest_m);
+  const int t0 = owner(r.tracked_nearest.p_kinect_m);
+  const int t1 = owner(r.second_nearest.p_kinect_m);
+  const int u = owner(r.untracked_nearest[0].p_kinect_m);
+  EXPECT_GE(t0, 0);
+  EXPECT_GE(t1, 0);
+  EXPECT_GE(u, 0);
+  EXPECT_NE(t0, t1);
+  EXPECT_NE(t0, u);
+  EXPECT_NE(t1, u);
+  EXPECT_DOUBLE_EQ(std::min({r.tracked_nearest.distance_m, r.second_nearest.distance_m,
+                             r.untracked_nearest.distance_m(0)}),
+                   r.nearest_m);
+}
+
+// --- Two tracks (issue 16 part 2) ------------------------------------------------------------
+
+// Two standing people (the same build), one 2.0 m from the camera and one 2.8 m, each shifted
+// sideways (across the view) by his own offset; which candidate of a result is whom.
+class TwoTracks : public PerceptionSim {
+ protected:
+  void SetUp() override {
+    PerceptionSim::SetUp();
+    near_ = standing_truth(2.0, base_from_kinect_);
+    far_ = standing_truth(2.8, base_from_kinect_);
+    const Eigen::Vector3d axis = base_from_kinect_.linear() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector2d dir = axis.head<2>().normalized();
+    lateral_ = Eigen::Vector3d(-dir.y(), dir.x(), 0.0);
+  }
+  static void add_shifted(const sim::HumanTruth& truth, const Eigen::Vector3d& shift,
+                          std::vector<sim::Cylinder>& out) {
+    for (const sim::Cylinder& c : body_of(truth))
+      out.push_back({c.a_base_m + shift, c.b_base_m + shift, c.radius_m});
+  }
+  // The people at sideways offsets (m); absent: not in the scene.
+  std::vector<sim::Cylinder> scene(std::optional<double> near_at, std::optional<double> far_at) {
+    std::vector<sim::Cylinder> people;
+    if (near_at) add_shifted(near_, *near_at * lateral_, people);
+    if (far_at) add_shifted(far_, *far_at * lateral_, people);
+    near_shift_ = near_at.value_or(0.0) * lateral_;
+    far_shift_ = far_at.value_or(0.0) * lateral_;
+    return people;
+  }
+  // 0: the near person, 1: the far one, by the hip centre nearest the candidate's centroid
+  // (within 0.5 m), -1: neither.
+  int owner(int candidate) const {
+    if (candidate < 0) return -1;
+    const Eigen::Vector3d c =
+        base_from_kinect_ * g_perception.segmentation().candidate(candidate).centroid_kinect_m.cast<double>();
+    const auto hips = static_cast<std::size_t>(index(Joint::kHipCenter));
+    const double d0 = (c - (near_.joint_base_m[hips] + near_shift_)).head<2>().norm();
+    const double d1 = (c - (far_.joint_base_m[hips] + far_shift_)).head<2>().norm();
+    if (std::min(d0, d1) > 0.5) return -1;
+    return d0 < d1 ? 0 : 1;
+  }
+  static std::array<int, 2> slots(const PerceptionResult& r) { return {r.tracked, r.tracked_second}; }
+
+  sim::HumanTruth near_, far_;
+  Eigen::Vector3d lateral_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d near_shift_ = Eigen::Vector3d::Zero(), far_shift_ = Eigen::Vector3d::Zero();
+};
+
+// They walk across each other (0.8 m/s each, opposite ways): in the middle the near one hides
+// the far one (one candidate, or pieces). Whenever a slot sees someone it is its own person, and
+// after the crossing both are seen again under their track ids. With a single track, or gates
+// around the last centroid alone (no moving on), the far person's slot takes the near one when
+// they part.
+TEST_F(TwoTracks, TwoPeopleCrossingKeepTheirTracks) {
+  learn_empty();
+  constexpr int kFrames = 60;
+  std::array<int, 2> person_of_slot = {-1, -1};
+  std::array<std::uint32_t, 2> id_of_person = {0, 0};
+  int frames_one_hidden = 0, both_seen_after = 0;
+  for (int f = 0; f < kFrames; ++f) {
+    const double x = -0.8 + 1.6 * f / (kFrames - 1);
+    const PerceptionResult& r = process_frame(scene(x, -x));
+    ASSERT_EQ(r.verdict, FrameVerdict::kProcessed) << f;
+    const std::array<int, 2> cand = slots(r);
+    int seen = 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const int who = owner(cand[k]);
+      if (who < 0) continue;
+      ++seen;
+      if (person_of_slot[k] < 0) {
+        person_of_slot[k] = who;
+        id_of_person[static_cast<std::size_t>(who)] = r.track_id[k];
+      }
+      EXPECT_EQ(who, person_of_slot[k]) << "frame " << f << " slot " << k;
+      EXPECT_EQ(r.track_id[k], id_of_person[static_cast<std::size_t>(who)]) << "frame " << f;
+    }
+    if (seen < 2) ++frames_one_hidden;
+    if (f > kFrames / 2 + 8 && seen == 2) ++both_seen_after;
+  }
+  EXPECT_NE(person_of_slot[0], person_of_slot[1]);
+  EXPECT_GT(frames_one_hidden, 0) << "the test's people never overlapped";
+  EXPECT_GE(both_seen_after, 15);
+}
+
+// The arm (a capsule in front of the far person, self-filtered) hides him for 0.67 s; he
+// reappears where he stood and gets his own track id back; the other keeps his throughout.
+// Without the hold his slot is freed and he would come back under a new id.
+TEST_F(TwoTracks, OccludedByTheArmKeepsHisTrackId) {
+  learn_empty();
+  const auto hips = static_cast<std::size_t>(index(Joint::kHipCenter));
+  const Eigen::Vector3d camera = base_from_kinect_.translation();
+  const Eigen::Vector3d far_hip = far_.joint_base_m[hips] + 0.5 * lateral_;
+  Eigen::Vector3d mid = camera + 0.5 * (far_hip - camera);
+  const sim::Capsule blocker{Eigen::Vector3d(mid.x(), mid.y(), 0.1),
+                             Eigen::Vector3d(mid.x(), mid.y(), 2.4), 0.22};
+  std::vector<Capsule> arm_and_blocker = arm_;
+  arm_and_blocker.push_back(Capsule{blocker.a_base_m, blocker.b_base_m, blocker.radius_m});
+  const std::vector<sim::Cylinder> people = scene(-0.5, 0.5);
+  std::array<std::uint32_t, 2> ids{};
+  std::array<int, 2> person_of_slot = {-1, -1};
+  const auto run = [&](bool blocked, int frames, int& far_seen) {
+    far_seen = 0;
+    for (int f = 0; f < frames; ++f) {
+      const std::array<sim::Capsule, 1> shown = {blocker};
+      const PerceptionResult& r = g_perception.process(
+          render(blocked ? std::span<const sim::Capsule>(shown) : std::span<const sim::Capsule>(),
+                 people),
+          blocked ? std::span<const Capsule>(arm_and_blocker) : std::span<const Capsule>(arm_),
+          base_from_kinect_);
+      ASSERT_EQ(r.verdict, FrameVerdict::kProcessed);
+      const std::array<int, 2> cand = slots(r);
+      for (std::size_t k = 0; k < 2; ++k) {
+        const int who = owner(cand[k]);
+        if (who < 0) continue;
+        if (person_of_slot[k] < 0) person_of_slot[k] = who, ids[k] = r.track_id[k];
+        EXPECT_EQ(who, person_of_slot[k]) << "slot " << k;
+        EXPECT_EQ(r.track_id[k], ids[k]) << "slot " << k;
+        if (who == 1) ++far_seen;
+      }
+    }
+  };
+  int far_seen = 0;
+  run(false, 10, far_seen);
+  ASSERT_EQ(far_seen, 10);
+  ASSERT_NE(person_of_slot[0], person_of_slot[1]);
+  run(true, 20, far_seen);
+  EXPECT_EQ(far_seen, 0) << "the blocker does not hide him";
+  run(false, 10, far_seen);
+  EXPECT_EQ(far_seen, 10);
+}
+
+// The far person leaves the view for 2 s (longer than track_hold_s) and comes back: his slot was
+// freed, and he gets a track again (a new id, a skeleton), while the near one kept his.
+TEST_F(TwoTracks, OneWhoLeavesAndComesBackGetsATrackAgain) {
+  learn_empty();
+  const PerceptionResult& first = process_frame(scene(-0.5, 0.5));
+  ASSERT_EQ(first.track_id[0] != 0, true);
+  ASSERT_EQ(first.track_id[1] != 0, true);
+  const std::array<int, 2> cand = slots(first);
+  const std::size_t near_slot = owner(cand[0]) == 0 ? 0 : 1;
+  const std::size_t far_slot = 1 - near_slot;
+  ASSERT_EQ(owner(cand[far_slot]), 1);
+  const std::uint32_t near_id = first.track_id[near_slot];
+  const std::uint32_t far_id = first.track_id[far_slot];
+  for (int f = 0; f < 60; ++f) {
+    const PerceptionResult& r = process_frame(scene(-0.5, std::nullopt));
+    EXPECT_EQ(r.track_id[near_slot], near_id) << f;
+    if (f > 35) {
+      EXPECT_EQ(r.track_id[far_slot], 0u) << f;  // freed after track_hold_s
+    }
+  }
+  const PerceptionResult& back = process_frame(scene(-0.5, 0.5));
+  EXPECT_EQ(back.track_id[near_slot], near_id);
+  EXPECT_NE(back.track_id[far_slot], 0u);
+  EXPECT_NE(back.track_id[far_slot], far_id);
+  EXPECT_EQ(owner(slots(back)[far_slot]), 1);
+  const SkeletonMeasurement& m = far_slot == 0 ? back.skeleton : back.second_skeleton;
+  EXPECT_TRUE(m.person_detected);
 }
 
 // A stuck stream delivers the last frame again under new numbers: perception says so instead of
