@@ -49,7 +49,6 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   storage_->tracker.configure(config.tracking, base_from_kinect_);
   storage_->second_tracker.configure(config.tracking, base_from_kinect_);
   human_ = second_ = nullptr;
-  step_phase_ = 2 * kUpdateParts;
   second_waiting_ = false;
   storage_->perception.configure(perception_config(config, base_from_kinect_));
   if (io_.background != nullptr) storage_->perception.restore_background(*io_.background);
@@ -376,7 +375,8 @@ void ControlLoop::take_untracked_skeletons(const SkeletonMeasurement& m) {
   second.person_detected = m.other_detected;
   second.joint_kinect_m = m.other_joint_kinect_m;
   second.visible = m.other_visible;
-  for (std::size_t j = 0; j < kJointCount; ++j) second.confidence[j] = m.other_visible[j] ? 1.0f : 0.0f;
+  for (std::size_t j = 0; j < kJointCount; ++j)
+    second.confidence[j] = m.other_visible[j] ? 1.0f : 0.0f;
   state_.depth.has_second_point = false;
   if (!m.other_detected && m.position_only_count <= 0) return;
   ArmCapsules caps;
@@ -450,7 +450,8 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
     depth.point_distance_m = r.tracked_nearest.distance_m;
   }
   depth.has_second_point = r.second_nearest.valid;
-  if (depth.has_second_point) depth.second_point_base_m = base_from_kinect_ * r.second_nearest.p_kinect_m;
+  if (depth.has_second_point)
+    depth.second_point_base_m = base_from_kinect_ * r.second_nearest.p_kinect_m;
   for (int i = 0; i < r.untracked_nearest.size(); ++i) {
     const perception::NearestPoint& p = r.untracked_nearest[i];
     state_.untracked.points.add({base_from_kinect_ * p.p_kinect_m, 0.0}, p.distance_m);
@@ -461,36 +462,27 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
 // extrapolated to the cycle's time. One filter step is spread over three cycles (the sigma
 // points in the frame's cycle, the prior's moments in the next, the measurement in the third)
 // so that no cycle pays for more than a third of a step: the fusion waits two periods (8 ms of
-// the 33 ms between frames; the guard's reaction_cycles count them). The second tracker's step
-// follows in the three cycles after (its fusion waits kUpdateParts more: the guard counts them
-// for him, second_track_config), so two tracks still cost a third of a step per cycle. A frame
-// that comes before the second's step began leaves it out (he misses that frame); one that comes
-// while it runs completes it at once (both counted in RunStatistics).
+// the 33 ms between frames; the guard's reaction_cycles count them). Two tracks: each cycle does
+// one part, the first tracker's before the second's, so the first track's timing is that of a
+// single track and the second's step follows (its fusion waits kSecondTrackLagCycles more at
+// most, which the guard counts for him: second_track_config). A frame whose second measurement
+// finds the previous one not yet begun replaces it (that frame is skipped for him, counted).
 void ControlLoop::estimate_track_human() {
   HumanTracker& tracker = storage_->tracker;
   HumanTracker& second = storage_->second_tracker;
   if (state_.new_measurement) {
-    if (second_waiting_) {
-      ++stats_.second_frames_skipped;
-    } else if (step_phase_ >= kUpdateParts && step_phase_ < 2 * kUpdateParts - 1) {
-      ++stats_.second_steps_completed_early;
-      second.finish_update();
-    }
+    if (second_waiting_) ++stats_.second_frames_skipped;
     tracker.begin_update(state_.measurement);
     second_pending_ = state_.second_measurement;
     second_waiting_ = true;
-    step_phase_ = 0;
     ++stats_.measurements;
-  } else {
-    if (step_phase_ < 2 * kUpdateParts) ++step_phase_;
-    if (step_phase_ < kUpdateParts) {
-      tracker.continue_update();
-    } else if (step_phase_ == kUpdateParts && second_waiting_) {
-      second.begin_update(second_pending_);
-      second_waiting_ = false;
-    } else if (step_phase_ < 2 * kUpdateParts) {
-      second.continue_update();
-    }
+  } else if (tracker.tracker().update_pending()) {
+    tracker.continue_update();
+  } else if (second.tracker().update_pending()) {
+    second.continue_update();
+  } else if (second_waiting_) {
+    second.begin_update(second_pending_);
+    second_waiting_ = false;
   }
   const HumanEstimate& h = tracker.predict_to(state_.now);
   human_ = h.tracked ? &h : nullptr;
@@ -635,8 +627,8 @@ void ControlLoop::publish_status(TimeNs compute_ns) {
   s.has_stop_reason = supervisor_.has_stop_reason();
   s.stop_reason = supervisor_.stop_reason();
   s.separation_m = state_.human.min_separation_m;
-  s.people = (human_ != nullptr ? 1 : 0) + (second_ != nullptr ? 1 : 0) +
-             state_.untracked.points.size();
+  s.people =
+      (human_ != nullptr ? 1 : 0) + (second_ != nullptr ? 1 : 0) + state_.untracked.points.size();
   for (int j = 0; j < kArmJoints; ++j) {
     s.drive_state[static_cast<std::size_t>(j)] =
         drives_->feedback().joints[static_cast<std::size_t>(j)].state;

@@ -128,10 +128,8 @@ struct RunStatistics {
   double ee_path_error_max_m = 0.0;  // while on the path
   std::uint64_t measurements = 0;
   // Frames the second tracker could not take because the next frame came before its step's
-  // turn (the steps are interleaved: docs/tracking.md, Two tracks), and second-track steps a
-  // new frame had to complete at once.
+  // turn (the steps are interleaved: docs/tracking.md, Two tracks).
   std::uint64_t second_frames_skipped = 0;
-  std::uint64_t second_steps_completed_early = 0;
   double path_cycles = 0.0;      // working-path cycles completed
   double path_progress_m = 0.0;  // working-path progress (arc length) over the run
   // Changes of the rule table's action (CycleState::action) from one cycle to the next.
@@ -178,6 +176,9 @@ class ControlLoop {
   const TelemetryRing& telemetry() const { return storage_->telemetry; }
   std::uint64_t cycles() const { return cycle_; }
   const CycleState& last_cycle() const { return state_; }
+  // This cycle's estimate of track k (0: the first tracker, 1: the second), nullptr when that
+  // tracker tracks nobody.
+  const HumanEstimate* tracked_human(int k) const { return k == 0 ? human_ : second_; }
   const RunStatistics& statistics() const { return stats_; }
   const RobotModel& robot() const { return robot_; }
   // Where the arm starts: the working path's first waypoint (the platform puts the drives there).
@@ -233,12 +234,11 @@ class ControlLoop {
   StopRamp stop_ramp_;
   JointVector q_cmd_sent_rad_ = JointVector::Zero();        // the last command sent
   JointVector q_cmd_velocity_rad_s_ = JointVector::Zero();  // its change over the last period
-  const HumanEstimate* human_ = nullptr;  // this cycle's estimate, when a person is tracked
+  const HumanEstimate* human_ = nullptr;   // this cycle's estimate, when a person is tracked
   const HumanEstimate* second_ = nullptr;  // ... of the second tracked person
-  // The two filter steps of a frame are interleaved (kUpdateParts cycles each): the first
-  // tracker's in the frame's cycle and the next two, the second's in the three after.
-  int step_phase_ = 0;           // cycles since the last new measurement
-  bool second_waiting_ = false;  // second_pending_ waits for its turn
+  // The two filter steps of a frame are interleaved, one part a cycle: the first tracker's
+  // first, then the second's (second_pending_ waits for its turn).
+  bool second_waiting_ = false;
   SkeletonMeasurement second_pending_;
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;

@@ -214,14 +214,13 @@ void Perception::classify_cell(int cell, int& foreground, int& robot) {
 // crossing each person keeps the candidate nearest his own track). A candidate no track claims
 // takes a free slot (the largest first: who is tracked first, as before); a slot whose person
 // stays unseen for track_hold_s is freed.
-void Perception::choose_tracked(TimeNs capture_time,
-                                std::array<int, kMaxTrackedPeople>& chosen) {
+void Perception::choose_tracked(TimeNs capture_time, std::array<int, kMaxTrackedPeople>& chosen) {
   chosen.fill(-1);
   const int n = segmentation_.candidates();
   std::array<bool, kMaxCandidates> taken{};
   for (TrackSlot& slot : slots_) {
-    if (slot.active && static_cast<float>(to_seconds(capture_time - slot.seen_ns)) >
-                           config_.track_hold_s) {
+    if (slot.active &&
+        static_cast<float>(to_seconds(capture_time - slot.seen_ns)) > config_.track_hold_s) {
       slot = TrackSlot{};
     }
   }
@@ -235,10 +234,10 @@ void Perception::choose_tracked(TimeNs capture_time,
       const float unseen_s =
           std::max(0.0f, static_cast<float>(to_seconds(capture_time - slot.seen_ns)));
       const Eigen::Vector3f moved_on =
-          slot.centroid_kinect_m + std::min(unseen_s, config_.track_hold_s) *
-                                       slot.velocity_kinect_mps;
-      const float gate = config_.track_gate_m +
-                         config_.track_gate_growth_mps * std::max(0.0f, unseen_s - 0.05f);
+          slot.centroid_kinect_m +
+          std::min(unseen_s, config_.track_hold_s) * slot.velocity_kinect_mps;
+      const float gate =
+          config_.track_gate_m + config_.track_gate_growth_mps * std::max(0.0f, unseen_s - 0.05f);
       for (int i = 0; i < n && i < kMaxCandidates; ++i) {
         if (taken[static_cast<std::size_t>(i)]) continue;
         const Eigen::Vector3f& c = segmentation_.candidate(i).centroid_kinect_m;
@@ -427,7 +426,8 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   choose_tracked(frame.capture_time, chosen);
   r.tracked = chosen[0];
   r.tracked_second = chosen[1];
-  for (std::size_t k = 0; k < slots_.size(); ++k) r.track_id[k] = slots_[k].active ? slots_[k].id : 0;
+  for (std::size_t k = 0; k < slots_.size(); ++k)
+    r.track_id[k] = slots_[k].active ? slots_[k].id : 0;
   find_nearest_points(r);
   // The second first, so that model_fit().report() stays the first track's.
   if (r.tracked_second >= 0) {

@@ -79,8 +79,8 @@ struct PerceptionResult {
   // sequence; person_detected: the slot's person is seen in this frame).
   SkeletonMeasurement skeleton;  // person_detected: the tracked candidate's skeleton
   SkeletonMeasurement second_skeleton;
-  int candidates = 0;   // person candidates in this frame
-  int tracked = -1;     // which candidate got the skeleton (index into candidate())
+  int candidates = 0;       // person candidates in this frame
+  int tracked = -1;         // which candidate got the skeleton (index into candidate())
   int tracked_second = -1;  // ... and second_skeleton
   SkeletonSource skeleton_source = SkeletonSource::kNone;
   SkeletonSource second_skeleton_source = SkeletonSource::kNone;

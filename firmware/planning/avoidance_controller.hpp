@@ -31,8 +31,7 @@ class AvoidanceController {
   // (nullptr: none; each has a speed filter of his own).
   const RuleDecision& decide(const RobotModel& model, const WorkingPath& path,
                              const PathState& state, const JointVector& q_rad,
-                             const HumanEstimate* human, const HumanEstimate* second,
-                             double now_s);
+                             const HumanEstimate* human, const HumanEstimate* second, double now_s);
   const RuleDecision& decide(const RobotModel& model, const WorkingPath& path,
                              const PathState& state, const JointVector& q_rad,
                              const HumanEstimate* human, double now_s) {
@@ -82,7 +81,7 @@ class AvoidanceController {
   Strategy strategy_ = Strategy::kExpert;
   double path_speed_limit_mps_ = std::numeric_limits<double>::infinity();
   RuleEngine rules_;
-  HumanSpeedFilter speed_filter_;  // the rule table's speed signals
+  HumanSpeedFilter speed_filter_;         // the rule table's speed signals
   HumanSpeedFilter second_speed_filter_;  // ... of the second tracked person
   PlannerState planner_;
   PlanInput in_;

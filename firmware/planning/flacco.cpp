@@ -53,7 +53,7 @@ struct FlaccoDistance {
 // The tracked person's joint velocities for the obstacle-velocity term: the rule table's
 // low-passed ones (the raw UKF velocities jitter by +-1 m/s, docs/avoidance.md section 1).
 const JointPositions* obstacle_velocities(const HumanEstimate* human,
-                                         const JointPositions* decision_velocity_base_mps) {
+                                          const JointPositions* decision_velocity_base_mps) {
   if (decision_velocity_base_mps != nullptr) return decision_velocity_base_mps;
   return human != nullptr && human->tracked ? &human->velocity_base_mps : nullptr;
 }
@@ -110,8 +110,7 @@ PlanStep flacco_step(const PlanInput& in, PlannerState& st) {
   double strongest = 0.0;
   if (in.situation.present) {
     for (int i = 0; i < n; ++i) {
-      const FlaccoDistance f =
-          capsule_to_human(caps[static_cast<std::size_t>(i)], in.situation);
+      const FlaccoDistance f = capsule_to_human(caps[static_cast<std::size_t>(i)], in.situation);
       if (!f.valid) continue;
       const double v = flacco_repulsive_magnitude(cfg, f.distance_m, f.approach_speed_mps);
       strongest = std::max(strongest, v);

@@ -43,8 +43,7 @@ double body_separation(const ArmCapsules& caps, int n, const BodyCylinders* cyli
 }
 
 double tracked_separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
-  return body_separation(caps, n, human.cylinders, human.has_depth_point,
-                         human.depth_point_base_m);
+  return body_separation(caps, n, human.cylinders, human.has_depth_point, human.depth_point_base_m);
 }
 
 double second_separation(const ArmCapsules& caps, int n, const HumanObstacle& human) {
@@ -105,8 +104,7 @@ bool link_keeps(const Capsule& c0, const Capsule& c1, const Margins& now,
         }
       }
     }
-    return !has_point ||
-           keeps(point_to_capsule_m(c0, point), point_to_capsule_m(c1, point), zone);
+    return !has_point || keeps(point_to_capsule_m(c0, point), point_to_capsule_m(c1, point), zone);
   };
   if (!body_keeps(human.cylinders, human.has_depth_point, human.depth_point_base_m,
                   d_min + now.sp_tracked_m) ||
@@ -156,15 +154,15 @@ Margins margins(const RobotModel& model, const SeparationConfig& config, const J
   m.sp_tracked_m = protective_separation(human.lagged ? lagged : config, human.v_h_mps, v_arm,
                                          t_stop, human.z_d_m)
                        .total_m;
-  m.sp_second_m = protective_separation(human.second.lagged ? lagged : config,
-                                        human.second.v_h_mps, v_arm, t_stop, human.second.z_d_m)
+  m.sp_second_m = protective_separation(human.second.lagged ? lagged : config, human.second.v_h_mps,
+                                        v_arm, t_stop, human.second.z_d_m)
                       .total_m;
   m.sp_untracked_m =
       protective_separation(config, human.untracked_v_h_mps, v_arm, t_stop, 0.0).total_m;
   m.plain_m = std::min(tracked, second);
   const double untracked = untracked_grown(m.caps, m.n, human, m.plain_m);
-  m.grown_m = std::min({tracked - m.sp_tracked_m, second - m.sp_second_m,
-                        untracked - m.sp_untracked_m});
+  m.grown_m =
+      std::min({tracked - m.sp_tracked_m, second - m.sp_second_m, untracked - m.sp_untracked_m});
   return m;
 }
 
@@ -172,8 +170,8 @@ Margins margins(const RobotModel& model, const SeparationConfig& config, const J
 
 SeparationConfig second_track_config(const SeparationConfig& config) {
   SeparationConfig c = config;
-  c.reaction_cycles += kUpdateParts;
-  c.dropout_gap_s += kUpdateParts * c.cycle_s;
+  c.reaction_cycles += kSecondTrackLagCycles;
+  c.dropout_gap_s += kSecondTrackLagCycles * c.cycle_s;
   return c;
 }
 

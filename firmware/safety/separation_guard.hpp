@@ -60,9 +60,9 @@ HumanSpeedSource track_trust(const SeparationConfig& config, const HumanEstimate
 double tracked_speed_towards_mps(const ArmCapsules& caps, int n, const HumanEstimate& human,
                                  double sigma_k);
 
-// The second tracked person's chain is longer: his filter step follows the first's (kUpdateParts
-// more cycles until his measurement is fused), so his T_r counts those cycles too and his track
-// is in a dropout that much later (docs/tracking.md, Two tracks).
+// The second tracked person's chain is longer: his filter step follows the first's (at most
+// kSecondTrackLagCycles more cycles until his measurement is fused), so his T_r counts those
+// cycles too and his track is in a dropout that much later (docs/tracking.md, Two tracks).
 SeparationConfig second_track_config(const SeparationConfig& config);
 
 // v_h for the person: the tracked figure if the track is trusted, the ISO speed otherwise.

@@ -105,8 +105,8 @@ Situation assess_person(const SafetyConfig& config, const SceneInput& in, const 
   // v_h (ISO/TS 15066 5.5.4.2): the tracked person's estimate towards the arm + k sigma only
   // while the track is trusted; the ISO 13855 speed for the untracked, first frames, dropouts
   // and inconsistent updates. The depth point is the tracked person's, so it shares his v_h.
-  const SeparationConfig sep = p.lagged ? second_track_config(config.separation)
-                                        : config.separation;
+  const SeparationConfig sep =
+      p.lagged ? second_track_config(config.separation) : config.separation;
   s.speed = human_speed(sep, tracked ? p.human : nullptr, caps, n);
   s.obstacle.v_h_mps = s.speed.v_h_mps;
   s.obstacle.z_d_m = position_uncertainty_m(sep, sigma);
@@ -117,9 +117,9 @@ Situation assess_person(const SafetyConfig& config, const SceneInput& in, const 
     s.obstacle.has_depth_point = true;
     s.obstacle.depth_point_base_m = p.depth_point_base_m;
   }
-  s.protective = protective_separation(sep, s.obstacle.v_h_mps, s.robot_speed_towards_mps,
-                                       stopping_time_s(sep.stop_decel_radps2, in.qd_radps),
-                                       s.obstacle.z_d_m);
+  s.protective =
+      protective_separation(sep, s.obstacle.v_h_mps, s.robot_speed_towards_mps,
+                            stopping_time_s(sep.stop_decel_radps2, in.qd_radps), s.obstacle.z_d_m);
   return s;
 }
 
@@ -170,13 +170,13 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
       s.separation_m, std::max(0.0, s.approach_speed_mps) + s.robot_speed_towards_mps);
   // S_p of the person who governs the separation (the rule table widens D_obs to it).
   const bool untracked_governs = s.untracked.valid && s.untracked.distance_m <= s.separation_m;
-  s.protective = untracked_governs
-                     ? protective_separation(
-                           config.separation, s.obstacle.untracked_v_h_mps,
-                           s.robot_speed_towards_mps,
-                           stopping_time_s(config.separation.stop_decel_radps2, in.qd_radps),
-                           s.obstacle.untracked[s.untracked_slot].z_d_m)
-                     : tracked_protective;
+  s.protective =
+      untracked_governs
+          ? protective_separation(config.separation, s.obstacle.untracked_v_h_mps,
+                                  s.robot_speed_towards_mps,
+                                  stopping_time_s(config.separation.stop_decel_radps2, in.qd_radps),
+                                  s.obstacle.untracked[s.untracked_slot].z_d_m)
+          : tracked_protective;
   return s;
 }
 

@@ -35,7 +35,7 @@ struct SceneInput {
   // nullptr: the raw estimate's.
   const JointPositions* decision_velocity_base_mps = nullptr;
   // The second tracked person (the loop's second tracker): the same three inputs as the first's.
-  // His S_p is taken with second_track_config (his fusion waits kUpdateParts cycles more).
+  // His S_p is taken with second_track_config (his fusion waits kSecondTrackLagCycles more).
   const HumanEstimate* second = nullptr;
   bool has_second_depth_point = false;
   Eigen::Vector3d second_depth_point_base_m = Eigen::Vector3d::Zero();

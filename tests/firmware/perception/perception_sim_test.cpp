@@ -250,9 +250,9 @@ TEST_F(PerceptionSim, TwoPeopleAreTwoCandidatesAndTheNearestCounts) {
   // The one left keeps his own track, whichever slot it is.
   EXPECT_NE(one.tracked_nearest.valid, one.second_nearest.valid);
   EXPECT_TRUE(one.untracked_nearest.empty());
-  EXPECT_DOUBLE_EQ(one.tracked_nearest.valid ? one.tracked_nearest.distance_m
-                                             : one.second_nearest.distance_m,
-                   one.nearest_m);
+  EXPECT_DOUBLE_EQ(
+      one.tracked_nearest.valid ? one.tracked_nearest.distance_m : one.second_nearest.distance_m,
+      one.nearest_m);
 }
 
 // Three people: two tracks and a nearest point for the third, an untracked point (the worst-case
@@ -340,14 +340,17 @@ class TwoTracks : public PerceptionSim {
   int owner(int candidate) const {
     if (candidate < 0) return -1;
     const Eigen::Vector3d c =
-        base_from_kinect_ * g_perception.segmentation().candidate(candidate).centroid_kinect_m.cast<double>();
+        base_from_kinect_ *
+        g_perception.segmentation().candidate(candidate).centroid_kinect_m.cast<double>();
     const auto hips = static_cast<std::size_t>(index(Joint::kHipCenter));
     const double d0 = (c - (near_.joint_base_m[hips] + near_shift_)).head<2>().norm();
     const double d1 = (c - (far_.joint_base_m[hips] + far_shift_)).head<2>().norm();
     if (std::min(d0, d1) > 0.5) return -1;
     return d0 < d1 ? 0 : 1;
   }
-  static std::array<int, 2> slots(const PerceptionResult& r) { return {r.tracked, r.tracked_second}; }
+  static std::array<int, 2> slots(const PerceptionResult& r) {
+    return {r.tracked, r.tracked_second};
+  }
 
   sim::HumanTruth near_, far_;
   Eigen::Vector3d lateral_ = Eigen::Vector3d::Zero();

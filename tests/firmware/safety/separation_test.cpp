@@ -498,4 +498,103 @@ TEST(Situation, TheSmallerOfSkeletonAndDepthPointGovernsAndThePathIsImpeded) {
 }
 
 }  // namespace
+// --- Two tracked people (issue 16 part 2) ------------------------------------------------------
+
+// A trusted track of a person whose trunk stands `gap` metres in front of the wrist at q = 0.
+HumanEstimate trunk_track(double gap) {
+  HumanEstimate h = trusted_track();
+  h.cylinders = trunk_in_front(gap);
+  for (auto& c : h.joint_cov_base_m2) c = 1e-4 * Eigen::Matrix3d::Identity();
+  return h;
+}
+
+// Only the second tracked person is near: the situation is his (his separation, his S_p with the
+// second track's longer reaction), and the guard slows a step towards him and stops one that no
+// scale makes safe, while the first person alone (far) lets both pass.
+TEST(Situation, TheSecondTrackedPersonGovernsWhenOnlyHeIsNear) {
+  const JointVector q = JointVector::Zero();
+  const HumanEstimate far = trunk_track(2.0);
+  const HumanEstimate near = trunk_track(0.3);
+  SceneInput in;
+  in.model = &model();
+  in.q_rad = q;
+  in.human = &far;
+  const SafetyConfig config;
+  const Situation alone = assess(config, in);
+  EXPECT_NEAR(alone.separation_m, 2.0, 1e-9);
+  EXPECT_EQ(alone.governing, 0);
+  in.second = &near;
+  const Situation s = assess(config, in);
+  EXPECT_EQ(s.governing, 1);
+  EXPECT_EQ(s.human, &near);
+  EXPECT_EQ(s.other_human, &far);
+  EXPECT_NEAR(s.separation_m, 0.3, 1e-9);
+  EXPECT_NEAR(s.other_separation_m, 2.0, 1e-9);
+  EXPECT_EQ(s.obstacle.cylinders, &near.cylinders);
+  EXPECT_EQ(s.obstacle.second.cylinders, &far.cylinders);
+  EXPECT_TRUE(s.obstacle.lagged);
+  // His T_r counts the cycles his filter step waits behind the first's.
+  const SeparationConfig lagged = second_track_config(config.separation);
+  EXPECT_EQ(lagged.reaction_cycles, config.separation.reaction_cycles + kSecondTrackLagCycles);
+  EXPECT_NEAR(s.protective.t_react_s, reaction_time_s(lagged), 1e-12);
+  EXPECT_GT(reaction_time_s(lagged), reaction_time_s(config.separation));
+  // The same person as the first track: the same separation, the shorter reaction.
+  SceneInput swapped = in;
+  swapped.human = &near;
+  swapped.second = &far;
+  const Situation first = assess(config, swapped);
+  EXPECT_EQ(first.governing, 0);
+  EXPECT_NEAR(first.separation_m, 0.3, 1e-9);
+  EXPECT_LT(first.protective.t_react_s, s.protective.t_react_s);
+
+  // The guard on a forward swing of the flange (towards the near trunk).
+  const JointVector qd = forward_swing();
+  const double dt = 0.004;
+  EXPECT_FALSE(
+      guard_step(model(), config.separation, q, q + qd * dt, qd, alone.obstacle, 0.2).limited);
+  const GuardResult slowed =
+      guard_step(model(), config.separation, q, q + qd * dt, qd, s.obstacle, 0.2);
+  EXPECT_TRUE(slowed.limited);
+  EXPECT_LT(slowed.scale, 1.0);
+  // The near person as the other tracked body (not the governing one) holds the step back too.
+  HumanObstacle both;
+  both.present = true;
+  both.cylinders = &far.cylinders;
+  both.v_h_mps = 0.5;
+  both.second.cylinders = &near.cylinders;
+  both.second.v_h_mps = 0.5;
+  both.second.lagged = true;
+  EXPECT_TRUE(guard_step(model(), config.separation, q, q + qd * dt, qd, both, 0.2).limited);
+  both.second = TrackedBody{};
+  EXPECT_FALSE(guard_step(model(), config.separation, q, q + qd * dt, qd, both, 0.2).limited);
+  // Inside his S_p at once (0.05 m): the reachable guard brakes (protective stop).
+  const HumanEstimate touching = trunk_track(0.05);
+  in.second = &touching;
+  const Situation close = assess(config, in);
+  const GuardResult stop =
+      guard_reachable_step(model(), config.separation, q, qd, qd, dt, close.obstacle, 0.2);
+  EXPECT_TRUE(stop.protective_stop || stop.scale < 0.05);
+}
+
+// A second tracked person's depth point (perception's, or the sensor's second skeleton before
+// his track is up) counts with his v_h: untracked, the ISO speed.
+TEST(Situation, TheSecondPersonsPointCountsBeforeHisTrackIsUp) {
+  const JointVector q = JointVector::Zero();
+  const Vector3d f = flange_pose(model(), q).translation();
+  SceneInput in;
+  in.model = &model();
+  in.q_rad = q;
+  in.has_second_depth_point = true;
+  in.second_depth_point_base_m = f + Vector3d(0, 0, -0.05 - 0.06 - 0.2);
+  SafetyConfig config;
+  config.separation.human_speed_mps = 1.6;
+  const Situation s = assess(config, in);
+  EXPECT_TRUE(s.present);
+  EXPECT_EQ(s.governing, 1);
+  EXPECT_NEAR(s.separation_m, 0.2, 1e-6);
+  EXPECT_EQ(s.speed.source, HumanSpeedSource::kUntracked);
+  EXPECT_DOUBLE_EQ(s.obstacle.v_h_mps, 1.6);
+  EXPECT_TRUE(s.obstacle.has_depth_point);
+}
+
 }  // namespace aca

@@ -201,9 +201,9 @@ enter_s = 0.5
 }
 
 // Three people: the third is neither skeleton, so he comes as a position-only player, and the
-// loop hands the guard a point of his (a body-sized cylinder around his position) beside the
-// second skeleton's: two untracked people, two slots. Before, he did not exist for the
-// controller.
+// loop hands the guard a point of his (a body-sized cylinder around his position): the one
+// untracked person (the second skeleton is the second track's, issue 16 part 2). Before issue 14
+// he did not exist for the controller.
 class UntrackedProbe final : public sim::CycleObserver {
  public:
   void after_cycle(std::uint64_t, TimeNs, bool loop_ran, const ControlLoop& loop,
@@ -223,8 +223,8 @@ class UntrackedProbe final : public sim::CycleObserver {
   int third_seen = 0;
 };
 
-// Three people standing in view, each farther from the base than the one before: the first is
-// tracked, the second the untracked skeleton, the third a position-only player.
+// Three people standing in view, each farther from the base than the one before: the first two
+// are the two tracks, the third a position-only player (an untracked point).
 TEST(SimWorld, AThirdPersonIsAPositionOnlyPlayerTheGuardKeepsAwayFrom) {
   const Config config = sim_config();
   const auto standing = [](const char* at) {
@@ -250,13 +250,80 @@ TEST(SimWorld, AThirdPersonIsAPositionOnlyPlayerTheGuardKeepsAwayFrom) {
   out.observer = &probe;
   out.empty_cell_reference = false;
   ASSERT_TRUE(sim::run_scenario(config, scenario, out).ok);
-  EXPECT_EQ(probe.max_points, 2);
+  EXPECT_EQ(probe.max_points, 1);
   EXPECT_GT(probe.third_seen, 100);
   UntrackedProbe two;
   out.observer = &two;
   ASSERT_TRUE(sim::run_scenario(config, scenario_from("two_still.toml", people), out).ok);
-  EXPECT_EQ(two.max_points, 1);  // the second skeleton alone
+  EXPECT_EQ(two.max_points, 0);  // both tracked: nobody untracked
   EXPECT_EQ(two.third_seen, 0);
+}
+
+// --- Two tracks in the loop (issue 16 part 2) ---------------------------------------------------
+
+// Per cycle: whether each of the loop's two trackers follows its own person (hip centre within
+// 0.3 m of that person's truth) or the other one.
+class TwoTrackProbe final : public sim::CycleObserver {
+ public:
+  explicit TwoTrackProbe(std::array<int, 2> person_of_track) : person_(person_of_track) {}
+  void after_cycle(std::uint64_t, TimeNs, bool loop_ran, const ControlLoop& loop,
+                   const sim::SimWorld& world) override {
+    if (!loop_ran) return;
+    const auto hips = static_cast<std::size_t>(index(Joint::kHipCenter));
+    for (int k = 0; k < 2; ++k) {
+      const HumanEstimate* h = loop.tracked_human(k);
+      if (h == nullptr) continue;
+      const auto off = [&](int person) {
+        const sim::HumanTruth& t = world.human(person);
+        return t.present ? (h->joint_base_m[hips] - t.joint_base_m[hips]).head<2>().norm() : 1e9;
+      };
+      const int own = person_[static_cast<std::size_t>(k)];
+      ++tracked[static_cast<std::size_t>(k)];
+      if (off(own) < 0.3) ++on_own[static_cast<std::size_t>(k)];
+      if (off(1 - own) < 0.3 && off(1 - own) < off(own)) ++on_other[static_cast<std::size_t>(k)];
+    }
+    max_points = std::max(max_points, loop.last_cycle().untracked.points.size());
+    skipped = loop.statistics().second_frames_skipped;
+  }
+  std::array<int, 2> person_;
+  std::uint64_t skipped = 0;
+  std::array<int, 2> tracked{}, on_own{}, on_other{};
+  int max_points = 0;
+};
+
+// Two people walk across each other in front of the camera (the skeleton sensor's two skeletons,
+// under their track ids): the loop's first tracker stays on the first, the second on the
+// second, both all the way, and nobody is an untracked point.
+TEST(SimWorld, TwoPeopleCrossingKeepTheirTracksInTheLoop) {
+  const Config config = sim_config();
+  const auto scenario = scenario_from("crossing.toml", R"(duration_s = 5.0
+[[human]]
+kind = "scripted"
+start_base_m = [0.8, -1.2]
+  [[human.waypoint]]
+  to_base_m = [-0.8, -1.2]
+  speed_mps = 0.6
+  pause_s = 10.0
+[[human]]
+kind = "scripted"
+start_base_m = [-0.8, -1.0]
+  [[human.waypoint]]
+  to_base_m = [0.8, -1.0]
+  speed_mps = 0.6
+  pause_s = 10.0
+)");
+  TwoTrackProbe probe({0, 1});
+  sim::SimOutputs out;
+  out.observer = &probe;
+  out.empty_cell_reference = false;
+  ASSERT_TRUE(sim::run_scenario(config, scenario, out).ok);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_GT(probe.tracked[k], 1000) << k;  // of 1250 cycles
+    EXPECT_EQ(probe.on_other[k], 0) << k;
+    EXPECT_GT(probe.on_own[k], probe.tracked[k] * 9 / 10) << k;
+  }
+  EXPECT_EQ(probe.max_points, 0);
+  EXPECT_EQ(probe.skipped, 0u);  // every frame's second measurement was fused
 }
 
 TEST(SimRunner, NormalEndIsACommandedStop) {
