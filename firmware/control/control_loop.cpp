@@ -465,13 +465,17 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
 // the 33 ms between frames; the guard's reaction_cycles count them). Two tracks: each cycle does
 // one part, the first tracker's before the second's, so the first track's timing is that of a
 // single track and the second's step follows (its fusion waits kSecondTrackLagCycles more at
-// most, which the guard counts for him: second_track_config). A frame whose second measurement
-// finds the previous one not yet begun replaces it (that frame is skipped for him, counted).
+// most, which the guard counts for him: second_track_config). A frame that comes before the
+// second's previous step began (frame jitter) begins it in the same cycle (two parts in that
+// cycle, counted): the second tracker never misses a frame.
 void ControlLoop::estimate_track_human() {
   HumanTracker& tracker = storage_->tracker;
   HumanTracker& second = storage_->second_tracker;
   if (state_.new_measurement) {
-    if (second_waiting_) ++stats_.second_frames_skipped;
+    if (second_waiting_) {
+      second.begin_update(second_pending_);
+      ++stats_.second_catch_ups;
+    }
     tracker.begin_update(state_.measurement);
     second_pending_ = state_.second_measurement;
     second_waiting_ = true;

@@ -127,9 +127,9 @@ struct RunStatistics {
   TimeNs drives_enabled_at = -1;     // all six in operation enabled (-1: never)
   double ee_path_error_max_m = 0.0;  // while on the path
   std::uint64_t measurements = 0;
-  // Frames the second tracker could not take because the next frame came before its step's
-  // turn (the steps are interleaved: docs/tracking.md, Two tracks).
-  std::uint64_t second_frames_skipped = 0;
+  // Frames whose second-track step had not begun when the next frame came (frame jitter): it
+  // began in that frame's cycle beside the first's (docs/tracking.md, Two tracks).
+  std::uint64_t second_catch_ups = 0;
   double path_cycles = 0.0;      // working-path cycles completed
   double path_progress_m = 0.0;  // working-path progress (arc length) over the run
   // Changes of the rule table's action (CycleState::action) from one cycle to the next.

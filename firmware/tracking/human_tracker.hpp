@@ -37,10 +37,11 @@ struct HumanEstimate {
 
 // The loop's filter step in parts, one a cycle (begin_update, then continue_update twice): a
 // track's fusion waits kUpdateParts - 1 cycles. The second track's parts follow the first's
-// (docs/tracking.md "Two tracks"): his fusion waits kUpdateParts cycles more, and when a frame
-// comes while his step runs, the first's new parts go first, kUpdateParts - 1 more at most.
+// (docs/tracking.md "Two tracks"): his fusion waits kUpdateParts cycles more, and when the next
+// frame comes while his step waits or runs, the first's new parts go first: kUpdateParts more at
+// most (frames at least kUpdateParts cycles apart).
 inline constexpr int kUpdateParts = 3;
-inline constexpr int kSecondTrackLagCycles = 2 * kUpdateParts - 1;
+inline constexpr int kSecondTrackLagCycles = 2 * kUpdateParts;
 
 // Tracker joint k is skeleton joint HipRootedTree::kSkeletonJoint[k] (the filter runs rooted at
 // the hip centre; inputs and outputs stay in skeleton.hpp order).

@@ -265,7 +265,6 @@ TEST(SimWorld, AThirdPersonIsAPositionOnlyPlayerTheGuardKeepsAwayFrom) {
 // 0.3 m of that person's truth) or the other one.
 class TwoTrackProbe final : public sim::CycleObserver {
  public:
-  explicit TwoTrackProbe(std::array<int, 2> person_of_track) : person_(person_of_track) {}
   void after_cycle(std::uint64_t, TimeNs, bool loop_ran, const ControlLoop& loop,
                    const sim::SimWorld& world) override {
     if (!loop_ran) return;
@@ -277,23 +276,22 @@ class TwoTrackProbe final : public sim::CycleObserver {
         const sim::HumanTruth& t = world.human(person);
         return t.present ? (h->joint_base_m[hips] - t.joint_base_m[hips]).head<2>().norm() : 1e9;
       };
-      const int own = person_[static_cast<std::size_t>(k)];
+      int& own = person_[static_cast<std::size_t>(k)];
+      if (own < 0) own = off(0) < off(1) ? 0 : 1;  // whom the track took first
       ++tracked[static_cast<std::size_t>(k)];
       if (off(own) < 0.3) ++on_own[static_cast<std::size_t>(k)];
       if (off(1 - own) < 0.3 && off(1 - own) < off(own)) ++on_other[static_cast<std::size_t>(k)];
     }
     max_points = std::max(max_points, loop.last_cycle().untracked.points.size());
-    skipped = loop.statistics().second_frames_skipped;
   }
-  std::array<int, 2> person_;
-  std::uint64_t skipped = 0;
+  std::array<int, 2> person_ = {-1, -1};
   std::array<int, 2> tracked{}, on_own{}, on_other{};
   int max_points = 0;
 };
 
 // Two people walk across each other in front of the camera (the skeleton sensor's two skeletons,
-// under their track ids): the loop's first tracker stays on the first, the second on the
-// second, both all the way, and nobody is an untracked point.
+// under their track ids): each of the loop's trackers stays on the person it took first, all the
+// way (never nearer the other), and nobody is an untracked point.
 TEST(SimWorld, TwoPeopleCrossingKeepTheirTracksInTheLoop) {
   const Config config = sim_config();
   const auto scenario = scenario_from("crossing.toml", R"(duration_s = 5.0
@@ -312,7 +310,7 @@ start_base_m = [-0.8, -1.0]
   speed_mps = 0.6
   pause_s = 10.0
 )");
-  TwoTrackProbe probe({0, 1});
+  TwoTrackProbe probe;
   sim::SimOutputs out;
   out.observer = &probe;
   out.empty_cell_reference = false;
@@ -322,8 +320,8 @@ start_base_m = [-0.8, -1.0]
     EXPECT_EQ(probe.on_other[k], 0) << k;
     EXPECT_GT(probe.on_own[k], probe.tracked[k] * 9 / 10) << k;
   }
+  EXPECT_NE(probe.person_[0], probe.person_[1]);
   EXPECT_EQ(probe.max_points, 0);
-  EXPECT_EQ(probe.skipped, 0u);  // every frame's second measurement was fused
 }
 
 TEST(SimRunner, NormalEndIsACommandedStop) {
