@@ -138,14 +138,15 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
                               in.second_decision_velocity_base_mps, true};
   if ((in.second != nullptr && in.second->tracked) || in.has_second_depth_point) {
     Situation b = assess_person(config, in, second_in, frames, caps, n);
-    // The one nearer his own S_p governs (a person absent has no margin).
-    const auto margin = [](const Situation& x) {
-      return x.present ? x.separation_m - x.protective.total_m
-                       : std::numeric_limits<double>::infinity();
+    // The nearer one governs (a person absent is at no distance), as the nearest of everyone
+    // governs S_p (below): the rule table compares the governing separation with that person's
+    // S_p. The guard keeps each one's own S_p (obstacle.second).
+    const auto distance = [](const Situation& x) {
+      return x.present ? x.separation_m : std::numeric_limits<double>::infinity();
     };
     Situation* gov = &s;
     Situation* other = &b;
-    if (margin(b) < margin(s)) std::swap(gov, other);
+    if (distance(b) < distance(s)) std::swap(gov, other);
     Situation out = *gov;
     out.governing = gov == &b ? 1 : 0;
     out.present = s.present || b.present;

@@ -44,9 +44,9 @@ struct SceneInput {
 
 struct Situation {
   bool present = false;
-  // Of two tracked people the one with the smaller margin (separation minus his own S_p) governs:
-  // pair, speeds, path, speed and protective below are his (the rule table decides on him); the
-  // other is in obstacle.second for the guard and the planners. governing: 0 the first track,
+  // Of two tracked people the nearer one governs: pair, speeds, path, speed and protective
+  // below are his (the rule table decides on him); the other is in obstacle.second for the guard
+  // (with his own S_p) and the planners. governing: 0 the first track,
   // 1 the second; human / decision_velocity_base_mps: his estimate and low-passed velocities
   // (nullptr: not tracked); other_human: the other one's.
   int governing = 0;
