@@ -51,16 +51,21 @@ void run(benchmark::State& state, const std::vector<aca::Capsule>& arm,
   for (int i = 0; i < config.learn_frames; ++i) {
     g_perception.process(g_learn_frame, arm, base_from_kinect);
   }
-  aca::perception::SkeletonPrior prior;
+  // With the fit, each tracked person (two tracks, as the loop runs them) is fitted from his
+  // own prior.
+  aca::perception::SkeletonPrior prior, second_prior;
   if (with_prior) {
-    prior.joint_kinect_m =
-        g_perception.process(g_bench_frame, arm, base_from_kinect).skeleton.joint_kinect_m;
+    const auto& first = g_perception.process(g_bench_frame, arm, base_from_kinect);
+    prior.joint_kinect_m = first.skeleton.joint_kinect_m;
     prior.valid = true;
+    second_prior.joint_kinect_m = first.second_skeleton.joint_kinect_m;
+    second_prior.valid = first.second_skeleton.person_detected;
   }
   bool next = with_prior;  // the prior's frame was the last one
   for (auto _ : state) {
     const auto& r = g_perception.process(next ? g_bench_frame_next : g_bench_frame, arm,
-                                         base_from_kinect, with_prior ? &prior : nullptr);
+                                         base_from_kinect, with_prior ? &prior : nullptr,
+                                         second_prior.valid ? &second_prior : nullptr);
     benchmark::DoNotOptimize(&r);
     next = !next;
   }
@@ -72,7 +77,11 @@ void run(benchmark::State& state, const std::vector<aca::Capsule>& arm,
     state.SkipWithError(why);
   }
   state.counters["model_fit"] =
-      g_perception.result().skeleton_source == aca::perception::SkeletonSource::kModelFit;
+      (g_perception.result().skeleton_source == aca::perception::SkeletonSource::kModelFit ? 1
+                                                                                           : 0) +
+      (g_perception.result().second_skeleton_source == aca::perception::SkeletonSource::kModelFit
+           ? 1
+           : 0);
   state.counters["candidates"] = g_perception.result().candidates;
   state.counters["fg_cells"] = g_perception.result().foreground_cells;
 }
