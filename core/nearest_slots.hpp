@@ -40,6 +40,11 @@ class NearestSlots {
     }
     if (distance_m < distance_[at(farthest)]) put(farthest, item, distance_m);
   }
+  // Slot i is freed (the last slot's item takes its place).
+  void erase(int i) {
+    --count_;
+    put(i, items_[at(count_)], distance_[at(count_)]);
+  }
   int size() const { return count_; }
   bool empty() const { return count_ == 0; }
   static constexpr int capacity() { return N; }

@@ -24,7 +24,7 @@ bool any_within(std::span<const Eigen::Vector3f> points, const Eigen::Vector3f& 
 }  // namespace
 
 void HiddenPeople::reset() {
-  held_count_ = 0;
+  held_.clear();
   previous_count_ = 0;
   previous_ns_ = 0;
 }
@@ -76,42 +76,20 @@ bool sees_past(const Eigen::Vector3f& p_kinect_m, const GridView& view, float ma
   return any;
 }
 
-void HiddenPeople::release(int i) {
-  held_[static_cast<std::size_t>(i)] = held_[static_cast<std::size_t>(--held_count_)];
-}
-
-// More held than slots: the one farthest from the arm gives way (the nearer are the danger).
-void HiddenPeople::hold(const Eigen::Vector3f& p_kinect_m, const ArmDistance& arm,
-                        const HiddenPeopleConfig& config) {
-  if (arm.distance(p_kinect_m) >= config.hold_within_m) return;
-  HeldPerson h{p_kinect_m, previous_ns_};
-  if (held_count_ < kMaxHeld) {
-    held_[static_cast<std::size_t>(held_count_++)] = h;
-    return;
-  }
-  int farthest = 0;
-  for (int i = 1; i < held_count_; ++i) {
-    if (arm.distance(held(i).p_kinect_m) > arm.distance(held(farthest).p_kinect_m)) farthest = i;
-  }
-  if (arm.distance(p_kinect_m) < arm.distance(held(farthest).p_kinect_m)) {
-    held_[static_cast<std::size_t>(farthest)] = h;
-  }
-}
-
 // A new reading is one person coming back into view: the nearest held person who can have got
 // there is him (one each: two hidden people need two readings to be released).
 void HiddenPeople::release_reappeared(const Eigen::Vector3f& p_kinect_m, TimeNs now_ns,
                                       const HiddenPeopleConfig& config) {
   int best = -1;
   float best_d = 0.0f;
-  for (int i = 0; i < held_count_; ++i) {
+  for (int i = 0; i < count(); ++i) {
     const float d = (held(i).p_kinect_m - p_kinect_m).norm();
     if (d <= reach_m(now_ns - held(i).last_seen_ns, config) && (best < 0 || d < best_d)) {
       best = i;
       best_d = d;
     }
   }
-  if (best >= 0) release(best);
+  if (best >= 0) held_.erase(best);
 }
 
 void HiddenPeople::update(std::span<const Eigen::Vector3f> seen_kinect_m, TimeNs now_ns,
@@ -121,13 +99,16 @@ void HiddenPeople::update(std::span<const Eigen::Vector3f> seen_kinect_m, TimeNs
                                                   static_cast<std::size_t>(previous_count_));
   const float frame_reach_m = reach_m(now_ns - previous_ns_, config);
   for (const Eigen::Vector3f& p : previous) {
-    if (!any_within(seen_kinect_m, p, frame_reach_m)) hold(p, arm, config);
+    const float d_m = arm.distance(p);
+    if (d_m < config.hold_within_m && !any_within(seen_kinect_m, p, frame_reach_m)) {
+      held_.add(HeldPerson{p, previous_ns_}, d_m);
+    }
   }
   for (const Eigen::Vector3f& s : seen_kinect_m) {
     if (!any_within(previous, s, frame_reach_m)) release_reappeared(s, now_ns, config);
   }
-  for (int i = held_count_ - 1; i >= 0; --i) {
-    if (sees_past(held(i).p_kinect_m, view, config.see_past_margin_m)) release(i);
+  for (int i = count() - 1; i >= 0; --i) {
+    if (sees_past(held(i).p_kinect_m, view, config.see_past_margin_m)) held_.erase(i);
   }
   previous_count_ = 0;
   for (const Eigen::Vector3f& s : seen_kinect_m) {

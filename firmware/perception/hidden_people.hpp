@@ -50,18 +50,15 @@ class HiddenPeople {
   // capture time now_ns; arm: the arm at that time; view: the frame's cells.
   void update(std::span<const Eigen::Vector3f> seen_kinect_m, TimeNs now_ns, const ArmDistance& arm,
               const GridView& view, const HiddenPeopleConfig& config);
-  int count() const { return held_count_; }
-  const HeldPerson& held(int i) const { return held_[static_cast<std::size_t>(i)]; }
+  int count() const { return held_.size(); }
+  const HeldPerson& held(int i) const { return held_[i]; }
 
  private:
-  void hold(const Eigen::Vector3f& p_kinect_m, const ArmDistance& arm,
-            const HiddenPeopleConfig& config);
-  void release(int i);
   void release_reappeared(const Eigen::Vector3f& p_kinect_m, TimeNs now_ns,
                           const HiddenPeopleConfig& config);
 
-  std::array<HeldPerson, kMaxHeld> held_{};
-  int held_count_ = 0;
+  // More held than slots: the nearest to the arm when held keep theirs (the nearer are the danger).
+  NearestSlots<HeldPerson, kMaxHeld> held_;
   std::array<Eigen::Vector3f, kMaxReadings> previous_{};
   int previous_count_ = 0;
   TimeNs previous_ns_ = 0;

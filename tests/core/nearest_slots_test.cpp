@@ -58,5 +58,19 @@ TEST(NearestSlots, OneSlotHoldsTheNearestOfAll) {
   EXPECT_EQ(s[0], 2);  // the first at that distance stays
 }
 
+// A freed slot takes the last one's item; the rest keep theirs.
+TEST(NearestSlots, EraseMovesTheLastIntoTheFreedSlot) {
+  NearestSlots<int, 4> slots;
+  for (int i = 0; i < 3; ++i) slots.add(i, 1.0 + i);
+  slots.erase(0);
+  ASSERT_EQ(slots.size(), 2);
+  EXPECT_EQ(slots[0], 2);
+  EXPECT_DOUBLE_EQ(slots.distance_m(0), 3.0);
+  EXPECT_EQ(slots[1], 1);
+  slots.erase(1);
+  ASSERT_EQ(slots.size(), 1);
+  EXPECT_EQ(slots[0], 2);
+}
+
 }  // namespace
 }  // namespace aca
