@@ -51,7 +51,8 @@ const PlanStep& AvoidanceController::plan(const RobotModel& model, const Working
   const Eigen::Vector3d path_point = path.sample(state.s_m).p_base_m;
   const AvoidAction a = in_.action;
   const bool moving_path = strategy_ == Strategy::kFlacco || a == AvoidAction::kContinue ||
-                           a == AvoidAction::kBypassSphere || a == AvoidAction::kBypassBody;
+                           a == AvoidAction::kKeepAway || a == AvoidAction::kBypassSphere ||
+                           a == AvoidAction::kBypassBody;
   const bool keeps_up = (flange_pose(model, q_rad).translation() - path_point).norm() < kKeepUpM;
   last_.path_followed = moving_path && keeps_up;
   if (last_.path_followed) {

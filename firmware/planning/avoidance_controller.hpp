@@ -2,10 +2,10 @@
 // One cycle of deciding and moving, as the control loop (and the planners' test cell) run it:
 // assess the scene, let the rule table decide, apply the path policy, take the planner's step.
 //
-// Path policy: the working path moves on while the arm follows or bypasses (and keeps up with
-// it, within kKeepUpM); KEEP_AWAY, STOP and RETURN hold its point, without feed-forward, as the
-// target to return to. The Flacco baseline always tracks the moving path (its repulsion acts
-// on top of it).
+// Path policy: the working path moves on while the arm follows, keeps away (in the directions
+// keeping away leaves free) or bypasses, and keeps up with it (within kKeepUpM); STOP and
+// RETURN hold its point, without feed-forward, as the target to return to. The Flacco baseline
+// always tracks the moving path (its repulsion acts on top of it).
 #include <limits>
 
 #include "firmware/planning/plan.hpp"

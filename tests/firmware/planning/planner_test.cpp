@@ -115,5 +115,43 @@ TEST(LocalMinimum, StallBehindAnObstacleIsEscapedTangentially) {
   EXPECT_GE(min_sep, cell.safety.params.d_hr_min_m);
 }
 
+// KEEP_AWAY is held for its dwell after the person stops coming on (and on and on for one who
+// hovers about v_H_danger). Meanwhile the arm works on towards its target, never closer to him
+// along the line of the closest pair; before, it stood still until the rule table let it go.
+TEST(KeepAway, GoesOnTowardsTheTargetWhileThePersonDoesNotComeOn) {
+  Cell cell(Strategy::kExpert);
+  const Vector3d f = cell.flange();
+  // Standing still 1.2 m to the side of the flange; the target 0.3 m below it, across his line.
+  HumanEstimate h = standing_person({f.x(), f.y() + 1.5, 0.3}, Vector3d::Zero());
+  PlannerState st;
+  st.configure(cell.safety, cell.planning);
+  PlanInput in = cell.last_input();
+  in.scene.q_rad = cell.q();
+  in.scene.human = &h;
+  in.scene.path_ahead_count = 0;
+  in.action = AvoidAction::kKeepAway;
+  in.target.p_base_m = f + Vector3d(0.0, 0.0, -0.3);
+  in.target.r_base = Eigen::Quaterniond(flange_pose(cell.model(), cell.q()).rotation());
+  in.dt_s = Cell::kDt;
+  in.situation = assess(cell.safety, in.scene);
+  ASSERT_TRUE(in.situation.pair.valid);
+  ASSERT_LE(in.situation.approach_speed_mps, 0.0);
+  const double separation_before_m = in.situation.separation_m;
+  double min_separation_m = separation_before_m;
+  for (int i = 0; i < 250; ++i) {
+    in.now_s = i * Cell::kDt;
+    in.situation = assess(cell.safety, in.scene);
+    const PlanStep s = plan_step(Strategy::kExpert, in, st);
+    min_separation_m = std::min(min_separation_m, in.situation.separation_m);
+    in.scene.qd_radps = s.qd_radps;
+    in.scene.q_rad = s.q_next_rad;
+  }
+  LinkFrames frames;
+  forward_kinematics(cell.model(), in.scene.q_rad, frames);
+  const double left_m = (in.target.p_base_m - frames[kFlangeLink].translation()).norm();
+  EXPECT_LT(left_m, 0.1) << "of the 0.3 m to the target";
+  EXPECT_GE(min_separation_m, separation_before_m - 0.01);
+}
+
 }  // namespace
 }  // namespace aca::test
