@@ -8,6 +8,8 @@
 #   make soak       10^6 depth-path cycles with people (0 heap, no NaN, stack, ring) and 10^7
 #                   UKF steps (docs/reliability.md); not part of make test
 #   make fault-campaign  every fault kind x every phase -> $(BUILD)/fault_campaign.md
+#   make suite      the safety suites: SUITE_RUNS (1000) runs per strategy through SUITE_CAMERA
+#                   (depth), on every core; fails on a robot-caused cycle; not part of make test
 #   make fuzz       libFuzzer targets (clang, ASan+UBSan) in build-fuzz, FUZZ_SECONDS (60) each
 #   make format     clang-format every source file
 #   make config-doc regenerate docs/config.md from the config readers
@@ -21,7 +23,7 @@ FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format config-doc clean package cross-aarch64 soak fault-campaign
+.PHONY: all deps configure test test-release test-debug run debug bench cycletime fuzz format config-doc clean package cross-aarch64 soak fault-campaign suite
 
 all: $(BUILD)/aca
 
@@ -99,6 +101,20 @@ soak: $(BUILD)/aca
 fault-campaign: $(BUILD)/aca
 	nice -n 10 $(BUILD)/aca fault-campaign --scenario scenarios/fault_campaign.toml \
 	  --markdown $(BUILD)/fault_campaign.md
+
+# The safety suites (docs/suites.md), niced: both strategies, reports in
+# $(BUILD)/suite-<camera>-<strategy>.json; fails when any run has a robot-caused cycle.
+SUITE_RUNS ?= 1000
+SUITE_CAMERA ?= depth
+SUITE_SEED ?= 1
+suite: $(BUILD)/aca
+	for s in expert flacco; do \
+	  nice -n 10 $(BUILD)/aca sim --suite $(SUITE_RUNS) --seed $(SUITE_SEED) --camera $(SUITE_CAMERA) \
+	    --strategy $$s --report $(BUILD)/suite-$(SUITE_CAMERA)-$$s.json || exit 1; \
+	  python3 -c 'import json, sys; r = json.load(open(sys.argv[1])); \
+	    sys.exit(1 if r["robot_caused_violations"] or r["heap_allocations_in_loop"] else 0)' \
+	    $(BUILD)/suite-$(SUITE_CAMERA)-$$s.json || { echo "suite: robot-caused cycles or heap in $$s"; exit 1; }; \
+	done
 
 config-doc: $(BUILD)/aca
 	$(BUILD)/aca check-config --doc > docs/config.md
