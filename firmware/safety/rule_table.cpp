@@ -94,7 +94,7 @@ std::uint16_t RuleEngine::latch(const SituationFacts& f) const {
   const RuleTableConfig& r = config_.rules;
   const SafetyParams& p = config_.params;
   const auto was = [this](Condition c) { return (conditions_ & c) != 0; };
-  const double d_obs = std::max(r.d_obs_m, f.protective_distance_m);
+  const double d_obs = r.d_obs_m;
   std::uint16_t c = 0;
   c |= bit_if(f.human_present, kPresent);
   c |= bit_if(

@@ -42,7 +42,7 @@ enum Condition : std::uint16_t {
   kFast = 1u << 1,         // approach speed > v_h_danger (off below v_h_danger - band)
   kApproaching = 1u << 2,  // approach speed > approaching_mps (off at <= 0)
   kStatic = 1u << 3,       // fastest joint < static_speed (off above static + band)
-  kNear = 1u << 4,         // separation < D_obs = max(d_obs, S_p) (off above D_obs + band)
+  kNear = 1u << 4,         // separation < D_obs (off above D_obs + band); S_p is the guard's
   kBreach = 1u << 5,       // separation < D_HR_min (off above D_HR_min + band)
   kImpedes = 1u << 6,      // the human is in the way of the working path (from the planner)
   kBlocked = 1u << 7,      // every motion direction is blocked (from the planner)
@@ -114,7 +114,6 @@ struct SituationFacts {
   double approach_speed_mps = 0.0;     // along the closest pair's line, + = approaching
   double human_speed_mps = 0.0;        // fastest tracked joint (the "static" test)
   double separation_m = 1e9;           // governing distance: min(skeleton, depth point)
-  double protective_distance_m = 0.0;  // S_p of this cycle (separation_guard.hpp)
   bool impedes_path = false;           // from the planner (PlanStep::impedes_path)
   bool all_blocked = false;            // from the planner (PlanStep::blocked)
   bool on_path = true;                 // arm within tolerance of the old path

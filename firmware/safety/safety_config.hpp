@@ -20,8 +20,11 @@ struct RuleTableConfig {
   double static_band_mps = 0.02;
   // "Approaching" (case 2 needs it): approach speed above this.
   double approaching_mps = 0.02;
-  // Avoidance is active inside the protective distance D_obs = max(d_obs_m, S_p); it is left
-  // only when the separation exceeds D_obs + distance_band_m.
+  // Avoidance is active inside D_obs = d_obs_m (the paper's 0.5 m); it is left only when the
+  // separation exceeds D_obs + distance_band_m. ISO/TS 15066's S_p is the separation guard's,
+  // which holds every step to it whatever the rule table asks (no wider zone here: widened to
+  // S_p, about 1 m for a person moving near the arm, the expert kept away or bypassed wherever
+  // the guard would only have slowed the arm).
   double d_obs_m = 0.5;
   double distance_band_m = 0.05;
   // The human "impedes the path" when the path ahead (swept by the flange capsule) passes

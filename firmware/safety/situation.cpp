@@ -48,7 +48,6 @@ SituationFacts Situation::facts(bool all_blocked, bool on_path) const {
   f.approach_speed_mps = decision_approach_speed_mps;
   f.human_speed_mps = decision_human_speed_mps;
   f.separation_m = separation_m;
-  f.protective_distance_m = protective.total_m;
   f.impedes_path = impedes_path;
   f.all_blocked = all_blocked;
   f.on_path = on_path;
@@ -169,7 +168,8 @@ Situation assess(const SafetyConfig& config, const SceneInput& in) {
   s.obstacle.present = s.present;
   s.time_to_contact_s = time_to_contact(
       s.separation_m, std::max(0.0, s.approach_speed_mps) + s.robot_speed_towards_mps);
-  // S_p of the person who governs the separation (the rule table widens D_obs to it).
+  // S_p of the person who governs the separation (telemetry, the report; the guard judges each
+  // person with his own).
   const bool untracked_governs = s.untracked.valid && s.untracked.distance_m <= s.separation_m;
   s.protective =
       untracked_governs

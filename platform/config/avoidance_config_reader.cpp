@@ -22,7 +22,7 @@ void read_rules(Section& s, const SafetyParams& params, RuleTableConfig& r) {
   s.doc("\"Approaching\" (case 2 needs it): approach speed above this")
       .real("approaching_mps", r.approaching_mps, 0.0, 1.0);
   s.doc(
-       "the rule table's protective distance: avoidance is active inside D_obs = max(d_obs_m, S_p)")
+       "the rule table's protective distance: avoidance is active inside D_obs = d_obs_m (S_p is the guard's)")
       .real("d_obs_m", r.d_obs_m, 0.05, 3.0);
   s.doc("hysteresis of the near test: avoidance ends only beyond D_obs plus this")
       .real("distance_band_m", r.distance_band_m, 0.0, 1.0);

@@ -94,11 +94,16 @@ TEST_F(RuleTableTest, FastButFarContinues) {
   EXPECT_EQ(run(f, 0.1).action, AvoidAction::kContinue);
 }
 
-TEST_F(RuleTableTest, ProtectiveDistanceWidensTheNearZone) {
+// The near zone is the paper's D_obs; S_p (about 1 m for a person moving near the arm) is the
+// separation guard's to hold, not a wider zone of the rule table's.
+TEST_F(RuleTableTest, TheNearZoneIsDObsAndItsBandOnly) {
   SituationFacts f = fast_near();
-  f.separation_m = config.rules.d_obs_m + 0.2;
-  f.protective_distance_m = config.rules.d_obs_m + 0.3;
+  f.separation_m = config.rules.d_obs_m - 0.01;
   EXPECT_EQ(run(f, kDt).action, AvoidAction::kKeepAway);
+  f.separation_m = config.rules.d_obs_m + config.rules.distance_band_m - 0.01;
+  EXPECT_EQ(run(f, kDt).action, AvoidAction::kKeepAway) << "inside the band it stays near";
+  f.separation_m = config.rules.d_obs_m + config.rules.distance_band_m + 0.01;
+  EXPECT_NE(run(f, 1.0).action, AvoidAction::kKeepAway);
 }
 
 TEST_F(RuleTableTest, SlowApproachBypassesTheSphere_Case2) {
