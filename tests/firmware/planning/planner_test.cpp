@@ -77,6 +77,21 @@ TEST(Limits, EveryStepRespectsJointSpeedLimitsAndVrMax) {
 
 // The target straight behind a static obstacle: the repulsion cancels the attraction, the arm
 // stalls, the planner detects the local minimum and escapes tangentially (a re-plan).
+// A planner's input for stepping it directly: the cell's arm, person h, the action, a target
+// at p with the flange's orientation, no path ahead.
+PlanInput direct_input(const Cell& cell, const HumanEstimate& h, AvoidAction action,
+                       const Vector3d& target_base_m) {
+  PlanInput in = cell.last_input();
+  in.scene.q_rad = cell.q();
+  in.scene.human = &h;
+  in.scene.path_ahead_count = 0;
+  in.action = action;
+  in.target.p_base_m = target_base_m;
+  in.target.r_base = Eigen::Quaterniond(flange_pose(cell.model(), cell.q()).rotation());
+  in.dt_s = Cell::kDt;
+  return in;
+}
+
 TEST(LocalMinimum, StallBehindAnObstacleIsEscapedTangentially) {
   Cell cell(Strategy::kExpert);
   const Vector3d f = cell.flange();
@@ -85,14 +100,7 @@ TEST(LocalMinimum, StallBehindAnObstacleIsEscapedTangentially) {
   h.cylinders[7] = BodyCylinder{f + Vector3d(0.45, 0, -0.5), f + Vector3d(0.45, 0, 0.5), 0.06};
   PlannerState st;  // a planner of its own, stepped directly
   st.configure(cell.safety, cell.planning);
-  PlanInput in = cell.last_input();
-  in.scene.q_rad = cell.q();
-  in.scene.human = &h;
-  in.scene.path_ahead_count = 0;
-  in.action = AvoidAction::kBypassBody;
-  in.target.p_base_m = f + Vector3d(1.0, 0, 0);
-  in.target.r_base = Eigen::Quaterniond(flange_pose(cell.model(), cell.q()).rotation());
-  in.dt_s = Cell::kDt;
+  PlanInput in = direct_input(cell, h, AvoidAction::kBypassBody, f + Vector3d(1.0, 0, 0));
   bool escaped = false;
   double min_sep = 1e9;
   for (int i = 0; i < 1500 && !escaped; ++i) {
@@ -125,14 +133,7 @@ TEST(KeepAway, GoesOnTowardsTheTargetWhileThePersonDoesNotComeOn) {
   HumanEstimate h = standing_person({f.x(), f.y() + 1.5, 0.3}, Vector3d::Zero());
   PlannerState st;
   st.configure(cell.safety, cell.planning);
-  PlanInput in = cell.last_input();
-  in.scene.q_rad = cell.q();
-  in.scene.human = &h;
-  in.scene.path_ahead_count = 0;
-  in.action = AvoidAction::kKeepAway;
-  in.target.p_base_m = f + Vector3d(0.0, 0.0, -0.3);
-  in.target.r_base = Eigen::Quaterniond(flange_pose(cell.model(), cell.q()).rotation());
-  in.dt_s = Cell::kDt;
+  PlanInput in = direct_input(cell, h, AvoidAction::kKeepAway, f + Vector3d(0.0, 0.0, -0.3));
   in.situation = assess(cell.safety, in.scene);
   ASSERT_TRUE(in.situation.pair.valid);
   ASSERT_LE(in.situation.approach_speed_mps, 0.0);
