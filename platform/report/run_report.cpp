@@ -165,6 +165,31 @@ void write_fields(JsonWriter& json, const RunReport& r) {
       }
     }
     json.end_object();
+    const auto per_joint = [&json](const char* key, const std::array<double, kJointCount>& v) {
+      json.begin_object(key);
+      for (std::size_t j = 0; j < kJointCount; ++j) {
+        if (v[j] < 0) {
+          json.null(kJointName[j]);
+        } else {
+          json.number(kJointName[j], v[j]);
+        }
+      }
+      json.end_object();
+    };
+    per_joint("skeleton_error_median_mm", r.skeleton_error_median_mm);
+    per_joint("skeleton_visible_share", r.skeleton_visible_share);
+    json.begin_object("skeleton_group_error_mm");
+    for (std::size_t g = 0; g < kJointGroupCount; ++g) {
+      json.begin_object(kJointGroupName[g]);
+      const RunReport::GroupError& e = r.skeleton_group_error[g];
+      if (e.median_mm < 0) {
+        json.null("mean").null("median");
+      } else {
+        json.number("mean", e.mean_mm).number("median", e.median_mm);
+      }
+      json.end_object();
+    }
+    json.end_object();
     json.begin_object("perception_verdicts");
     for (int v = 0; v < perception::kFrameVerdictCount; ++v) {
       json.integer(perception::to_string(static_cast<perception::FrameVerdict>(v)),
@@ -237,6 +262,12 @@ void print_summary(std::FILE* out, const RunReport& r) {
         static_cast<long long>(r.person_frames_detected), static_cast<long long>(r.person_frames));
     for (std::size_t j = 0; j < kJointCount; ++j) {
       std::fprintf(out, " %s %.0f", kJointName[j], r.skeleton_error_mm[j]);
+    }
+    std::fprintf(out, "\n");
+    std::fprintf(out, "camera %s: visible joints' error mm, median / mean:", r.camera.c_str());
+    for (std::size_t g = 0; g < kJointGroupCount; ++g) {
+      std::fprintf(out, " %s %.0f / %.0f", kJointGroupName[g], r.skeleton_group_error[g].median_mm,
+                   r.skeleton_group_error[g].mean_mm);
     }
     std::fprintf(out, "\n");
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "firmware/control/control_loop.hpp"
+#include "platform/report/error_histogram.hpp"
 #include "platform/report/json_writer.hpp"
 
 namespace aca::report {
@@ -81,6 +82,15 @@ struct RunReport {
   std::int64_t person_frames = 0;
   std::int64_t person_frames_detected = 0;
   std::array<double, kJointCount> skeleton_error_mm{};
+  // ... and the median of each joint's error (mm; -1: never seen), the share of the detected
+  // frames in which it was reported visible, and the mean and median over the visible joints
+  // of each group (torso, arms, legs; error_histogram.hpp).
+  std::array<double, kJointCount> skeleton_error_median_mm{};
+  std::array<double, kJointCount> skeleton_visible_share{};
+  struct GroupError {
+    double mean_mm = -1, median_mm = -1;
+  };
+  std::array<GroupError, kJointGroupCount> skeleton_group_error{};
   // Depth runs: frames of each perception verdict (truncated, no readings, scene shifted, ...).
   perception::VerdictCounts perception_verdicts{};
   // Time from the run's origin (the simulation's start; `aca run`: the process start) until all

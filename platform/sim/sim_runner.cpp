@@ -71,8 +71,9 @@ struct SimContext {
   std::uint64_t non_finite_records = 0;
   TimeNs perception_visible_at = 0;  // the staged perception result reaches the loop then
   // Depth runs: the fused skeletons against the true joints at their capture time.
-  std::array<double, kJointCount> joint_error_sum_m{};
-  std::array<std::int64_t, kJointCount> joint_error_count{};
+  std::array<report::ErrorHistogram, kJointCount> joint_error{};
+  std::array<report::ErrorHistogram, report::kJointGroupCount> group_error{};
+  std::array<std::int64_t, kJointCount> joint_visible{};  // detected frames it was visible in
   std::int64_t frames_with_person = 0;  // processed frames with a person in the cell
   std::int64_t frames_detected = 0;     // ... in which perception found one
   std::uint64_t allocations = 0;
@@ -137,8 +138,10 @@ void account_skeleton(SimContext& c, const perception::PerceptionResult& r,
   for (std::size_t j = 0; j < kJointCount; ++j) {
     if (!m.visible[j]) continue;
     const Eigen::Vector3d p_base_m = base_from_kinect * m.joint_kinect_m[j];
-    c.joint_error_sum_m[j] += (p_base_m - truth.joint_base_m[j]).norm();
-    ++c.joint_error_count[j];
+    const double error_m = (p_base_m - truth.joint_base_m[j]).norm();
+    c.joint_error[j].add(error_m);
+    c.group_error[static_cast<std::size_t>(report::joint_group(static_cast<int>(j)))].add(error_m);
+    ++c.joint_visible[j];
   }
 }
 
@@ -232,8 +235,9 @@ void reset_context(SimContext& context, const Config& config, const Scenario& sc
   context.under_dmin_ns = 0;
   context.contacts = context.robot_caused = context.human_caused = context.braking = 0;
   context.allocations = 0;
-  context.joint_error_sum_m.fill(0.0);
-  context.joint_error_count.fill(0);
+  for (report::ErrorHistogram& h : context.joint_error) h.clear();
+  for (report::ErrorHistogram& h : context.group_error) h.clear();
+  context.joint_visible.fill(0);
   context.frames_with_person = context.frames_detected = 0;
   context.recorder = nullptr;
   context.observer = nullptr;
@@ -361,8 +365,16 @@ SimRun run_scenario(const Config& config, const Scenario& scenario, const SimOut
     run.report.person_frames = context.frames_with_person;
     run.report.person_frames_detected = context.frames_detected;
     for (std::size_t j = 0; j < kJointCount; ++j) {
-      const std::int64_t n = context.joint_error_count[j];
-      run.report.skeleton_error_mm[j] = n > 0 ? 1e3 * context.joint_error_sum_m[j] / n : -1.0;
+      run.report.skeleton_error_mm[j] = context.joint_error[j].mean_mm();
+      run.report.skeleton_error_median_mm[j] = context.joint_error[j].median_mm();
+      run.report.skeleton_visible_share[j] = context.frames_detected > 0
+                                                 ? static_cast<double>(context.joint_visible[j]) /
+                                                       static_cast<double>(context.frames_detected)
+                                                 : 0.0;
+    }
+    for (std::size_t g = 0; g < report::kJointGroupCount; ++g) {
+      run.report.skeleton_group_error[g] = {context.group_error[g].mean_mm(),
+                                            context.group_error[g].median_mm()};
     }
     if (recorder && !recorder->ok()) {
       run.error = recorder->error();
