@@ -328,15 +328,15 @@ FitVerdict BodyModelFit::verdict() const {
   return FitVerdict::kConverged;
 }
 
-// The body model's nominal bone lengths. Neither the prediction's nor the initialisation's: the
-// tracker takes the fit's lengths back, so lengths from the prediction shrank frame by frame
-// (its joints never seen start at their parent), and the initialisation's legs are short when the
-// blob's bottom is cut off or hidden.
-void BodyModelFit::set_lengths() {
+// The body model's nominal bone lengths, scaled to the person's stature (person_track.hpp).
+// Neither the prediction's nor the initialisation's: the tracker takes the fit's lengths back,
+// so lengths from the prediction shrank frame by frame (its joints never seen start at their
+// parent), and the initialisation's legs are short when the blob's bottom is cut off or hidden.
+void BodyModelFit::set_lengths(float scale) {
   length_m_[0] = 0.0f;
   for (int j = 1; j < kJointCount; ++j) {
     length_m_[j] =
-        static_cast<float>(kBoneStatistics[static_cast<std::size_t>(j)].nominal_length_m);
+        scale * static_cast<float>(kBoneStatistics[static_cast<std::size_t>(j)].nominal_length_m);
   }
 }
 
@@ -376,14 +376,15 @@ bool BodyModelFit::better_than(const FitReport& other) const {
 
 bool BodyModelFit::fit(const std::array<std::uint16_t, kGridCells>& depth_mm,
                        const std::array<std::uint16_t, kGridCells>& labels, const Component& person,
-                       const GridRays& rays, const SkeletonPrior& prior, SkeletonMeasurement& out) {
+                       const GridRays& rays, const SkeletonPrior& prior, SkeletonMeasurement& out,
+                       float bone_scale) {
   report_ = FitReport{};
   collect_points(depth_mm, labels, person, rays);
   report_.points = count_;
   if (count_ < kMinPoints) return false;
   // From the prediction, then from this frame's initialisation (out on entry): a prediction
   // that went wrong (a fast turn, joints the tracker never saw) loses to the initialisation.
-  set_lengths();
+  set_lengths(bone_scale);
   run_from(prior.joint_kinect_m);
   best_joint_ = joint_;
   best_support_ = support_;

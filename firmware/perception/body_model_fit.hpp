@@ -64,10 +64,12 @@ class BodyModelFit {
   // out holds this frame's first-detection initialisation on entry. The fit runs from the
   // prediction and from the initialisation and keeps the better; when that converged, it fills
   // joints, confidence and visible of out (not its time, sequence or person_detected) and
-  // returns true; false (out untouched): report().verdict says why.
+  // returns true; false (out untouched): report().verdict says why. bone_scale: the person's
+  // bones over the body model's nominal lengths (person_track.hpp; 1: nominal).
   bool fit(const std::array<std::uint16_t, kGridCells>& depth_mm,
            const std::array<std::uint16_t, kGridCells>& labels, const Component& person,
-           const GridRays& rays, const SkeletonPrior& prior, SkeletonMeasurement& out);
+           const GridRays& rays, const SkeletonPrior& prior, SkeletonMeasurement& out,
+           float bone_scale = 1.0f);
   const FitReport& report() const { return report_; }
 
  private:
@@ -110,7 +112,7 @@ class BodyModelFit {
   void impose_lengths();
   void chain_lengths();
   FitVerdict verdict() const;
-  void set_lengths();
+  void set_lengths(float scale);
   // One fit from start with the lengths set; result in joint_, support_, report_.
   void run_from(const std::array<Eigen::Vector3d, kJointCount>& start);
   bool better_than(const FitReport& other) const;

@@ -311,6 +311,7 @@ void Perception::choose_tracked(TimeNs capture_time, std::array<int, kMaxTracked
     const float dt = static_cast<float>(to_seconds(capture_time - slot.seen_ns));
     if (!slot.active) {
       slot.velocity_kinect_mps.setZero();
+      slot.person.reset();
       slot.id = ++last_track_id_;
     } else if (dt > 1e-3f && dt < 0.1f) {
       constexpr float kMaxSpeedMps = 2.5f;  // faster than any walk: the blob jumped
@@ -321,6 +322,7 @@ void Perception::choose_tracked(TimeNs capture_time, std::array<int, kMaxTracked
     slot.active = true;
     slot.seen_ns = capture_time;
     slot.centroid_kinect_m = c;
+    slot.person.observe_motion(slot.velocity_kinect_mps, body_.up);
   }
 }
 
@@ -411,19 +413,57 @@ void Perception::hold_hidden_people(PerceptionResult& r, TimeNs now_ns) {
 // The first-detection initialisation, replaced by the body model's fit when the tracker's
 // prediction is for this person (its joints' mean within the track gate of the candidate's
 // centroid) and the fit (from the prediction or from the initialisation) converges.
+//
+// The person's own skeleton (person_track.hpp): the initialisation assumes his stature when an
+// end of him is cut off, and is turned to his facing; the fit uses his bones; the result is
+// turned to his facing (a prediction may carry the sides of a time before it was known); then
+// his facing and stature take this frame's evidence.
 void Perception::fit_skeleton(const Component& person, const SkeletonPrior* prior,
-                              SkeletonMeasurement& out, SkeletonSource& source) {
-  skeleton_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, body_, config_, out);
+                              PersonTrack& track, SkeletonMeasurement& out,
+                              SkeletonSource& source) {
+  skeleton_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, body_, config_, out,
+                    track.stature_m());
+  track.orient(out, body_.up);
   source = SkeletonSource::kInitialisation;
   if (config_.model_fit && prior != nullptr && prior->valid) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& j : prior->joint_kinect_m) mean += j / kJointCount;
     const bool matches =
         (mean.cast<float>() - person.centroid_kinect_m).norm() < config_.track_gate_m;
-    if (matches && model_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, *prior, out)) {
+    // The prediction turned to his facing too: the tracker may still hold the sides of a time
+    // before it was known (it takes the turned measurements back joint by joint).
+    SkeletonPrior& start = oriented_prior_;
+    start = *prior;
+    track.orient(start.joint_kinect_m, body_.up);
+    if (matches && model_fit_.fit(depth_mm_, segmentation_.labels(), person, rays_, start, out,
+                                  track.bone_scale())) {
       source = SkeletonSource::kModelFit;
+      track.orient(out, body_.up);
     }
   }
+  const bool from_prediction =
+      source == SkeletonSource::kModelFit && model_fit_.report().from_prediction;
+  track.observe_skeleton(out, from_prediction, body_.up);
+  // A stature sample: the head inside the image, the fitted pose standing upright.
+  float top_m = 0.0f, hip_m = 0.0f, head_m = 0.0f;
+  const auto up_of = [this, &out](Joint j) {
+    return out.joint_kinect_m[static_cast<std::size_t>(index(j))].cast<float>().dot(body_.up);
+  };
+  if (source == SkeletonSource::kModelFit && person.row_min > 0 &&
+      out.visible[static_cast<std::size_t>(index(Joint::kHead))] &&
+      height_above_floor(person.up_max_m, top_m) &&
+      height_above_floor(up_of(Joint::kHipCenter), hip_m) &&
+      height_above_floor(up_of(Joint::kHead), head_m) && upright(out, body_.up, hip_m, top_m) &&
+      top_m - head_m < PersonTrack::kHeadBelowTopMax * top_m) {
+    track.observe_stature(top_m);
+  }
+}
+
+bool Perception::height_above_floor(float up_kinect_m, float& height_m) const {
+  const Eigen::Vector3f vertical = base_from_kinect_.linear().row(2).transpose();
+  if (vertical.dot(body_.up) < 0.999f) return false;
+  height_m = up_kinect_m + base_from_kinect_.translation().z() - config_.fence_min_base_m.z();
+  return true;
 }
 
 const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
@@ -478,12 +518,13 @@ const PerceptionResult& Perception::process(const hal::DepthFrame& frame,
   hold_hidden_people(r, frame.capture_time);
   // The second first, so that model_fit().report() stays the first track's.
   if (r.tracked_second >= 0) {
-    fit_skeleton(segmentation_.candidate(r.tracked_second), second_prior, r.second_skeleton,
-                 r.second_skeleton_source);
+    fit_skeleton(segmentation_.candidate(r.tracked_second), second_prior, slots_[1].person,
+                 r.second_skeleton, r.second_skeleton_source);
     r.second_skeleton.person_detected = true;
   }
   if (r.tracked >= 0) {
-    fit_skeleton(segmentation_.candidate(r.tracked), prior, r.skeleton, r.skeleton_source);
+    fit_skeleton(segmentation_.candidate(r.tracked), prior, slots_[0].person, r.skeleton,
+                 r.skeleton_source);
     r.skeleton.person_detected = true;
   }
   absorb_lasting_changes();

@@ -27,6 +27,7 @@
 #include "firmware/perception/background_model.hpp"
 #include "firmware/perception/body_model_fit.hpp"
 #include "firmware/perception/hidden_people.hpp"
+#include "firmware/perception/person_track.hpp"
 #include "firmware/perception/segmentation.hpp"
 #include "firmware/perception/skeleton_fit.hpp"
 #include "firmware/robot/capsule.hpp"
@@ -130,6 +131,10 @@ class Perception {
   const BackgroundModel& background() const { return background_; }
   const PerceptionConfig& config() const { return config_; }
   const BodyModelFit& model_fit() const { return model_fit_; }
+  // What track slot k keeps of its person (facing, stature).
+  const PersonTrack& person_track(int k) const {
+    return slots_[static_cast<std::size_t>(k)].person;
+  }
 
  private:
   // Fills the grid from the frame; sets repeated_ when the grid is the previous one again.
@@ -154,8 +159,11 @@ class Perception {
   bool scene_agrees();
   // Marks the cells whose background point is within the self-filter margin of the arm now.
   void mark_arm_at_boot();
-  void fit_skeleton(const Component& person, const SkeletonPrior* prior, SkeletonMeasurement& out,
-                    SkeletonSource& source);
+  void fit_skeleton(const Component& person, const SkeletonPrior* prior, PersonTrack& track,
+                    SkeletonMeasurement& out, SkeletonSource& source);
+  // Height above the fence's floor of a point at `up_kinect_m` along the body frame's up; false
+  // when the base frame's vertical is not the body frame's up (a camera frame used as the base).
+  bool height_above_floor(float up_kinect_m, float& height_m) const;
 
   PerceptionConfig config_;
   KinectIntrinsics intrinsics_;
@@ -184,8 +192,10 @@ class Perception {
     TimeNs seen_ns = 0;
     Eigen::Vector3f centroid_kinect_m = Eigen::Vector3f::Zero();
     Eigen::Vector3f velocity_kinect_mps = Eigen::Vector3f::Zero();
+    PersonTrack person;  // his facing and stature (reset with the id)
   };
   std::array<TrackSlot, kMaxTrackedPeople> slots_;
+  SkeletonPrior oriented_prior_;  // fit_skeleton(): the prediction turned to the facing
   std::uint32_t last_track_id_;
   std::uint32_t sequence_;
   bool has_grid_;   // depth_mm_ holds the previous frame's grid

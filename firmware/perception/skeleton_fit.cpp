@@ -73,7 +73,7 @@ bool SkeletonFit::farthest(const BodyPoint& from, float reach, float s0, float i
 void SkeletonFit::fit(const std::array<std::uint16_t, kGridCells>& depth_mm,
                       const std::array<std::uint16_t, kGridCells>& labels, const Component& person,
                       const GridRays& rays, const BodyFrame& body, const PerceptionConfig& config,
-                      SkeletonMeasurement& out) {
+                      SkeletonMeasurement& out, float stature_m) {
   const Eigen::Vector3f& c = person.centroid_kinect_m;
   count_ = 0;
   for (int cell = 0; cell < kGridCells; ++cell) {
@@ -86,7 +86,7 @@ void SkeletonFit::fit(const std::array<std::uint16_t, kGridCells>& depth_mm,
   const bool cut_bottom = person.row_max == kGridHeight - 1;
   float top = person.up_max_m - c_up;
   const float bottom_seen = person.up_min_m - c_up;
-  float stature = config.default_stature_m;
+  float stature = stature_m > 0.0f ? stature_m : config.default_stature_m;
   if (!cut_top && !cut_bottom) {
     stature = std::clamp(top - bottom_seen + kFeetLostM, kMinStatureM, kMaxStatureM);
   } else if (cut_top && !cut_bottom) {

@@ -22,10 +22,12 @@ namespace aca::perception {
 class SkeletonFit {
  public:
   // Fills joints, confidence and visible of out (not its time, sequence or person_detected).
+  // stature_m: the person's estimated stature (person_track.hpp), assumed when an end of the
+  // blob is outside the image; <= 0: config.default_stature_m.
   void fit(const std::array<std::uint16_t, kGridCells>& depth_mm,
            const std::array<std::uint16_t, kGridCells>& labels, const Component& person,
            const GridRays& rays, const BodyFrame& body, const PerceptionConfig& config,
-           SkeletonMeasurement& out);
+           SkeletonMeasurement& out, float stature_m = 0.0f);
 
  private:
   struct BodyPoint {
