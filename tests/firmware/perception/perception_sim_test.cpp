@@ -16,6 +16,7 @@
 #include "firmware/tracking/body_model.hpp"
 #include "platform/memory/alloc_counter.hpp"
 #include "platform/sim/human/scripted_human.hpp"
+#include "platform/sim/human/truth_body.hpp"
 #include "platform/sim/kinect/example_scene.hpp"
 
 namespace aca::perception {
@@ -724,6 +725,153 @@ TEST_F(PerceptionSim, ProcessingAFrameWithTheModelFitDoesNotAllocate) {
   memory::disarm_allocation_counter();
   EXPECT_EQ(after, before);
   EXPECT_EQ(g_perception.result().skeleton_source, SkeletonSource::kModelFit);
+}
+
+// --- The person's own skeleton (person_track.hpp) ---------------------------------------------
+
+// A person of `height_m` standing at d, facing the camera; reach_left: his left arm stretched
+// out sideways at shoulder height (truth at 2 s: the reach's hold).
+sim::HumanTruth person_at(double d, const Eigen::Isometry3d& base_from_kinect, double height_m,
+                          bool reach_left = false) {
+  const Eigen::Vector3d axis = base_from_kinect.linear() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector2d dir = axis.head<2>().normalized();
+  const Eigen::Vector2d cam = base_from_kinect.translation().head<2>();
+  sim::ScriptedHumanSpec spec;
+  spec.height_m = height_m;
+  spec.start_base_m = cam + (d + 0.3) * dir;
+  spec.waypoints.push_back({cam + d * dir, 1.0, 10.0});
+  if (reach_left) {
+    const sim::HumanTruth standing = sim::ScriptedHuman(spec).at(2.0);
+    const Eigen::Vector3d& l = standing.joint_base_m[index(Joint::kLeftShoulder)];
+    const Eigen::Vector3d& r = standing.joint_base_m[index(Joint::kRightShoulder)];
+    spec.reaches.push_back({0.5, 3.0, l + 0.7 * (l - r).normalized(), false});
+  }
+  return sim::ScriptedHuman(spec).at(2.0);
+}
+
+double bone_length(const std::array<Eigen::Vector3d, kJointCount>& joint, Joint child) {
+  const int c = index(child);
+  return (joint[static_cast<std::size_t>(c)] -
+          joint[static_cast<std::size_t>(kJointParent[static_cast<std::size_t>(c)])])
+      .norm();
+}
+
+// The cell's own body (truth_body.hpp: head to crown, hands, feet, the person's build) of truth.
+std::vector<sim::Capsule> with_truth_body(std::span<const sim::Capsule> arm, sim::HumanTruth truth,
+                                          double height_m) {
+  truth.build.stature_m = height_m;
+  sim::TruthBody body;
+  sim::truth_body(truth, body);
+  std::vector<sim::Capsule> shown(arm.begin(), arm.end());
+  shown.insert(shown.end(), body.begin(), body.end());
+  return shown;
+}
+
+// People of 1.50 and 1.60 m (the short end of the suites' 1.50-2.00 m) standing at 3 m, seen as
+// the cell's body, each frame fitted from the last one's skeleton (as the tracker's prediction
+// would be): the stature is estimated within 3 % and the limbs' bones (upper arm, forearm,
+// thigh, shank, shoulder) of the visible joints come out within 8 % of the person's own, where
+// the body model's nominal ones are 10-18 % too long. A 1.95 m person's head is above the
+// paper camera's image at every distance in the cell: his stature stays unknown and his bones
+// nominal (never shorter than the model's). The head to shoulder centre and trunk bones keep the
+// model's proportions (0.25 and 0.50 of 1.75 m; the simulated body's are 0.20 and 0.47).
+TEST_F(PerceptionSim, BoneLengthsConvergeToThePersonsOwn) {
+  constexpr std::array<Joint, 5> kLimbs = {Joint::kRightElbow, Joint::kRightWrist,
+                                           Joint::kRightKnee, Joint::kRightFoot,
+                                           Joint::kRightShoulder};
+  for (const double height : {1.50, 1.60, 1.95}) {
+    g_perception.reset();
+    learn_empty();
+    const sim::HumanTruth truth = person_at(3.0, base_from_kinect_, height);
+    const std::vector<sim::Capsule> shown = with_truth_body(scene_.arm, truth, height);
+    SkeletonPrior prior;
+    SkeletonMeasurement last;
+    for (int f = 0; f < 40; ++f) {
+      const PerceptionResult& r = g_perception.process(render(shown, {}), arm_, base_from_kinect_,
+                                                       f > 0 ? &prior : nullptr);
+      ASSERT_EQ(r.verdict, FrameVerdict::kProcessed);
+      ASSERT_TRUE(r.skeleton.person_detected);
+      prior.valid = true;
+      prior.joint_kinect_m = r.skeleton.joint_kinect_m;
+      last = r.skeleton;
+    }
+    const PersonTrack& person = g_perception.person_track(0);
+    std::printf("  %.2f m: stature estimated %.3f m, bone scale %.3f\n", height, person.stature_m(),
+                person.bone_scale());
+    if (height > 1.9) {
+      EXPECT_EQ(person.stature_m(), 0.0f);
+      EXPECT_EQ(person.bone_scale(), 1.0f);
+      continue;
+    }
+    EXPECT_NEAR(person.stature_m(), height, 0.03 * height);
+    std::array<Eigen::Vector3d, kJointCount> truth_kinect;
+    for (int j = 0; j < kJointCount; ++j)
+      truth_kinect[j] = base_from_kinect_.inverse() * truth.joint_base_m[j];
+    for (const Joint j : kLimbs) {
+      const auto c = static_cast<std::size_t>(index(j));
+      if (!last.visible[c] || !last.visible[static_cast<std::size_t>(kJointParent[c])]) continue;
+      const double fitted = bone_length(last.joint_kinect_m, j);
+      const double own = bone_length(truth_kinect, j);
+      const double nominal = kBoneStatistics[c].nominal_length_m;
+      std::printf("    bone to %-12s fitted %.3f, his own %.3f, nominal %.3f\n",
+                  kJointName[index(j)], fitted, own, nominal);
+      EXPECT_NEAR(fitted, own, 0.08 * own) << kJointName[index(j)] << " at " << height;
+    }
+  }
+}
+
+// His left arm, stretched out sideways, is hidden from the camera: first by a post of the arm's
+// (self-filtered), then by a second person standing in front of it. Its elbow and wrist have no
+// points: reported invisible with confidence 0 (never guessed as seen), while his trunk and
+// right arm are fitted and seen.
+TEST_F(PerceptionSim, AHiddenLimbIsReportedUnseen) {
+  learn_empty();
+  const sim::HumanTruth truth = person_at(2.8, base_from_kinect_, 1.75, true);
+  const Eigen::Vector3d camera = base_from_kinect_.translation();
+  const Eigen::Vector3d& elbow = truth.joint_base_m[index(Joint::kLeftElbow)];
+  const Eigen::Vector3d mid = camera + 0.45 * (elbow - camera);
+  const SkeletonPrior prior =
+      prior_of(truth, base_from_kinect_, shifted(Eigen::Vector3d(0.04, 0.0, 0.04)));
+  const std::vector<sim::Cylinder> alone = body_of(truth);
+  for (int f = 0; f < 3; ++f) {
+    ASSERT_TRUE(g_perception.process(render(scene_.arm, alone), arm_, base_from_kinect_, &prior)
+                    .skeleton.person_detected);
+  }
+  const auto check = [&](const PerceptionResult& r, const char* by) {
+    ASSERT_TRUE(r.skeleton.person_detected) << by;
+    ASSERT_EQ(r.skeleton_source, SkeletonSource::kModelFit) << by;
+    const JointErrors e = errors_of(r, truth, base_from_kinect_);
+    for (Joint j : {Joint::kLeftElbow, Joint::kLeftWrist}) {
+      EXPECT_FALSE(e.visible[index(j)]) << kJointName[index(j)] << " hidden by " << by;
+      EXPECT_EQ(e.confidence[index(j)], 0.0f) << kJointName[index(j)] << " hidden by " << by;
+    }
+    for (Joint j :
+         {Joint::kShoulderCenter, Joint::kHipCenter, Joint::kRightElbow, Joint::kRightWrist}) {
+      EXPECT_TRUE(e.visible[index(j)]) << kJointName[index(j)] << " with " << by;
+      EXPECT_LT(e.error_m[index(j)], 0.08) << kJointName[index(j)] << " with " << by;
+    }
+  };
+  // A post of the arm's between the camera and his left forearm.
+  const sim::Capsule post{Eigen::Vector3d(mid.x(), mid.y(), 0.1),
+                          Eigen::Vector3d(mid.x(), mid.y(), 2.2), 0.15};
+  std::vector<sim::Capsule> arm_shown(scene_.arm.begin(), scene_.arm.end());
+  arm_shown.push_back(post);
+  std::vector<Capsule> arm_and_post = arm_;
+  arm_and_post.push_back(Capsule{post.a_base_m, post.b_base_m, post.radius_m});
+  check(g_perception.process(render(arm_shown, alone), arm_and_post, base_from_kinect_, &prior),
+        "the arm");
+  // A second person 0.56 m in front of him, in line with his elbow.
+  const Eigen::Vector3d front = camera + 0.8 * (elbow - camera);
+  sim::ScriptedHumanSpec other;
+  other.start_base_m = front.head<2>() + 0.01 * (camera - front).head<2>().normalized();
+  other.waypoints.push_back({front.head<2>(), 0.5, 10.0});
+  std::vector<sim::Cylinder> two = alone;
+  for (const sim::Cylinder& c : body_of(sim::ScriptedHuman(other).at(2.0))) two.push_back(c);
+  for (int f = 0; f < 2; ++f) {
+    const PerceptionResult& r =
+        g_perception.process(render(scene_.arm, two), arm_, base_from_kinect_, &prior);
+    if (f == 1) check(r, "another person");
+  }
 }
 
 }  // namespace
