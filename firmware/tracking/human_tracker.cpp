@@ -44,7 +44,7 @@ void HumanTracker::update(const SkeletonMeasurement& m) {
   finish_update();
 }
 
-void HumanTracker::begin_update(const SkeletonMeasurement& m) {
+void HumanTracker::take_observation(const SkeletonMeasurement& m) {
   const tracking::JointObservation<kJointCount> obs = observation(m, min_confidence_);
   tracker_obs_.time_ns = obs.time_ns;
   tracker_obs_.person_detected = obs.person_detected;
@@ -52,7 +52,16 @@ void HumanTracker::begin_update(const SkeletonMeasurement& m) {
     tracker_obs_.position_m[k] = obs.position_m[skeleton_joint(k)];
     tracker_obs_.usable[k] = obs.usable[skeleton_joint(k)];
   }
+}
+
+void HumanTracker::begin_update(const SkeletonMeasurement& m) {
+  take_observation(m);
   tracker_.begin_update(tracker_obs_);
+}
+
+void HumanTracker::skip_update(const SkeletonMeasurement& m) {
+  take_observation(m);
+  tracker_.skip_update(tracker_obs_);
 }
 
 // Out of line on purpose: an inline body here would make every file that includes this header

@@ -37,9 +37,10 @@ struct HumanEstimate {
 
 // The loop's filter step in parts, one a cycle (begin_update, then continue_update twice): a
 // track's fusion waits kUpdateParts - 1 cycles. The second track's parts follow the first's
-// (docs/tracking.md "Two tracks"): his fusion waits kUpdateParts cycles more, and when the next
-// frame comes while his step waits or runs, the first's new parts go first: kUpdateParts more at
-// most (frames at least kUpdateParts cycles apart).
+// (TwoTrackSchedule, docs/tracking.md "Two tracks"): his frame waits for the first's kUpdateParts
+// and at most kUpdateParts - 1 parts of his previous step, and the first's parts of a newer frame
+// go first too; his fusion waits kSecondTrackLagCycles more at most (the schedule runs his part
+// beside the first's when it would not), which his T_r counts.
 inline constexpr int kUpdateParts = 3;
 inline constexpr int kSecondTrackLagCycles = 2 * kUpdateParts;
 
@@ -59,6 +60,9 @@ class HumanTracker {
   void begin_update(const SkeletonMeasurement& m);
   void continue_update();
   void finish_update();
+  bool update_pending() const { return tracker_.update_pending(); }
+  // A measurement the loop's schedule leaves out (JointTracker::skip_update): no filter work.
+  void skip_update(const SkeletonMeasurement& m);
   // Estimate at time t (at most max_predict_ahead_s past the last measurement); cheap: no
   // filter step, one mean extrapolation.
   const HumanEstimate& predict_to(TimeNs t);
@@ -70,6 +74,8 @@ class HumanTracker {
                                                              double min_confidence);
 
  private:
+  void take_observation(const SkeletonMeasurement& m);  // into tracker_obs_, tracker order
+
   SkeletonTracker15 tracker_;
   tracking::JointObservation<kJointCount> tracker_obs_;
   tracking::JointPrediction<kJointCount> prediction_;

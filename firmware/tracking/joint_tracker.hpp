@@ -68,6 +68,7 @@ class JointTracker {
     ukf_.set_params(cfg_.ukf, cfg_.spd_jitter);
     initialized_ = false;
     pending_ = Pending::kNothing;
+    skipped_time_ = 0;
     counters_ = TrackerCounters{};
   }
 
@@ -109,6 +110,10 @@ class JointTracker {
       return;
     }
     last_dt_ = to_seconds(obs_.time_ns - t_post_);
+    confirm_gap_s_ = last_dt_;
+    if (skipped_time_ > t_post_ && last_dt_ <= 2.0 * cfg_.dropout_gap_s) {
+      confirm_gap_s_ = to_seconds(obs_.time_ns - skipped_time_);
+    }
     if (last_dt_ > 0.0) {
       begin_prediction(last_dt_);
       pending_ = Pending::kPriorMoments;
@@ -137,6 +142,23 @@ class JointTracker {
   // Completes the pending step, whatever part of it is left.
   void finish_update() {
     while (pending_ != Pending::kNothing) continue_update();
+  }
+
+  // A measurement the control loop's schedule leaves out (a newer frame replaced it before its
+  // step began, docs/tracking.md "Two tracks"): the sensor saw the person, so it is no dropout
+  // for the confirmation count, whose next gap is taken from it (one such frame between two fused
+  // ones at most). Nothing else changes: the filter and the posterior's time are untouched, so
+  // the guard's age rule still sees how old the estimate is. A frame without a usable detection
+  // is a dropout all the same.
+  void skip_update(const JointObservation<J>& obs) {
+    if (!initialized_ || !obs.person_detected || obs.time_ns <= t_post_) return;
+    for (int i = 0; i < J; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      if (obs.usable[k] && obs.position_m[k].allFinite()) {
+        skipped_time_ = std::max(skipped_time_, obs.time_ns);
+        return;
+      }
+    }
   }
 
   // Extrapolates the posterior to time t (clamped to [posterior, posterior + max ahead]).
@@ -286,6 +308,7 @@ class JointTracker {
     t_post_ = obs.time_ns;
     last_seen_ = obs.time_ns;
     initialized_ = true;
+    skipped_time_ = obs.time_ns;
     consecutive_updates_ = 0;
     last_nis_per_dof_ = 0.0;
     last_gated_joints_ = 0;
@@ -334,7 +357,7 @@ class JointTracker {
     gate(obs_);
     const double nis = ukf_.update_linear(z_, r_, mask_);
     ++counters_.updates;
-    consecutive_updates_ = last_dt_ <= cfg_.dropout_gap_s ? consecutive_updates_ + 1 : 1;
+    consecutive_updates_ = confirm_gap_s_ <= cfg_.dropout_gap_s ? consecutive_updates_ + 1 : 1;
     last_seen_ = obs_.time_ns;
     if (nis < 0.0) ++counters_.update_failures;
     check_health(nis);
@@ -456,9 +479,11 @@ class JointTracker {
   std::array<int, J> gate_run_;
   std::array<double, J> jitter_var_;  // lateral measurement variance per joint (m^2)
   double last_dt_;
+  double confirm_gap_s_ = 0.0;  // last_dt_, or from a skipped frame (skip_update)
   TrackerCounters counters_;
   TimeNs t_post_;
   TimeNs last_seen_;
+  TimeNs skipped_time_ = 0;  // capture time of the newest frame skip_update() took
   int divergence_run_;
   int consecutive_updates_ = 0;
   double last_nis_per_dof_ = 0.0;

@@ -129,5 +129,29 @@ TEST(SplitUpdate, BeginThenTwoContinuesEqualUpdate) {
   EXPECT_EQ(g_split.tracker().filter().x(), g_tracker.tracker().filter().x());
 }
 
+// A frame the loop's schedule skips (a newer one replaced it, docs/tracking.md "Two tracks") is
+// no sensor dropout for the confirmation count; a real dropout, or a skipped frame without the
+// person, still restarts it. The filter itself never sees the skipped frame.
+int consecutive_after_gap(bool skip, bool skipped_has_person) {
+  const TrackingConfig config;
+  g_split.configure(config, Eigen::Isometry3d::Identity());
+  std::mt19937 rng(5);
+  for (int f = 0; f < 8; ++f) g_split.update(test::walker_measurement(f, rng));
+  SkeletonMeasurement skipped = test::walker_measurement(8, rng);
+  skipped.person_detected = skipped_has_person;
+  const SkeletonTracker15::State before = g_split.tracker().filter().x();
+  if (skip) g_split.skip_update(skipped);
+  EXPECT_EQ(g_split.tracker().filter().x(), before);
+  EXPECT_LT(g_split.tracker().posterior_time(), skipped.time_ns);
+  g_split.update(test::walker_measurement(9, rng));
+  return g_split.tracker().consecutive_updates();
+}
+
+TEST(SkipUpdate, ASkippedFrameIsNoDropoutForTheConfirmationCount) {
+  EXPECT_EQ(consecutive_after_gap(true, true), 8);   // frames 1-7 and 9 after the init at 0
+  EXPECT_EQ(consecutive_after_gap(false, true), 1);  // 67 ms without a frame: a dropout
+  EXPECT_EQ(consecutive_after_gap(true, false), 1);  // the skipped frame saw nobody
+}
+
 }  // namespace
 }  // namespace aca::tracking
