@@ -49,7 +49,7 @@ void ControlLoop::boot(const Config& config, const ControlIo& io, ControlStorage
   storage_->tracker.configure(config.tracking, base_from_kinect_);
   storage_->second_tracker.configure(config.tracking, base_from_kinect_);
   human_ = second_ = nullptr;
-  second_waiting_ = false;
+  track_schedule_.reset();
   storage_->perception.configure(perception_config(config, base_from_kinect_));
   if (io_.background != nullptr) storage_->perception.restore_background(*io_.background);
   storage_->perception_task.configure(robot_, base_from_kinect_, storage_->perception,
@@ -463,31 +463,19 @@ void ControlLoop::take_perception(const perception::PerceptionResult& r) {
 // points in the frame's cycle, the prior's moments in the next, the measurement in the third)
 // so that no cycle pays for more than a third of a step: the fusion waits two periods (8 ms of
 // the 33 ms between frames; the guard's reaction_cycles count them). Two tracks: each cycle does
-// one part, the first tracker's before the second's, so the first track's timing is that of a
-// single track and the second's step follows (its fusion waits kSecondTrackLagCycles more at
-// most, which the guard counts for him: second_track_config). A frame that comes before the
-// second's previous step began (frame jitter) begins it in the same cycle (two parts in that
-// cycle, counted): the second tracker never misses a frame.
+// one part, the first tracker's before the second's (TwoTrackSchedule), so the first track's
+// timing is that of a single track and the second's step follows (its fusion waits
+// kSecondTrackLagCycles more at most, which the guard counts for him: second_track_config). A
+// frame that comes before the second's previous step began replaces his waiting measurement;
+// his part runs beside the first's only when his lag bound needs it.
 void ControlLoop::estimate_track_human() {
   HumanTracker& tracker = storage_->tracker;
   HumanTracker& second = storage_->second_tracker;
-  if (state_.new_measurement) {
-    if (second_waiting_) {
-      second.begin_update(second_pending_);
-      ++stats_.second_catch_ups;
-    }
-    tracker.begin_update(state_.measurement);
-    second_pending_ = state_.second_measurement;
-    second_waiting_ = true;
-    ++stats_.measurements;
-  } else if (tracker.tracker().update_pending()) {
-    tracker.continue_update();
-  } else if (second.tracker().update_pending()) {
-    second.continue_update();
-  } else if (second_waiting_) {
-    second.begin_update(second_pending_);
-    second_waiting_ = false;
-  }
+  const TwoTrackCycle done = track_schedule_.run_cycle(state_.new_measurement, state_.measurement,
+                                                       state_.second_measurement, tracker, second);
+  if (done.superseded) ++stats_.second_frames_superseded;
+  if (done.forced_part) ++stats_.second_forced_parts;
+  if (state_.new_measurement) ++stats_.measurements;
   const HumanEstimate& h = tracker.predict_to(state_.now);
   human_ = h.tracked ? &h : nullptr;
   const HumanEstimate& h2 = second.predict_to(state_.now);

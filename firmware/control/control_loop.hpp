@@ -22,6 +22,7 @@
 #include "firmware/control/stop_ramp.hpp"
 #include "firmware/control/supervisor.hpp"
 #include "firmware/control/telemetry.hpp"
+#include "firmware/control/two_track_schedule.hpp"
 #include "firmware/drives/drive_master.hpp"
 #include "firmware/perception/perception.hpp"
 #include "firmware/planning/avoidance_controller.hpp"
@@ -127,9 +128,11 @@ struct RunStatistics {
   TimeNs drives_enabled_at = -1;     // all six in operation enabled (-1: never)
   double ee_path_error_max_m = 0.0;  // while on the path
   std::uint64_t measurements = 0;
-  // Frames whose second-track step had not begun when the next frame came (frame jitter): it
-  // began in that frame's cycle beside the first's (docs/tracking.md, Two tracks).
-  std::uint64_t second_catch_ups = 0;
+  // Second-track measurements with a person in them that the next frame replaced before their
+  // step began (frame jitter; TwoTrackSchedule, docs/tracking.md "Two tracks").
+  std::uint64_t second_frames_superseded = 0;
+  // Cycles in which a second-track part ran beside the first's to keep his lag bound.
+  std::uint64_t second_forced_parts = 0;
   double path_cycles = 0.0;      // working-path cycles completed
   double path_progress_m = 0.0;  // working-path progress (arc length) over the run
   // Changes of the rule table's action (CycleState::action) from one cycle to the next.
@@ -237,9 +240,8 @@ class ControlLoop {
   const HumanEstimate* human_ = nullptr;   // this cycle's estimate, when a person is tracked
   const HumanEstimate* second_ = nullptr;  // ... of the second tracked person
   // The two filter steps of a frame are interleaved, one part a cycle: the first tracker's
-  // first, then the second's (second_pending_ waits for its turn).
-  bool second_waiting_ = false;
-  SkeletonMeasurement second_pending_;
+  // first, then the second's (his measurement waits for its turn; a newer one replaces it).
+  TwoTrackSchedule<HumanTracker, SkeletonMeasurement> track_schedule_;
   ControlStorage* storage_ = nullptr;
   Supervisor supervisor_;
   CycleState state_;
