@@ -34,6 +34,10 @@ void print_text(const box::BoxRun& run) {
               static_cast<unsigned long long>(r.cycles), r.period_us,
               static_cast<unsigned long long>(r.overruns),
               static_cast<unsigned long long>(run.missed_wakeups));
+  std::printf("  measurements %llu; second track: frames superseded %llu, forced parts %llu\n",
+              static_cast<unsigned long long>(r.measurements),
+              static_cast<unsigned long long>(r.second_frames_superseded),
+              static_cast<unsigned long long>(r.second_forced_parts));
   std::printf("  SCHED_FIFO %s, memory locked %s, CPU pinned %s\n",
               run.rt.fifo_scheduled ? "yes" : "no", run.rt.memory_locked ? "yes" : "no",
               run.rt.cpu_pinned ? "yes" : "no");
@@ -69,7 +73,10 @@ bool write_json(const std::string& path, const box::BoxRun& run) {
       .boolean("cpu_pinned", run.rt.cpu_pinned)
       .number("compute_share_p999", r.compute.p999_us / r.period_us)
       .number("compute_share_mean", r.compute.mean_us / r.period_us)
-      .integer("heap_allocations_in_loop", static_cast<std::int64_t>(r.heap_allocations_in_loop));
+      .integer("heap_allocations_in_loop", static_cast<std::int64_t>(r.heap_allocations_in_loop))
+      .integer("measurements", static_cast<std::int64_t>(r.measurements))
+      .integer("second_frames_superseded", static_cast<std::int64_t>(r.second_frames_superseded))
+      .integer("second_forced_parts", static_cast<std::int64_t>(r.second_forced_parts));
   report::write_latency(json, "latency_us", r.wake_latency);
   report::write_latency(json, "compute_us", r.compute);
   json.begin_object("stages");

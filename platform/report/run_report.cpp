@@ -43,6 +43,8 @@ RunReport collect_report(const ControlLoop& loop, const Config& config, TimeNs o
   const double minutes = to_seconds(static_cast<TimeNs>(r.cycles) * config.loop.period_ns) / 60.0;
   r.mode_changes_per_min = minutes > 0.0 ? static_cast<double>(r.mode_changes) / minutes : 0.0;
   r.measurements = loop.statistics().measurements;
+  r.second_frames_superseded = loop.statistics().second_frames_superseded;
+  r.second_forced_parts = loop.statistics().second_forced_parts;
   r.perception_verdicts = loop.perception_task().verdict_counts();
   const RunStatistics& stats = loop.statistics();
   r.avoidance_time_s = stats.avoidance_time_s;
@@ -137,7 +139,9 @@ void write_fields(JsonWriter& json, const RunReport& r) {
       .number("throughput_ratio", r.throughput_ratio)
       .integer("mode_changes", r.mode_changes)
       .number("mode_changes_per_min", r.mode_changes_per_min)
-      .integer("measurements", static_cast<std::int64_t>(r.measurements));
+      .integer("measurements", static_cast<std::int64_t>(r.measurements))
+      .integer("second_frames_superseded", static_cast<std::int64_t>(r.second_frames_superseded))
+      .integer("second_forced_parts", static_cast<std::int64_t>(r.second_forced_parts));
   json.number("avoidance_time_s", r.avoidance_time_s)
       .integer("avoidance_number", r.avoidance_number)
       .number("increased_route_mm", r.increased_route_mm)

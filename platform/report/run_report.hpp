@@ -54,6 +54,10 @@ struct RunReport {
   std::int64_t mode_changes = 0;    // changes of the rule table's action
   double mode_changes_per_min = 0;  // ... per simulated minute
   std::uint64_t measurements = 0;   // skeleton measurements fused
+  // Second-track measurements (a person in them) a newer frame replaced before their step began
+  // (RunStatistics::second_frames_superseded).
+  std::uint64_t second_frames_superseded = 0;
+  std::uint64_t second_forced_parts = 0;  // RunStatistics::second_forced_parts
   // Table 2 (Du et al. 2018) and the safety figures.
   double avoidance_time_s = 0;
   std::int64_t avoidance_number = 0;
