@@ -192,21 +192,15 @@ JointVector bypass(const PlanInput& in, PlannerState& st, const LinkFrames& fram
 }
 
 // Case 1 (Fig. 7): the closest robot point moves away along the human-robot line at the human's
-// approach component (plus a push back out when inside d_safe): `retreat`, the whole step while
-// he comes on. Once he does not (KEEP_AWAY is held for its dwell, and for a person who hovers
-// about v_H_danger it is held on and on), the retreat is to stand still; then the working path
-// goes on in what "no closer along that line" leaves free (the path step with its part along
-// that line taken out): `work`, taken when the guard passes it whole. (Standing still made
+// approach component (plus a push back out when inside d_safe): the whole step while he comes on.
+// Once he does not (KEEP_AWAY is held for its dwell, and for a person who hovers about
+// v_H_danger it is held on and on), that retreat is to stand still; the working path goes on
+// instead in what "no closer along that line" leaves free (the path step with its part along
+// that line taken out), and the guard scales or stops it like any step. (Standing still made
 // KEEP_AWAY a stop: a person hovering at v_H_danger held the arm for most of a 20 s run.) The
 // path step joins only then: added to a retreat, the joints' speed and acceleration limits
 // scaled the sum, and the retreat fell to a fifth of his approach component.
-struct KeepAwaySteps {
-  JointVector work = JointVector::Zero();
-  JointVector retreat = JointVector::Zero();
-  bool works = false;  // `work` is a step of its own (else it is the retreat)
-};
-
-KeepAwaySteps keep_away(const PlanInput& in, const PlannerState& st, const LinkFrames& frames) {
+JointVector keep_away(const PlanInput& in, const PlannerState& st, const LinkFrames& frames) {
   const ApfConfig& cfg = st.planning().apf;
   const Situation& s = in.situation;
   Eigen::Vector3d n = Eigen::Vector3d::Zero(), p = Eigen::Vector3d::Zero();
@@ -227,20 +221,15 @@ KeepAwaySteps keep_away(const PlanInput& in, const PlannerState& st, const LinkF
   if (s.untracked_slot >= 0) {
     closer_point(s.untracked, s.obstacle.untracked[s.untracked_slot].p_base_m);
   }
-  KeepAwaySteps steps;
-  if (link < 0) return steps;
+  if (link < 0) return JointVector::Zero();
   const double speed = std::max(0.0, s.approach_speed_mps) +
                        cfg.keep_away_gain_per_s * std::max(0.0, cfg.d_safe_m - d);
   const Eigen::Matrix<double, 3, kArmJoints> j = point_jacobian3(frames, link, p);
-  steps.retreat = dls<3>(j, Eigen::Vector3d(speed * n), cfg.damping);
-  steps.work = steps.retreat;
-  if (speed > 0.0) return steps;
+  if (speed > 0.0) return dls<3>(j, Eigen::Vector3d(speed * n), cfg.damping);
   const JointVector task = ik_step(*in.scene.model, in.scene.q_rad, in.target, in.dt_s).qd_radps;
   const Row6 away = n.transpose() * j;
   const Eigen::Matrix<double, 1, 1> along(away.dot(task.transpose()));
-  steps.work = task - dls<1>(away, along, cfg.damping);
-  steps.works = true;
-  return steps;
+  return task - dls<1>(away, along, cfg.damping);
 }
 
 }  // namespace
@@ -266,11 +255,10 @@ PlanStep apf_step(const PlanInput& in, PlannerState& st) {
       st.blocked = false;
       qd = ik_step(model, in.scene.q_rad, in.target, in.dt_s).qd_radps;
       break;
-    case AvoidAction::kKeepAway: {
+    case AvoidAction::kKeepAway:
       st.blocked = false;
-      const KeepAwaySteps steps = keep_away(in, st, frames);
-      return finish_step(in, st, frames, steps.work, step, steps.works ? &steps.retreat : nullptr);
-    }
+      qd = keep_away(in, st, frames);
+      break;
     case AvoidAction::kBypassSphere:
       qd = bypass(in, st, frames, active_obstacles(in, st, true), v_max, cfg.attract_gain_per_s,
                   step);

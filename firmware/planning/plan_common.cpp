@@ -82,32 +82,19 @@ Eigen::Matrix<double, 6, 1> attraction(const Eigen::Isometry3d& flange, const Po
   return x;
 }
 
-namespace {
-
-// What the arm can do (joint speed and acceleration), then the guard: the last word is safety's.
-// The guard judges set-points the drives can follow from the last velocity: whatever it cuts,
-// the arm cannot brake harder than qdd_max (a set-point asking for more trips the drives'
-// following-error window instead of stopping sooner).
-GuardResult guarded_step(const PlanInput& in, const PlannerState& state, const LinkFrames& frames,
-                         const JointVector& qd_in) {
+PlanStep finish_step(const PlanInput& in, PlannerState& state, const LinkFrames& frames,
+                     const JointVector& qd_in, PlanStep step) {
   const RobotModel& model = *in.scene.model;
   const SafetyConfig& safety = state.safety();
   const JointVector& q = in.scene.q_rad;
+  // What the arm can do (joint speed and acceleration), then the guard: the last word is safety's.
+  // The guard judges set-points the drives can follow from the last velocity: whatever it cuts,
+  // the arm cannot brake harder than qdd_max (a set-point asking for more trips the drives'
+  // following-error window instead of stopping sooner).
   JointVector q_next;
   const JointVector qd = limit_joint_motion(
       model.limits(), q, state.last_qd_radps,
       limit_velocity(model, frames, q, qd_in, safety.params.v_r_max_mps, in.dt_s), in.dt_s, q_next);
-  return guard_reachable_step(model, safety.separation, q, qd, state.last_qd_radps, in.dt_s,
-                              in.situation.obstacle, safety.params.d_hr_min_m);
-}
-
-}  // namespace
-
-PlanStep finish_step(const PlanInput& in, PlannerState& state, const LinkFrames& frames,
-                     const JointVector& qd_in, PlanStep step, const JointVector* fallback) {
-  const RobotModel& model = *in.scene.model;
-  const SafetyConfig& safety = state.safety();
-  const JointVector& q = in.scene.q_rad;
   const Situation& s = in.situation;
   if (s.present && s.separation_m < safety.params.d_hr_min_m) {
     // The person is inside D_HR_min (walked in: the guard keeps the arm from moving in): a
@@ -121,8 +108,8 @@ PlanStep finish_step(const PlanInput& in, PlannerState& state, const LinkFrames&
     step.guard_scale = 0.0;
     step.guard_limited = true;
   } else {
-    GuardResult g = guarded_step(in, state, frames, qd_in);
-    if (g.limited && fallback != nullptr) g = guarded_step(in, state, frames, *fallback);
+    const GuardResult g = guard_reachable_step(model, safety.separation, q, qd, state.last_qd_radps,
+                                               in.dt_s, s.obstacle, safety.params.d_hr_min_m);
     step.q_next_rad = g.q_next_rad;
     step.guard_scale = g.scale;
     step.guard_limited = g.limited;

@@ -35,15 +35,15 @@ double max_point_speed(const RobotModel& model, const LinkFrames& frames, const 
 // Brings qd to zero at the joints' deceleration limits (STOP).
 JointVector decelerate(const RobotModel& model, const JointVector& qd_last, double dt_s);
 
+// q_next = q + qd dt through the separation guard, over set-points within the drives'
+// acceleration limits (guard_reachable_step); inside D_HR_min a protective stop (braking at the
+// drives' limits). Fills the common PlanStep fields.
+
 // The attractive twist towards `target` (feed-forward + proportional), linear part capped.
 Eigen::Matrix<double, 6, 1> attraction(const Eigen::Isometry3d& flange, const PoseTarget& target,
                                        double k_p, double k_o, double v_cap_mps);
 
-// q_next = q + qd dt through the separation guard, over set-points within the drives'
-// acceleration limits (guard_reachable_step); inside D_HR_min a protective stop (braking at the
-// drives' limits). Fills the common PlanStep fields. `fallback`: a second step the planner
-// would take when the guard has to cut the first one (then judged the same way and used).
 PlanStep finish_step(const PlanInput& in, PlannerState& state, const LinkFrames& frames,
-                     const JointVector& qd, PlanStep step, const JointVector* fallback = nullptr);
+                     const JointVector& qd, PlanStep step);
 
 }  // namespace aca::planning
